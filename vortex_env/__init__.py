@@ -1,0 +1,1 @@
+"""vortex_env: a Gymnasium simulator of tethered vortex-adhesion climbing robots."""

@@ -1,0 +1,267 @@
+"""The one validated configuration of the simulator.
+
+Every physical parameter lives here, in SI units, with its unit in the field comment and the
+source (``paper`` or ``assumed``, see ``SPEC.md`` §1). Each dataclass is frozen and checks its
+fields in ``__post_init__``: a bad value is a :class:`ValueError` that names the field, the value
+and the allowed range. ``from_dict`` builds a config from plain data (YAML/JSON) and rejects an
+unknown key, suggesting the nearest valid name.
+
+This module imports neither gymnasium nor pymunk.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+
+#: standard gravity [m/s^2]
+G = 9.81
+
+
+def check_range(
+    name: str,
+    value: float,
+    lo: float = -math.inf,
+    hi: float = math.inf,
+    *,
+    lo_open: bool = False,
+    hi_open: bool = False,
+) -> float:
+    """Return ``value`` as float if it lies in the interval, else raise ``ValueError`` naming it."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    bad = (
+        not math.isfinite(v)
+        or (v <= lo if lo_open else v < lo)
+        or (v >= hi if hi_open else v > hi)
+    )
+    if bad:
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        raise ValueError(f"{name}={value!r} is out of range; allowed {left}{lo}, {hi}{right}")
+    return v
+
+
+def check_choice(name: str, value: Any, choices: tuple) -> Any:
+    """Raise ``ValueError`` naming ``name`` unless ``value`` is one of ``choices``."""
+    if value not in choices:
+        raise ValueError(f"{name}={value!r} is not allowed; choose one of {list(choices)}")
+    return value
+
+
+def unknown_key_error(kind: str, key: str, valid: list[str]) -> ValueError:
+    """The error for an unknown key, with the nearest valid name suggested."""
+    near = difflib.get_close_matches(key, valid, n=1)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    return ValueError(f"unknown {kind} {key!r}{hint} Valid: {sorted(valid)}")
+
+
+def from_dict(cls: type[T], data: Mapping[str, Any] | None, *, kind: str | None = None) -> T:
+    """Build dataclass ``cls`` from ``data``; nested dataclass fields accept nested mappings."""
+    data = dict(data or {})
+    names = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    kind = kind or f"{cls.__name__} field"
+    kwargs = {}
+    for key, value in data.items():
+        if key not in names:
+            raise unknown_key_error(kind, key, list(names))
+        default = names[key].default_factory  # type: ignore[misc]
+        if isinstance(value, Mapping) and default is not dataclasses.MISSING:
+            sub = default()
+            if dataclasses.is_dataclass(sub):
+                value = from_dict(type(sub), value, kind=f"{key} field")
+        kwargs[key] = value
+    return cls(**kwargs)
+
+
+def replace(obj: T, **changes: Any) -> T:
+    """``dataclasses.replace`` that rejects unknown names with a suggestion."""
+    valid = [f.name for f in dataclasses.fields(obj)]  # type: ignore[arg-type]
+    for key in changes:
+        if key not in valid:
+            raise unknown_key_error(f"{type(obj).__name__} field", key, valid)
+    return dataclasses.replace(obj, **changes)  # type: ignore[type-var]
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """The skid-steer robot body, wheels and servos (SPEC §1)."""
+
+    mass: float = 2.21  # total mass m with sensors [kg] (paper)
+    edf_mass: float = 0.40  # EDF assembly mass on the load cells m' [kg] (assumed)
+    length: float = 0.25  # body length L [m] (assumed)
+    width: float = 0.22  # body width W [m] (assumed)
+    wheel_a: float = 0.09  # wheel x offset a: wheels at x = +-a [m] (assumed)
+    wheel_b: float = 0.10  # half track b: wheels at y = +-b [m] (assumed)
+    wheel_radius: float = 0.030  # wheel radius r [m] (assumed)
+    com_height: float = 0.04  # centre-of-mass height h above the surface [m] (assumed)
+    mu_static: float = 0.6  # wheel-surface static friction coefficient [-] (assumed)
+    mu_kinetic: float = 0.5  # wheel-surface sliding friction coefficient [-] (assumed)
+    max_wheel_speed: float = 0.18  # wheel ground speed at the servo's 57 rpm [m/s] (assumed)
+    servo_tau: float = 0.03  # servo speed response time constant [s] (assumed)
+    stick_speed: float = 1e-3  # slip speed below which a wheel counts as sticking [m/s] (assumed)
+
+    def __post_init__(self) -> None:
+        check_range("robot.mass", self.mass, 0, lo_open=True)
+        check_range("robot.edf_mass", self.edf_mass, 0, self.mass, hi_open=True)
+        check_range("robot.length", self.length, 0, lo_open=True)
+        check_range("robot.width", self.width, 0, lo_open=True)
+        check_range("robot.wheel_a", self.wheel_a, 0, self.length / 2, lo_open=True)
+        check_range("robot.wheel_b", self.wheel_b, 0, self.width / 2, lo_open=True)
+        check_range("robot.wheel_radius", self.wheel_radius, 0, lo_open=True)
+        check_range("robot.com_height", self.com_height, 0)
+        check_range("robot.mu_static", self.mu_static, 0, 5, lo_open=True)
+        check_range("robot.mu_kinetic", self.mu_kinetic, 0, self.mu_static, lo_open=True)
+        check_range("robot.max_wheel_speed", self.max_wheel_speed, 0, 10, lo_open=True)
+        check_range("robot.servo_tau", self.servo_tau, 0, 10)
+        check_range("robot.stick_speed", self.stick_speed, 0, 1, lo_open=True)
+
+    @property
+    def half_diagonal(self) -> float:
+        """Half the body's diagonal [m]: the radius obstacles are inflated by."""
+        return 0.5 * math.hypot(self.length, self.width)
+
+    @property
+    def inertia(self) -> float:
+        """Yaw moment of inertia of the body as a uniform box [kg m^2]."""
+        return self.mass * (self.length**2 + self.width**2) / 12.0
+
+
+@dataclass(frozen=True)
+class EDFConfig:
+    """The electric ducted fan: throttle to adhesion force (SPEC §1)."""
+
+    f_max: float = 70.0  # adhesion force at full throttle [N] (assumed; 64 % gives ~36 N)
+    exponent: float = 1.5  # steady state F = f_max * T**exponent [-] (assumed)
+    tau: float = 0.10  # first-order time constant of the force [s] (assumed)
+    delay: float = 0.03  # transport delay from throttle to force [s] (assumed)
+    power_max: float = 350.0  # electrical power at full throttle [W] (assumed, for energy_J)
+
+    def __post_init__(self) -> None:
+        check_range("edf.f_max", self.f_max, 0, lo_open=True)
+        check_range("edf.exponent", self.exponent, 0.1, 5)
+        check_range("edf.tau", self.tau, 0, 10)
+        check_range("edf.delay", self.delay, 0, 1)
+        check_range("edf.power_max", self.power_max, 0)
+
+
+@dataclass(frozen=True)
+class AdhesionControlConfig:
+    """The onboard adhesion PI of SPEC §2 (e_F = F_VA - F_ref to throttle)."""
+
+    k_comp: float = 0.66  # disturbance-compensator gain K in F_ref = F_c (K + 1) [-] (paper: K in [0, 1])
+    kp: float = 0.004  # proportional gain [1/N] (assumed, tuned)
+    ki: float = 0.08  # integral gain [1/(N s)] (assumed, tuned)
+    feedforward: bool = True  # add the steady-state throttle of F_ref to the PI output
+
+    def __post_init__(self) -> None:
+        check_range("adhesion_control.k_comp", self.k_comp, 0, 1)
+        check_range("adhesion_control.kp", self.kp, 0, 1)
+        check_range("adhesion_control.ki", self.ki, 0, 10)
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    """Sensor noise (SPEC §1); every draw comes from the env's one seeded generator."""
+
+    position_sigma: float = 0.0005  # motion-capture position noise, per axis [m] (assumed)
+    yaw_sigma: float = 0.002  # motion-capture yaw noise [rad] (assumed)
+    gyro_sigma: float = 0.005  # yaw-rate gyro noise [rad/s] (assumed)
+    imu_sigma: float = 0.002  # IMU roll/pitch noise [rad] (assumed)
+    load_cell_sigma: float = 0.4  # load-cell force noise [N] (assumed, Fig. 7's +-1 N band)
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            check_range(f"sensors.{f.name}", getattr(self, f.name), 0, 1)
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Time steps and solver settings."""
+
+    control_dt: float = 0.02  # control period T_s [s] (assumed)
+    physics_dt: float = 0.005  # physics step; must divide control_dt [s] (assumed, <= 0.005)
+    solver_iterations: int = 10  # pymunk solver iterations per physics step [-]
+    gravity: float = G  # gravitational acceleration [m/s^2]
+
+    def __post_init__(self) -> None:
+        check_range("sim.control_dt", self.control_dt, 0.001, 1.0)
+        check_range("sim.physics_dt", self.physics_dt, 1e-5, 0.005)
+        ratio = self.control_dt / self.physics_dt
+        if abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ValueError(
+                f"sim.physics_dt={self.physics_dt!r} must divide sim.control_dt="
+                f"{self.control_dt!r} a whole number of times"
+            )
+        check_range("sim.solver_iterations", self.solver_iterations, 1, 200)
+        check_range("sim.gravity", self.gravity, 0, 100)
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control step [-]."""
+        return int(round(self.control_dt / self.physics_dt))
+
+
+@dataclass(frozen=True)
+class TetherConfig:
+    """The power tether (SPEC §4). Positions are surface coordinates [m]."""
+
+    anchor: tuple[float, float] | None = None  # fixed anchor [m]; None: above the scan area's top
+    anchor_margin: float = 0.5  # with anchor=None: distance above the area's top edge [m]
+    length: float | None = None  # cable length [m]; None: anchor-to-farthest-waypoint + slack
+    slack: float = 0.5  # with length=None: extra length beyond the farthest waypoint [m]
+    mass_per_length: float = 0.06  # cable weight per length [kg/m] (assumed)
+    friction: float = 0.4  # cable-surface friction coefficient [-] (assumed)
+    drag_speed: float = 0.01  # speed at which cable drag reaches its Coulomb level [m/s]
+    stiffness: float = 2000.0  # spring rate when taut [N/m] (assumed, stiff rope)
+    damping: float = 40.0  # damping when taut [N s/m] (assumed)
+    attach_x: float = -0.10  # attachment point on the robot, body x [m] (assumed: rear)
+    attach_height: float = 0.04  # attachment height above the surface [m] (assumed)
+    ceiling_sag: float = 0.3  # on a ceiling: cable length hanging off the robot [m] (assumed)
+    twist_limit: float = 2 * math.pi  # |accumulated net yaw| that ends the episode [rad]
+    overstretch: float = 0.05  # extension beyond the length that ends the episode [m]
+    chain_links: int = 24  # links of the chain model [-]
+
+    def __post_init__(self) -> None:
+        if self.anchor is not None and len(self.anchor) != 2:
+            raise ValueError(f"tether.anchor={self.anchor!r} must be an (x, y) pair [m]")
+        check_range("tether.anchor_margin", self.anchor_margin, 0, 100)
+        if self.length is not None:
+            check_range("tether.length", self.length, 0, 1000, lo_open=True)
+        check_range("tether.slack", self.slack, 0, 100)
+        check_range("tether.mass_per_length", self.mass_per_length, 0, 10)
+        check_range("tether.friction", self.friction, 0, 5)
+        check_range("tether.drag_speed", self.drag_speed, 0, 1, lo_open=True)
+        check_range("tether.stiffness", self.stiffness, 0, 1e6, lo_open=True)
+        check_range("tether.damping", self.damping, 0, 1e5)
+        check_range("tether.attach_x", self.attach_x, -1, 1)
+        check_range("tether.attach_height", self.attach_height, 0, 1)
+        check_range("tether.ceiling_sag", self.ceiling_sag, 0, 10)
+        check_range("tether.twist_limit", self.twist_limit, 0, 1e3, lo_open=True)
+        check_range("tether.overstretch", self.overstretch, 0, 10, lo_open=True)
+        check_range("tether.chain_links", self.chain_links, 20, 200)
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Everything the physics layer needs: robot, fan, adhesion PI, sensors, steps, tether."""
+
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    edf: EDFConfig = field(default_factory=EDFConfig)
+    adhesion_control: AdhesionControlConfig = field(default_factory=AdhesionControlConfig)
+    sensors: SensorConfig = field(default_factory=SensorConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    tether: TetherConfig = field(default_factory=TetherConfig)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any] | None) -> PhysicsConfig:
+        """Build from nested plain data; unknown keys raise with a suggestion."""
+        return from_dict(cls, data)
