@@ -102,6 +102,7 @@ class RobotConfig:
     wheel_a: float = 0.09  # wheel x offset a: wheels at x = +-a [m] (assumed)
     wheel_b: float = 0.10  # half track b: wheels at y = +-b [m] (assumed)
     wheel_radius: float = 0.030  # wheel radius r [m] (assumed)
+    wheel_mass: float = 0.10  # mass of each wheel + servo, part of ``mass`` [kg] (assumed)
     com_height: float = 0.04  # centre-of-mass height h above the surface [m] (assumed)
     mu_static: float = 0.6  # wheel-surface static friction coefficient [-] (assumed)
     mu_kinetic: float = 0.5  # wheel-surface sliding friction coefficient [-] (assumed)
@@ -117,6 +118,13 @@ class RobotConfig:
         check_range("robot.wheel_a", self.wheel_a, 0, self.length / 2, lo_open=True)
         check_range("robot.wheel_b", self.wheel_b, 0, self.width / 2, lo_open=True)
         check_range("robot.wheel_radius", self.wheel_radius, 0, lo_open=True)
+        check_range("robot.wheel_mass", self.wheel_mass, 0, self.mass / 8, lo_open=True)
+        if self.inertia <= 4 * self.wheel_mass * (self.wheel_a**2 + self.wheel_b**2):
+            raise ValueError(
+                f"robot.wheel_mass={self.wheel_mass!r} is too large: the wheels' yaw inertia "
+                f"exceeds the body's; allowed below "
+                f"{self.inertia / (4 * (self.wheel_a**2 + self.wheel_b**2)):.4g} kg"
+            )
         check_range("robot.com_height", self.com_height, 0)
         check_range("robot.mu_static", self.mu_static, 0, 5, lo_open=True)
         check_range("robot.mu_kinetic", self.mu_kinetic, 0, self.mu_static, lo_open=True)

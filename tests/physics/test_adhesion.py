@@ -1,0 +1,96 @@
+"""Adhesion model against hand-computed numbers (SPEC §2)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vortex_env.config import G, EDFConfig, RobotConfig, SimConfig
+from vortex_env.physics.adhesion import (
+    EDF,
+    critical_force,
+    critical_force_imu,
+    g2_calibration,
+    load_cell_reading,
+    reference_force,
+)
+from vortex_env.physics.surface import Surface, imu_angles, inclination_from_imu
+
+M, MU = 2.21, 0.6
+
+
+def test_critical_force_ceiling_is_weight_whatever_mu():
+    for mu in (0.3, 0.6, 1.2):
+        assert critical_force(M, mu, math.pi) == pytest.approx(M * G, abs=1e-9)  # 21.68 N
+
+
+def test_critical_force_wall_and_floor():
+    assert critical_force(M, MU, math.pi / 2) == pytest.approx(M * G / MU, rel=1e-12)  # 36.13 N
+    assert critical_force(M, MU, 0.0) == 0.0
+    # 30 deg: (m g / mu) sin 30 - m g cos 30 = 18.07 - 18.78 < 0 -> clamped to 0 (Eq. 2)
+    assert critical_force(M, MU, math.radians(30)) == 0.0
+
+
+def test_eq1_in_imu_angles_equals_alpha_form():
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        phi, theta = rng.uniform(-math.pi, math.pi), rng.uniform(-math.pi / 2, math.pi / 2)
+        alpha = inclination_from_imu(phi, theta)
+        assert critical_force_imu(M, MU, phi, theta) == pytest.approx(
+            critical_force(M, MU, alpha), abs=1e-9
+        )
+
+
+def test_imu_angles_satisfy_spec_identities():
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        alpha, psi = rng.uniform(0, math.pi), rng.uniform(-math.pi, math.pi)
+        phi, theta = imu_angles(alpha, psi)
+        assert math.cos(phi) * math.cos(theta) == pytest.approx(math.cos(alpha), abs=1e-12)
+        s = math.sqrt(math.sin(phi) ** 2 + math.cos(phi) ** 2 * math.sin(theta) ** 2)
+        assert s == pytest.approx(math.sin(alpha), abs=1e-12)
+
+
+def test_reference_force_paper_ceiling():
+    # K = 0.66 on the ceiling: 21.68 N * 1.66 = 35.99 N, the paper's F_ref ~ 36 N
+    assert reference_force(critical_force(M, MU, math.pi), 0.66) == pytest.approx(35.99, abs=0.01)
+
+
+def test_surface_gravity_split():
+    s = Surface.from_degrees(90)
+    assert s.g_inplane == pytest.approx(G) and s.g_normal == pytest.approx(0.0, abs=1e-12)
+    s = Surface.from_degrees(180)
+    assert s.g_inplane == pytest.approx(0.0, abs=1e-12) and s.g_normal == pytest.approx(-G)
+    s = Surface.from_degrees(45)
+    assert s.gravity_vector == pytest.approx((0.0, -G / math.sqrt(2)))
+    with pytest.raises(ValueError, match="inclination_deg"):
+        Surface.from_degrees(181)
+
+
+def test_edf_step_response_delay_plus_tau():
+    cfg, dt = EDFConfig(), SimConfig().physics_dt
+    edf = EDF(cfg, dt)
+    final = cfg.f_max * 0.64**cfg.exponent  # 70 * 0.512 = 35.84 N
+    assert final == pytest.approx(35.84, abs=0.01)
+    t, forces = 0.0, []
+    while t < 1.0:
+        forces.append(edf.step(0.64))
+        t += dt
+    times = dt * np.arange(1, len(forces) + 1)
+    t63 = times[np.argmax(np.array(forces) >= (1 - math.exp(-1)) * final)]
+    assert t63 == pytest.approx(cfg.delay + cfg.tau, rel=0.10)  # 0.13 s
+    assert forces[-1] == pytest.approx(final, rel=1e-3)
+    edf.step(1.7)  # saturates
+    assert edf.throttle == 1.0
+
+
+def test_g2_recovers_adhesion_within_noise():
+    rng = np.random.default_rng(2)
+    sigma, m_edf = 0.4, RobotConfig().edf_mass
+    for alpha in (0.0, math.pi / 2, math.pi):
+        phi, theta = imu_angles(alpha, 0.3)
+        f_va = 36.0
+        f_s = load_cell_reading(f_va, m_edf, phi, theta, noise=rng.normal(0, sigma))
+        assert abs(g2_calibration(f_s, m_edf, phi, theta) - f_va) < 3 * sigma
+    # on the floor the EDF's own weight (0.4 kg * g = 3.92 N) adds to the reading
+    assert load_cell_reading(10.0, m_edf, 0.0, 0.0) == pytest.approx(10.0 + 0.4 * G)

@@ -1,0 +1,88 @@
+"""Locomotion physics in pymunk against hand-computed numbers (SPEC §2-3). No gymnasium."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vortex_env.config import G, PhysicsConfig
+from vortex_env.physics.adhesion import critical_force
+from vortex_env.physics.surface import Surface
+from vortex_env.physics.world import World
+
+CFG = PhysicsConfig()
+R = CFG.robot
+DT = CFG.sim.control_dt
+
+
+def make_world(inclination_deg: float, force: float, yaw: float = 0.0):
+    w = World(CFG, Surface.from_degrees(inclination_deg))
+    throttle = w.edf.throttle_for(force)
+    w.reset((0.0, 0.0), yaw, throttle)
+    return w, throttle
+
+
+@pytest.mark.parametrize("yaw", [0.0, math.pi / 2, 1.0])
+def test_wall_holds_at_1p2_critical(yaw):
+    fc = critical_force(R.mass, R.mu_static, math.pi / 2)  # m g / mu_s = 36.13 N
+    w, thr = make_world(90, 1.2 * fc, yaw)
+    for _ in range(int(10.0 / DT)):
+        w.step(0.0, 0.0, thr)
+    assert math.hypot(*w.robot.position) < 1e-3  # < 1 mm over 10 s
+
+
+def test_wall_slides_at_0p8_critical():
+    fc = critical_force(R.mass, R.mu_static, math.pi / 2)
+    w, thr = make_world(90, 0.8 * fc)
+    n = 0.8 * fc  # N = F_VA on a wall
+    expected = G - R.mu_kinetic * n / R.mass  # 9.81 - 0.5 * 28.9 / 2.21 = 3.27 m/s^2
+    ys = []
+    for _ in range(25):
+        w.step(0.0, 0.0, thr)
+        ys.append(w.robot.position[1])
+    t = DT * np.arange(1, 26)
+    acc = -2 * np.polyfit(t[5:], np.array(ys)[5:], 2)[0]
+    assert acc == pytest.approx(expected, rel=0.03)
+
+
+def test_ceiling_zero_throttle_detaches_within_1s():
+    fc = critical_force(R.mass, R.mu_static, math.pi)
+    w, _ = make_world(180, 1.66 * fc)
+    t = 0.0
+    while not w.detached and t < 1.0:
+        w.step(0.0, 0.0, 0.0)
+        t += DT
+    # F_VA decays from 36 N with tau 0.1 s after the 0.03 s delay; N = F_VA - m g < 0 at ~0.08 s
+    assert w.detached and t < 1.0
+
+
+def test_floor_straight_line_speed_and_heading():
+    w, _ = make_world(0, 0.0)
+    frac = 0.06 / R.max_wheel_speed
+    for _ in range(int(1.0 / DT)):
+        w.step(frac, frac, 0.0)
+    assert w.robot.forward_speed() == pytest.approx(0.06, rel=0.02)
+    assert abs(w.robot.yaw) < 1e-3
+
+
+def test_spin_in_place_skid_slip_ratio():
+    w, _ = make_world(0, 0.0)
+    frac = 0.06 / R.max_wheel_speed
+    for _ in range(int(1.0 / DT)):
+        w.step(-frac, frac, 0.0)
+    kinematic = (0.06 - (-0.06)) / (2 * R.wheel_b)  # (v_R - v_L) / 2b = 0.6 rad/s
+    ratio = w.robot.body.angular_velocity / kinematic
+    expected = 1.0 / (1.0 + (R.wheel_a / R.wheel_b) ** 2)  # 1 / 1.81 = 0.552
+    assert ratio == pytest.approx(expected, rel=0.05)
+
+
+def test_wheel_loads_sum_and_transfer_on_wall():
+    fc = critical_force(R.mass, R.mu_static, math.pi / 2)
+    w, thr = make_world(90, 1.2 * fc, yaw=math.pi / 2)  # facing up-slope
+    w.step(0.0, 0.0, thr)
+    loads = w.robot.wheel_loads
+    assert sum(loads) == pytest.approx(w.normal_force, rel=1e-9)
+    # gravity -m g along body x at height h: front wheels lose m g h / (4 a) = 2.41 N each
+    d = R.mass * G * R.com_height / (4 * R.wheel_a)
+    assert loads[0] == pytest.approx(w.normal_force / 4 - d, rel=1e-3)
+    assert loads[2] == pytest.approx(w.normal_force / 4 + d, rel=1e-3)

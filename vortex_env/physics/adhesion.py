@@ -1,0 +1,89 @@
+"""Adhesion: the critical force (Eq. 1-2), F_ref, the load cells with G2, and the EDF (SPEC §2).
+
+Pure functions and a small state machine for the fan; no gymnasium, no pymunk.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+from vortex_env.config import G, EDFConfig
+
+
+def critical_force_imu(mass: float, mu: float, phi: float, theta: float, g: float = G) -> float:
+    """Eq. 1 and its clamp Eq. 2 in IMU angles: the least adhesion force that holds the robot [N].
+
+    ``F_c = (m g / mu) sqrt(sin²phi + cos²phi sin²theta) - m g cos(phi) cos(theta)``, clamped at 0
+    (``max(0, Eq. 1)``, the physical reading of Eq. 2).
+    """
+    sp, cp = math.sin(phi), math.cos(phi)
+    st, ct = math.sin(theta), math.cos(theta)
+    fc = (mass * g / mu) * math.sqrt(sp * sp + cp * cp * st * st) - mass * g * cp * ct
+    return max(0.0, fc)
+
+
+def critical_force(mass: float, mu: float, alpha: float, g: float = G) -> float:
+    """Eq. 1-2 in the inclination alone: ``max(0, (m g/mu) sin(alpha) - m g cos(alpha))`` [N]."""
+    return max(0.0, (mass * g / mu) * math.sin(alpha) - mass * g * math.cos(alpha))
+
+
+def reference_force(f_c: float, k_comp: float) -> float:
+    """``F_ref = F_c (K + 1)`` [N] with the disturbance-compensator gain ``K`` in [0, 1]."""
+    return f_c * (k_comp + 1.0)
+
+
+def load_cell_reading(f_va: float, edf_mass: float, phi: float, theta: float,
+                      noise: float = 0.0, g: float = G) -> float:
+    """What the two load cells read [N]: ``F_S = F_VA + m' g cos(phi) cos(theta) + noise``."""
+    return f_va + edf_mass * g * math.cos(phi) * math.cos(theta) + noise
+
+
+def g2_calibration(f_s: float, edf_mass: float, phi: float, theta: float, g: float = G) -> float:
+    """G2: the adhesion force from the load cells, ``F_VA = F_S - m' g cos(phi) cos(theta)`` [N]."""
+    return f_s - edf_mass * g * math.cos(phi) * math.cos(theta)
+
+
+class EDF:
+    """The ducted fan: throttle T in [0, 1] to adhesion force F_VA [N].
+
+    Steady state ``F = f_max T**exponent``; the force follows it through a transport delay
+    ``delay`` [s] and a first-order lag ``tau`` [s], integrated exactly at the physics step ``dt``.
+    The throttle is saturated to [0, 1] on input.
+    """
+
+    def __init__(self, cfg: EDFConfig, dt: float) -> None:
+        self.cfg = cfg
+        self.dt = dt  # physics step [s]
+        self._n_delay = int(round(cfg.delay / dt))
+        self._alpha = 1.0 - math.exp(-dt / cfg.tau) if cfg.tau > 0 else 1.0
+        self._queue: deque[float] = deque(maxlen=self._n_delay + 1)
+        self.force = 0.0  # current adhesion force F_VA [N]
+        self.throttle = 0.0  # last commanded throttle [0-1]
+        self.reset(0.0)
+
+    def steady_force(self, throttle: float) -> float:
+        """Steady-state force [N] for a throttle in [0, 1]."""
+        t = min(1.0, max(0.0, throttle))
+        return self.cfg.f_max * t**self.cfg.exponent
+
+    def throttle_for(self, force: float) -> float:
+        """The throttle [0-1] whose steady state is ``force`` [N] (saturated at 1)."""
+        return min(1.0, max(0.0, force / self.cfg.f_max)) ** (1.0 / self.cfg.exponent)
+
+    def reset(self, throttle: float) -> None:
+        """Start at the steady state of ``throttle``: spun up while the robot was held."""
+        t = min(1.0, max(0.0, throttle))
+        self._queue.clear()
+        self._queue.extend([t] * (self._n_delay + 1))
+        self.throttle = t
+        self.force = self.steady_force(t)
+
+    def step(self, throttle: float) -> float:
+        """Advance one physics step with the commanded ``throttle``; return the new force [N]."""
+        t = min(1.0, max(0.0, throttle))
+        self.throttle = t
+        self._queue.append(t)  # maxlen drops the oldest: _queue[0] is the delayed command
+        target = self.cfg.f_max * self._queue[0] ** self.cfg.exponent
+        self.force += (target - self.force) * self._alpha
+        return self.force

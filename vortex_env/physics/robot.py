@@ -1,0 +1,199 @@
+"""The skid-steer robot in pymunk (SPEC §3): chassis, four Coulomb wheels, servos, lift and detach.
+
+Design (top-down friction the way pymunk's ``examples/tank.py`` does it, per wheel):
+
+* one dynamic chassis body with a box shape for collisions with obstacles, and one small dynamic
+  body per wheel (``wheel_mass``, part of the total mass) pinned rigidly to the chassis at the
+  wheel's contact point ``(+-a, +-b)``; chassis mass and inertia are reduced so that the assembly
+  has the robot's total mass and yaw inertia;
+* one kinematic *control body* per side, whose velocity is the commanded ground velocity of that
+  side's wheels, ``v_side * heading`` (the servo speed times the unit heading vector);
+* one friction ``PivotJoint`` per wheel between the wheel body and its side's control body, both
+  anchored at the bodies' origins, with ``max_bias = 0`` (velocity only) and ``max_force`` = the
+  wheel's Coulomb limit ``mu N_i``. The control body never rotates and its anchor is its origin,
+  so its position does not matter: the joint drives the wheel's velocity towards the commanded
+  one.
+
+Why a body per wheel: a friction pivot anchored at an off-centre point of the chassis has a
+non-isotropic effective mass (the lever arm couples rotation), and pymunk clamps the accumulated
+impulse along that mass-weighted direction, not along the slip: four such joints on one body slide
+down a wall ~19 % too fast. The pivot at a wheel body's centre is isotropic, so the clamp is true
+Coulomb friction.
+
+The solver then gives: sticking with zero command while ``mu_s N`` exceeds the in-plane load,
+sliding at ``g sin(alpha) - mu_k N / m`` otherwise, and the skid-steer turning slip. A wheel whose
+slip speed is below ``stick_speed`` gets the static limit ``mu_s N_i``; a sticking wheel breaks away
+(to the sliding limit ``mu_k N_i``) only when it slips *and* its last impulse used up the static
+limit, so the solver's start-up transient cannot tip a held robot into sliding.
+
+Normal loads: ``N = F_VA + m g cos(alpha) - F_pull`` in total (F_pull: tether pull away from the
+surface), each wheel ``N/4`` plus the load transfer of the in-plane forces acting at the
+centre-of-mass height ``h`` (gravity's in-plane part and the tether's in-plane pull): a force
+``(F_x, F_y)`` in the body frame moves ``F_x h / (4 a)`` onto each front wheel (off each rear one) and
+``F_y h / (4 b)`` onto each left wheel. Inertial (d'Alembert) load transfer is neglected: at the
+robot's accelerations (< 1 m/s^2) it is < 1 % of the load. A wheel with ``N_i <= 0`` has lifted and
+carries no friction; ``N <= 0`` means the robot is off the surface (``detached``).
+
+Body frame: x forward, y to the left. Left wheels at ``y = +b``, right wheels at ``y = -b``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pymunk
+
+from vortex_env.config import RobotConfig, SimConfig
+
+#: fraction of the static limit a wheel's last impulse must reach for it to break away [-]
+SATURATION = 0.999
+
+#: wheel contact points in the body frame, as (sign_x, sign_y): FL, FR, RL, RR
+WHEEL_SIGNS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
+
+
+class Robot:
+    """The robot's bodies and joints in ``space``, and its servo and wheel-load state."""
+
+    def __init__(self, space: pymunk.Space, cfg: RobotConfig, sim: SimConfig,
+                 position: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0) -> None:
+        self.cfg = cfg
+        self.dt = sim.physics_dt  # physics step [s]
+        self._servo_alpha = 1.0 - math.exp(-self.dt / cfg.servo_tau) if cfg.servo_tau > 0 else 1.0
+        a, b = cfg.wheel_a, cfg.wheel_b
+        mw = cfg.wheel_mass
+        self.body = pymunk.Body(cfg.mass - 4 * mw, cfg.inertia - 4 * mw * (a * a + b * b))
+        half_l, half_w = cfg.length / 2, cfg.width / 2
+        self.shape = pymunk.Poly(
+            self.body, [(half_l, half_w), (-half_l, half_w), (-half_l, -half_w), (half_l, -half_w)]
+        )
+        self.shape.friction = 0.0  # wheel friction is the joints' job; collisions are smooth
+        self.shape.elasticity = 0.0
+        self.control_left = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.control_right = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.wheel_offsets = tuple((sx * a, sy * b) for sx, sy in WHEEL_SIGNS)  # [m] body frame
+        self.wheels: list[pymunk.Body] = []
+        self.joints: list[pymunk.PivotJoint] = []  # friction joints, FL FR RL RR
+        pins = []
+        for sx, sy in WHEEL_SIGNS:
+            wheel = pymunk.Body(mw, mw * cfg.wheel_radius**2 / 2)  # a disc; its spin is irrelevant
+            pins.append(pymunk.PivotJoint(self.body, wheel, (sx * a, sy * b), (0.0, 0.0)))
+            control = self.control_left if sy > 0 else self.control_right
+            joint = pymunk.PivotJoint(wheel, control, (0.0, 0.0), (0.0, 0.0))
+            joint.max_bias = 0.0
+            joint.max_force = 0.0
+            self.wheels.append(wheel)
+            self.joints.append(joint)
+        space.add(self.body, self.shape, self.control_left, self.control_right, *self.wheels,
+                  *pins, *self.joints)
+        self.wheel_loads = [0.0, 0.0, 0.0, 0.0]  # normal load N_i per wheel, FL FR RL RR [N]
+        self.wheel_sliding = [False] * 4
+        self.normal_force = 0.0  # total normal force N [N]
+        self.reset(position, yaw)
+
+    # ------------------------------------------------------------------ state
+    def reset(self, position: tuple[float, float], yaw: float) -> None:
+        """Place the robot at rest, servos stopped."""
+        self.body.position = position
+        self.body.angle = yaw
+        self.body.velocity = (0.0, 0.0)
+        self.body.angular_velocity = 0.0
+        c, s = math.cos(yaw), math.sin(yaw)
+        for wheel, (ox, oy) in zip(self.wheels, self.wheel_offsets):
+            wheel.position = (position[0] + c * ox - s * oy, position[1] + s * ox + c * oy)
+            wheel.angle = yaw
+            wheel.velocity = (0.0, 0.0)
+            wheel.angular_velocity = 0.0
+        for c in (self.control_left, self.control_right):
+            c.position = position
+            c.velocity = (0.0, 0.0)
+        self.cmd_left = self.cmd_right = 0.0  # commanded wheel ground speeds [m/s]
+        self.v_left = self.v_right = 0.0  # servo (actual) wheel ground speeds [m/s]
+        self.wheel_sliding = [False] * 4
+
+    def command(self, left: float, right: float) -> None:
+        """Wheel-speed commands as fractions of the maximum wheel speed, clipped to [-1, 1]."""
+        vmax = self.cfg.max_wheel_speed
+        self.cmd_left = max(-1.0, min(1.0, left)) * vmax
+        self.cmd_right = max(-1.0, min(1.0, right)) * vmax
+
+    @property
+    def lifted(self) -> list[bool]:
+        """Per wheel (FL, FR, RL, RR): True where ``N_i <= 0``."""
+        return [n <= 0.0 for n in self.wheel_loads]
+
+    @property
+    def detached(self) -> bool:
+        """True when the total normal force is not positive: the robot is off the surface."""
+        return self.normal_force <= 0.0
+
+    # ------------------------------------------------------------------ physics step
+    def pre_step(self, normal_force: float, inplane_force: tuple[float, float]) -> None:
+        """Set servo speeds, wheel loads and friction limits for the next physics step.
+
+        Args:
+            normal_force: total normal force N pressing the wheels on [N].
+            inplane_force: in-plane external force acting at the CM height, world frame [N]
+                (gravity's in-plane part plus the tether's in-plane pull), for load transfer.
+        """
+        cfg = self.cfg
+        self.v_left += (self.cmd_left - self.v_left) * self._servo_alpha
+        self.v_right += (self.cmd_right - self.v_right) * self._servo_alpha
+        body = self.body
+        angle = body.angle
+        c, s = math.cos(angle), math.sin(angle)
+        self.control_left.velocity = (self.v_left * c, self.v_left * s)
+        self.control_right.velocity = (self.v_right * c, self.v_right * s)
+
+        self.normal_force = normal_force
+        fx_w, fy_w = inplane_force
+        fx = c * fx_w + s * fy_w  # body frame
+        fy = -s * fx_w + c * fy_w
+        h = cfg.com_height
+        dx = fx * h / (4.0 * cfg.wheel_a)
+        dy = fy * h / (4.0 * cfg.wheel_b)
+        base = normal_force / 4.0
+        vx, vy = body.velocity
+        w = body.angular_velocity
+        loads = self.wheel_loads
+        stick2 = cfg.stick_speed * cfg.stick_speed
+        for i, (sx, sy) in enumerate(WHEEL_SIGNS):
+            n_i = base + sx * dx + sy * dy if normal_force > 0.0 else 0.0
+            loads[i] = n_i
+            if n_i <= 0.0:
+                self.joints[i].max_force = 0.0
+                continue
+            # slip: contact-point velocity of the chassis minus the commanded ground velocity
+            ox, oy = sx * cfg.wheel_a, sy * cfg.wheel_b
+            rx, ry = c * ox - s * oy, s * ox + c * oy
+            v_side = self.v_left if sy > 0 else self.v_right
+            slip_x = vx - w * ry - v_side * c
+            slip_y = vy + w * rx - v_side * s
+            joint = self.joints[i]
+            slipping = slip_x * slip_x + slip_y * slip_y > stick2
+            if slipping and not self.wheel_sliding[i]:
+                # break away only where static friction was used up in the last step
+                cap = joint.max_force * self.dt
+                slipping = cap <= 0.0 or joint.impulse >= SATURATION * cap
+            sliding = slipping
+            self.wheel_sliding[i] = sliding
+            mu = cfg.mu_kinetic if sliding else cfg.mu_static
+            joint.max_force = mu * n_i
+
+    # ------------------------------------------------------------------ readings
+    @property
+    def position(self) -> tuple[float, float]:
+        """Robot centre in surface coordinates [m]."""
+        p = self.body.position
+        return (p.x, p.y)
+
+    @property
+    def yaw(self) -> float:
+        """Heading in the surface plane [rad] (unwrapped: the accumulated net yaw)."""
+        return self.body.angle
+
+    def forward_speed(self) -> float:
+        """Signed speed along the heading [m/s]."""
+        vx, vy = self.body.velocity
+        a = self.body.angle
+        return vx * math.cos(a) + vy * math.sin(a)
