@@ -68,7 +68,7 @@ class World:
 
     # ------------------------------------------------------------------ lifecycle
     def reset(self, position: tuple[float, float], yaw: float, throttle: float) -> None:
-        """Robot at rest at ``position`` [m], ``yaw`` [rad]; EDF at the steady state of ``throttle``."""
+        """Robot at rest at ``position`` [m], ``yaw`` [rad]; EDF steady at ``throttle`` [0-1]."""
         self.robot.reset(position, yaw)
         self.edf.reset(throttle)
         self.time = 0.0
@@ -93,13 +93,15 @@ class World:
         g_normal = self.surface.g_normal
         p_max = self.cfg.edf.power_max
         body = robot.body
+        # a tether whose pull acts through pymunk joints (the chain) must not be applied again
+        apply_pull = getattr(tether, "applies_force", True)
         for _ in range(self.cfg.sim.substeps):
             edf.step(throttle)
             tether.update(self, dt)
             n = edf.force + m * g_normal - tether.normal_pull
             px, py = tether.pull
             robot.pre_step(n, (m * gx + px, m * gy + py))
-            if px or py:
+            if apply_pull and (px or py):
                 body.apply_force_at_world_point((px, py), tether.point)
             self.space.step(dt)
             self.throttle_energy += p_max * edf.throttle ** self.cfg.edf.exponent * dt
