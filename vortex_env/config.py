@@ -165,7 +165,7 @@ class EDFConfig:
 class AdhesionControlConfig:
     """The onboard adhesion PI of SPEC §2 (e_F = F_VA - F_ref to throttle)."""
 
-    k_comp: float = 0.66  # disturbance-compensator gain K in F_ref = F_c (K + 1) [-] (paper: K in [0, 1])
+    k_comp: float = 0.66  # compensator gain K in F_ref = F_c (K + 1), in [0, 1] [-] (paper)
     kp: float = 0.004  # proportional gain [1/N] (assumed, tuned)
     ki: float = 0.08  # integral gain [1/(N s)] (assumed, tuned)
     feedforward: bool = True  # add the steady-state throttle of F_ref to the PI output
@@ -229,14 +229,17 @@ class TetherConfig:
     mass_per_length: float = 0.06  # cable weight per length [kg/m] (assumed)
     friction: float = 0.4  # cable-surface friction coefficient [-] (assumed)
     drag_speed: float = 0.01  # speed at which cable drag reaches its Coulomb level [m/s]
-    stiffness: float = 2000.0  # spring rate when taut [N/m] (assumed, stiff rope)
-    damping: float = 40.0  # damping when taut [N s/m] (assumed)
+    # lumped model, taut: 5 kN/m (a power cable of EA ~ 1e4 N over ~2 m) stretches 2.6 mm under
+    # the robot's largest floor traction mu_s m g = 13 N; explicit, stable while k < 4 m / dt^2
+    stiffness: float = 5000.0  # spring rate when taut [N/m] (assumed)
+    damping: float = 100.0  # damping when taut [N s/m] (assumed; ~0.5 of critical with the robot)
     attach_x: float = -0.10  # attachment point on the robot, body x [m] (assumed: rear)
     attach_height: float = 0.04  # attachment height above the surface [m] (assumed)
     ceiling_sag: float = 0.3  # on a ceiling: cable length hanging off the robot [m] (assumed)
     twist_limit: float = 2 * math.pi  # |accumulated net yaw| that ends the episode [rad]
     overstretch: float = 0.05  # extension beyond the length that ends the episode [m]
     chain_links: int = 24  # links of the chain model [-]
+    chain_radius: float = 0.005  # chain model: link collision radius = cable radius [m] (assumed)
 
     def __post_init__(self) -> None:
         if self.anchor is not None and len(self.anchor) != 2:
@@ -248,14 +251,61 @@ class TetherConfig:
         check_range("tether.mass_per_length", self.mass_per_length, 0, 10)
         check_range("tether.friction", self.friction, 0, 5)
         check_range("tether.drag_speed", self.drag_speed, 0, 1, lo_open=True)
-        check_range("tether.stiffness", self.stiffness, 0, 1e6, lo_open=True)
-        check_range("tether.damping", self.damping, 0, 1e5)
+        check_range("tether.stiffness", self.stiffness, 0, 1e5, lo_open=True)
+        check_range("tether.damping", self.damping, 0, 1e3)
         check_range("tether.attach_x", self.attach_x, -1, 1)
         check_range("tether.attach_height", self.attach_height, 0, 1)
         check_range("tether.ceiling_sag", self.ceiling_sag, 0, 10)
         check_range("tether.twist_limit", self.twist_limit, 0, 1e3, lo_open=True)
         check_range("tether.overstretch", self.overstretch, 0, 10, lo_open=True)
         check_range("tether.chain_links", self.chain_links, 20, 200)
+        check_range("tether.chain_radius", self.chain_radius, 0, 0.1)
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """How the env follows the trajectory and ends episodes."""
+
+    lookahead_steps: tuple[int, ...] = (25, 50, 100)  # extra reference points ahead [steps]
+    reach_radius: float = 0.02  # "progress" mode: p_ref advances once the robot is this close [m]
+    max_advance: int = 5  # "progress" mode: most trajectory points p_ref advances per step [-]
+    finish_radius: float = 0.03  # completed: last point reached and robot this close to it [m]
+    lost_distance: float = 0.30  # tracking error that ends the episode ("lost_path") [m]
+    panel_margin: float = 0.60  # panel edge beyond the path's bounding box ("off_surface") [m]
+    coverage_cell: float = 0.01  # along-line resolution of the coverage bookkeeping [m]
+    obs_position_range: float = 1.0  # bound of relative positions in the observation [m]
+
+    def __post_init__(self) -> None:
+        if not self.lookahead_steps or any(int(k) < 1 for k in self.lookahead_steps):
+            raise ValueError(f"task.lookahead_steps={self.lookahead_steps!r} must be ints >= 1")
+        check_range("task.reach_radius", self.reach_radius, 0, 1, lo_open=True)
+        check_range("task.max_advance", self.max_advance, 1, 100)
+        check_range("task.finish_radius", self.finish_radius, 0, 1, lo_open=True)
+        check_range("task.lost_distance", self.lost_distance, 0.01, 10)
+        check_range("task.panel_margin", self.panel_margin, 0.1, 100)
+        check_range("task.coverage_cell", self.coverage_cell, 1e-4, 1)
+        check_range("task.obs_position_range", self.obs_position_range, 0.1, 100)
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """Weights of the named reward terms; the reward is their weighted sum (see the env docs)."""
+
+    tracking: float = 1.0  # weight of -min(tracking_error / tracking_scale, 1) per step
+    tracking_scale: float = 0.02  # tracking error that costs a full unit [m]
+    heading: float = 0.3  # weight of -|e_delta| / (pi/2) on scan segments
+    coverage: float = 20.0  # weight of the coverage gained this step (0-1 over the episode)
+    progress: float = 5.0  # weight of the trajectory fraction p_ref advanced this step
+    effort: float = 0.01  # weight of -mean(action^2)
+    smoothness: float = 0.05  # weight of -mean((action - previous action)^2)
+    energy: float = 0.02  # weight of -(EDF power / max power) per step
+    terminal: float = 50.0  # weight of the -1 paid on detached / off_surface / lost_path / ...
+    completion: float = 20.0  # weight of the +1 paid when the path is completed
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            check_range(f"reward.{f.name}", getattr(self, f.name), 0, 1e4)
+        check_range("reward.tracking_scale", self.tracking_scale, 0, 10, lo_open=True)
 
 
 @dataclass(frozen=True)

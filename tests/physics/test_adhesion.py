@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vortex_env.config import G, EDFConfig, RobotConfig, SimConfig
+from vortex_env.config import EDFConfig, G, RobotConfig, SimConfig
 from vortex_env.physics.adhesion import (
     EDF,
     critical_force,

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from vortex_env.config import AdhesionControlConfig, EDFConfig
 from vortex_env.control.pid import PID
+from vortex_env.physics.adhesion import steady_throttle
 
 
 class AdhesionController:
@@ -25,14 +26,17 @@ class AdhesionController:
         """Steady-state throttle [0-1] for ``f_ref`` [N]."""
         if not self.cfg.feedforward:
             return 0.0
-        return min(1.0, max(0.0, f_ref / self.edf.f_max)) ** (1.0 / self.edf.exponent)
+        return steady_throttle(f_ref, self.edf)
 
-    def reset(self, f_ref: float | None = None) -> None:
-        """Clear the integrator; without feed-forward, preset it to the throttle of ``f_ref``."""
-        preset = 0.0
-        if f_ref is not None and not self.cfg.feedforward:
-            preset = min(1.0, max(0.0, f_ref / self.edf.f_max)) ** (1.0 / self.edf.exponent)
-        self.pi.reset(preset)
+    def reset(self, f_ref: float = 0.0, throttle: float | None = None) -> None:
+        """Start in steady state: the integrator holds what ``throttle`` needs beyond feed-forward.
+
+        ``throttle`` is the throttle that holds ``f_ref`` on the real fan (the env knows it when it
+        spins the fan up at reset); ``None`` means the nominal curve's.
+        """
+        if throttle is None:
+            throttle = steady_throttle(f_ref, self.edf)
+        self.pi.reset(throttle - self.feedforward(f_ref))
 
     def __call__(self, f_va_measured: float, f_ref: float) -> float:
         """Throttle command [0-1] from the measured adhesion force and the reference [N]."""

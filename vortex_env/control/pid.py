@@ -48,7 +48,8 @@ class PID:
         p = self.kp * error
         u_unsat = p + self.i_term + self.d_term
         pushing_up = error * self.ki > 0
-        saturated = (u_unsat >= self.u_max and pushing_up) or (u_unsat <= self.u_min and not pushing_up)
+        saturated = ((u_unsat >= self.u_max and pushing_up)
+                     or (u_unsat <= self.u_min and not pushing_up))
         if not saturated:
             self.i_term += self.ki * error * self.dt
             self.i_term = max(-self.i_limit, min(self.i_limit, self.i_term))

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from collections import deque
 
-from vortex_env.config import G, EDFConfig
+from vortex_env.config import EDFConfig, G
 
 
 def critical_force_imu(mass: float, mu: float, phi: float, theta: float, g: float = G) -> float:
@@ -44,6 +44,11 @@ def g2_calibration(f_s: float, edf_mass: float, phi: float, theta: float, g: flo
     return f_s - edf_mass * g * math.cos(phi) * math.cos(theta)
 
 
+def steady_throttle(force: float, cfg: EDFConfig) -> float:
+    """The throttle [0-1] whose steady-state force is ``force`` [N] (saturated at 1)."""
+    return min(1.0, max(0.0, force / cfg.f_max)) ** (1.0 / cfg.exponent)
+
+
 class EDF:
     """The ducted fan: throttle T in [0, 1] to adhesion force F_VA [N].
 
@@ -69,7 +74,7 @@ class EDF:
 
     def throttle_for(self, force: float) -> float:
         """The throttle [0-1] whose steady state is ``force`` [N] (saturated at 1)."""
-        return min(1.0, max(0.0, force / self.cfg.f_max)) ** (1.0 / self.cfg.exponent)
+        return steady_throttle(force, self.cfg)
 
     def reset(self, throttle: float) -> None:
         """Start at the steady state of ``throttle``: spun up while the robot was held."""

@@ -29,10 +29,11 @@ limit, so the solver's start-up transient cannot tip a held robot into sliding.
 Normal loads: ``N = F_VA + m g cos(alpha) - F_pull`` in total (F_pull: tether pull away from the
 surface), each wheel ``N/4`` plus the load transfer of the in-plane forces acting at the
 centre-of-mass height ``h`` (gravity's in-plane part and the tether's in-plane pull): a force
-``(F_x, F_y)`` in the body frame moves ``F_x h / (4 a)`` onto each front wheel (off each rear one) and
-``F_y h / (4 b)`` onto each left wheel. Inertial (d'Alembert) load transfer is neglected: at the
-robot's accelerations (< 1 m/s^2) it is < 1 % of the load. A wheel with ``N_i <= 0`` has lifted and
-carries no friction; ``N <= 0`` means the robot is off the surface (``detached``).
+``(F_x, F_y)`` in the body frame moves ``F_x h / (4 a)`` onto each front wheel (off each rear
+one) and ``F_y h / (4 b)`` onto each left wheel. Inertial (d'Alembert) load transfer is
+neglected: at the robot's accelerations (< 1 m/s^2) it is < 1 % of the load. A wheel with
+``N_i <= 0`` has lifted and carries no friction; ``N <= 0`` means the robot is off the surface
+(``detached``).
 
 Body frame: x forward, y to the left. Left wheels at ``y = +b``, right wheels at ``y = -b``.
 """
