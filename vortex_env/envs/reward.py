@@ -1,0 +1,59 @@
+"""Named reward terms; the reward is their weighted sum (weights in ``RewardConfig``).
+
+Each term is a unit-free number, positive for what we want and negative for what we don't:
+
+============  ==========================================================  ================
+term          per step                                                    range
+============  ==========================================================  ================
+tracking      ``-min(tracking_error / tracking_scale, 1)``                [-1, 0]
+heading       ``-|e_delta| / (pi/2)`` on scan segments, else 0            [-1, 0]
+coverage      coverage gained this step (sums to the final coverage)      [0, 1]
+progress      fraction of the trajectory p_ref advanced this step         [0, 1]
+effort        ``-mean(action^2)``                                         [-1, 0]
+smoothness    ``-mean((action - previous action)^2)``                     [-4, 0]
+energy        ``-(EDF power / max power)``                                [-1, 0]
+terminal      -1 on detached, off_surface, lost_path, tether_*, numerical  {-1, 0}
+completion    +1 when the path is completed                               {0, 1}
+============  ==========================================================  ================
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from vortex_env.config import RewardConfig
+
+TERMS = ("tracking", "heading", "coverage", "progress", "effort", "smoothness", "energy",
+         "terminal", "completion")
+
+#: termination reasons that are failures
+FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tether_twist",
+            "numerical")
+
+
+def reward_terms(*, tracking_error: float, heading_error: float, scan: bool,
+                 coverage_gain: float, progress_gain: float, action: np.ndarray,
+                 prev_action: np.ndarray, throttle: float, exponent: float,
+                 termination_reason: str | None, cfg: RewardConfig) -> dict[str, float]:
+    """The named terms of one step (unweighted)."""
+    a = action.tolist()
+    pa = prev_action.tolist()
+    n = len(a)
+    return {
+        "tracking": -min(tracking_error / cfg.tracking_scale, 1.0),
+        "heading": -abs(heading_error) / (0.5 * math.pi) if scan else 0.0,
+        "coverage": coverage_gain,
+        "progress": progress_gain,
+        "effort": -sum(x * x for x in a) / n,
+        "smoothness": -sum((x - y) ** 2 for x, y in zip(a, pa)) / n,
+        "energy": -(throttle**exponent),
+        "terminal": -1.0 if termination_reason in FAILURES else 0.0,
+        "completion": 1.0 if termination_reason == "completed" else 0.0,
+    }
+
+
+def weighted_sum(terms: dict[str, float], cfg: RewardConfig) -> float:
+    """The reward: the sum of each term times its weight."""
+    return sum(getattr(cfg, k) * v for k, v in terms.items())

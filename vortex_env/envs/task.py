@@ -1,0 +1,185 @@
+"""The coverage task: the reference point moving along the trajectory, errors and coverage.
+
+Pure numpy on the planner's output (no pymunk, no gymnasium). All per-step work is O(1) in the
+path's length: the current reference index says which segment and which scan line to look at.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from vortex_env.config import TaskConfig
+
+#: segment-kind codes of trajectory points
+SCAN, TRANSIT, PAUSE = 0, 1, 2
+KIND_NAMES = ("scan", "transit", "pause")
+
+
+class CoverageTask:
+    """Follows a ``Trajectory`` of a ``CoveragePath``; ``mode`` is ``"time"`` or ``"progress"``."""
+
+    def __init__(self, path, trajectory, cfg: TaskConfig, mode: str, zeta: float) -> None:
+        self.path, self.trajectory, self.cfg, self.mode = path, trajectory, cfg, mode
+        self.zeta = zeta  # sensor swath width = scan-line spacing [m]
+        pts = np.asarray(trajectory.points, dtype=float)
+        self.points = pts
+        self.n = len(pts)
+        self.scan = np.asarray(trajectory.scan, dtype=bool)
+        labels = np.asarray(trajectory.labels)
+        self.labels = labels
+        kind = np.full(self.n, TRANSIT, dtype=np.int8)
+        kind[self.scan] = SCAN
+        kind[labels == "pause"] = PAUSE
+        self.kind = kind
+        self.v_ref = np.asarray(trajectory.v_ref, dtype=float).copy()
+        self.v_ref[kind == PAUSE] = 0.0
+        wps = np.asarray(path.waypoints, dtype=float)
+        seg = np.clip(np.asarray(trajectory.segment_index, dtype=int), 0, max(len(wps) - 2, 0))
+        self.seg = seg
+        self.seg_a = wps[:-1]  # segment start points [m]
+        d = wps[1:] - wps[:-1]
+        self.seg_len = np.hypot(d[:, 0], d[:, 1])  # [m]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            self.seg_u = np.where(self.seg_len[:, None] > 0, d / self.seg_len[:, None], 0.0)
+        # scan segments: the waypoint segments whose points are on a scan line
+        scan_segs = np.unique(seg[self.scan])
+        self.scan_segs = scan_segs
+        n_cells = np.maximum(1, np.ceil(self.seg_len[scan_segs] / cfg.coverage_cell)).astype(int)
+        self._cell_offset = dict(zip(scan_segs.tolist(),
+                                     np.concatenate([[0], np.cumsum(n_cells)[:-1]]).tolist()))
+        self._n_cells = dict(zip(scan_segs.tolist(), n_cells.tolist()))
+        self.covered = np.zeros(int(n_cells.sum()) if len(n_cells) else 1, dtype=bool)
+        self._total_cells = max(1, int(n_cells.sum()))
+        # the latest scan segment at or before each point's segment, -1 if none yet
+        latest = np.full(len(wps), -1, dtype=int)
+        is_scan = np.zeros(len(wps), dtype=bool)
+        is_scan[scan_segs] = True
+        cur = -1
+        for j in range(len(wps)):
+            if is_scan[j]:
+                cur = j
+            latest[j] = cur
+        self._latest_scan = latest
+        self.reset()
+
+    # ------------------------------------------------------------------ lifecycle
+    @property
+    def duration(self) -> float:
+        """Trajectory duration [s]: number of points times the control period."""
+        return self.n * float(self.trajectory.ts)
+
+    def reset(self) -> None:
+        """p_ref back to the first point; nothing covered."""
+        self.idx = 0
+        self.covered[:] = False
+        self.n_covered = 0
+
+    @property
+    def done(self) -> bool:
+        """p_ref has reached the trajectory's last point."""
+        return self.idx >= self.n - 1
+
+    # ------------------------------------------------------------------ per step
+    def advance(self, position: tuple[float, float]) -> int:
+        """Move p_ref for one control step; return how many points it advanced."""
+        old = self.idx
+        if self.mode == "time":
+            self.idx = min(self.idx + 1, self.n - 1)
+        else:
+            # a pause keeps its duration; elsewhere advance while the robot is close to p_ref
+            if self.kind[self.idx] == PAUSE and self.idx < self.n - 1:
+                if self._distance(position, self.idx) < self.cfg.reach_radius:
+                    self.idx += 1
+            else:
+                for _ in range(self.cfg.max_advance):
+                    if self.idx >= self.n - 1 or self.kind[self.idx + 1] == PAUSE:
+                        if (self.idx < self.n - 1
+                                and self._distance(position, self.idx) < self.cfg.reach_radius):
+                            self.idx += 1
+                        break
+                    if self._distance(position, self.idx) >= self.cfg.reach_radius:
+                        break
+                    self.idx += 1
+        return self.idx - old
+
+    def _distance(self, position: tuple[float, float], i: int) -> float:
+        p = self.points[i]
+        return math.hypot(position[0] - p[0], position[1] - p[1])
+
+    def reference(self, offset: int = 0) -> tuple[float, float]:
+        """The reference point ``offset`` points ahead of p_ref (clamped to the end) [m]."""
+        p = self.points[min(self.idx + offset, self.n - 1)]
+        return (float(p[0]), float(p[1]))
+
+    def tracking_error(self, position: tuple[float, float]) -> float:
+        """Distance from the robot centre to p_ref [m]."""
+        return self._distance(position, self.idx)
+
+    def cross_track(self, position: tuple[float, float]) -> float:
+        """Signed distance to the reference path near p_ref (left of travel positive) [m].
+
+        The distance to the polyline of the current reference segment and its two neighbours, so
+        that a robot lagging behind p_ref across a waypoint, still on the collinear segment
+        before, is not counted as off the path. The sign is that of the nearest segment's side.
+        """
+        j = int(self.seg[self.idx])
+        best, best_signed = math.inf, 0.0
+        for k in (j - 1, j, j + 1):
+            if k < 0 or k >= len(self.seg_len):
+                continue
+            signed = self._segment_distance(position, k)
+            if abs(signed) < best:
+                best, best_signed = abs(signed), signed
+        return best_signed if best < math.inf else self.tracking_error(position)
+
+    def _segment_distance(self, position: tuple[float, float], k: int) -> float:
+        """Signed distance from ``position`` to segment ``k`` (clamped at its ends) [m]."""
+        ux, uy = self.seg_u[k]
+        ax, ay = self.seg_a[k]
+        dx, dy = position[0] - ax, position[1] - ay
+        if ux == 0.0 and uy == 0.0:
+            return math.hypot(dx, dy)
+        s = dx * ux + dy * uy
+        cross = ux * dy - uy * dx
+        length = self.seg_len[k]
+        if 0.0 <= s <= length:
+            return cross
+        ex, ey = (dx, dy) if s < 0.0 else (dx - ux * length, dy - uy * length)
+        return math.copysign(math.hypot(ex, ey), cross if cross != 0.0 else 1.0)
+
+    def line_offset(self, position: tuple[float, float]) -> float:
+        """Signed perpendicular distance to the current segment's line (left positive) [m]."""
+        j = int(self.seg[self.idx])
+        ux, uy = self.seg_u[j]
+        ax, ay = self.seg_a[j]
+        return ux * (position[1] - ay) - uy * (position[0] - ax)
+
+    def segment_heading(self) -> float:
+        """Direction of travel of the current reference segment [rad]."""
+        ux, uy = self.seg_u[int(self.seg[self.idx])]
+        return math.atan2(uy, ux)
+
+    def update_coverage(self, position: tuple[float, float]) -> float:
+        """Mark the scan-line cells the sensor swath covers now; return the coverage gained."""
+        j = int(self._latest_scan[int(self.seg[self.idx])])
+        if j < 0:
+            return 0.0
+        ux, uy = self.seg_u[j]
+        ax, ay = self.seg_a[j]
+        dx, dy = position[0] - ax, position[1] - ay
+        s = dx * ux + dy * uy
+        if abs(ux * dy - uy * dx) > 0.5 * self.zeta or s < 0.0 or s > self.seg_len[j]:
+            return 0.0
+        k = self._cell_offset[j] + min(int(s / self.cfg.coverage_cell), self._n_cells[j] - 1)
+        if self.covered[k]:
+            return 0.0
+        self.covered[k] = True
+        self.n_covered += 1
+        return 1.0 / self._total_cells
+
+    @property
+    def coverage(self) -> float:
+        """Fraction of the scan lines' cells swept so far [0-1]."""
+        return self.n_covered / self._total_cells

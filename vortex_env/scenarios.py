@@ -1,0 +1,164 @@
+"""Scenario presets: the paper's two experiments and the wall cases (SPEC §7, the envs issue).
+
+A :class:`ScenarioConfig` says which surface, which coverage path and which task settings an
+episode uses. ``SCENARIOS`` maps preset names to configs; every ``gymnasium.make`` keyword of
+``API.md`` overrides a field of the chosen preset.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from vortex_env.config import check_choice, check_range, from_dict, unknown_key_error
+
+PATH_KINDS = ("sawtooth", "pulse")
+ADHESION_MODES = ("auto", "agent")
+TETHER_KINDS = ("none", "lumped", "chain")
+REFERENCE_MODES = ("time", "progress")
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """One experiment: surface, scan area, path parameters and task options."""
+
+    path: str = "sawtooth"  # coverage path kind: "sawtooth" or "pulse"
+    inclination_deg: float = 180.0  # surface inclination alpha [deg]: 0 floor, 90 wall, 180 ceiling
+    area_length: float = 0.6  # scan area length S_L, along the scan lines [m]
+    area_width: float = 0.1  # scan area width S_W, across the scan lines [m]
+    zeta: float = 0.05  # distance between scan lines [m]
+    area_origin: tuple[float, float] = (0.0, 0.0)  # lower-left corner of the scan area [m]
+    area_yaw_deg: float = 0.0  # rotation of the scan lines from the surface's horizontal [deg]
+    p_offset: float = 0.15  # P_offset, extension before/after each scan segment [m]
+    s_offset: float = 0.30  # S_offset, steering extension of the sawtooth [m]
+    pause: float = 1.0  # pause T_p at the sawtooth's A', A'', B', B'' points [s]
+    v_scan: float = 0.06  # reference speed on scan segments [m/s]
+    v_transit: float = 0.06  # reference speed on the other segments [m/s]
+    k_comp: float = 0.66  # adhesion disturbance-compensator gain K [-] (paper)
+    adhesion: str = "auto"  # "auto": onboard PI sets the throttle; "agent": the action does
+    tether: str = "lumped"  # tether model: "none", "lumped", "chain"
+    reference: str = "time"  # "time": p_ref advances each step; "progress": as the robot reaches it
+    randomize: bool = False  # domain randomisation of physical parameters at each reset
+    noise: bool = True  # sensor noise on
+    obstacles: tuple[Mapping[str, Any], ...] = ()  # obstacle dicts, surface coordinates [m]
+    time_limit_factor: float = 1.5  # episode time limit / trajectory duration [-]
+
+    def __post_init__(self) -> None:
+        check_choice("path", self.path, PATH_KINDS)
+        check_range("inclination_deg", self.inclination_deg, 0.0, 180.0)
+        check_range("area_length", self.area_length, 0.0, 1000.0, lo_open=True)
+        check_range("area_width", self.area_width, 0.0, 1000.0, lo_open=True)
+        check_range("zeta", self.zeta, 0.0, self.area_width, lo_open=True)
+        if len(self.area_origin) != 2:
+            raise ValueError(f"area_origin={self.area_origin!r} must be an (x, y) pair [m]")
+        for v in self.area_origin:
+            check_range("area_origin", v, -1e4, 1e4)
+        check_range("area_yaw_deg", self.area_yaw_deg, -1e6, 1e6)
+        check_range("p_offset", self.p_offset, 0.0, 100.0)
+        check_range("s_offset", self.s_offset, 0.0, 100.0)
+        check_range("pause", self.pause, 0.0, 60.0)
+        check_range("v_scan", self.v_scan, 0.0, 1.0, lo_open=True)
+        check_range("v_transit", self.v_transit, 0.0, 1.0, lo_open=True)
+        check_range("k_comp", self.k_comp, 0.0, 1.0)
+        check_choice("adhesion", self.adhesion, ADHESION_MODES)
+        check_choice("tether", self.tether, TETHER_KINDS)
+        check_choice("reference", self.reference, REFERENCE_MODES)
+        if not isinstance(self.randomize, bool):
+            raise ValueError(f"randomize={self.randomize!r} must be a bool")
+        if not isinstance(self.noise, bool):
+            raise ValueError(f"noise={self.noise!r} must be a bool")
+        if isinstance(self.obstacles, (str, bytes)) or not isinstance(self.obstacles, Sequence):
+            raise ValueError(f"obstacles={self.obstacles!r} must be a sequence of dicts")
+        for ob in self.obstacles:
+            if not isinstance(ob, Mapping):
+                raise ValueError(f"obstacles entry {ob!r} must be a dict")
+        check_range("time_limit_factor", self.time_limit_factor, 1.0, 100.0)
+
+    @property
+    def alpha(self) -> float:
+        """Inclination [rad]."""
+        return math.radians(self.inclination_deg)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> ScenarioConfig:
+        """Build from plain data; unknown keys raise with a suggestion."""
+        return from_dict(cls, data, kind="scenario field")
+
+
+_SAWTOOTH_PAPER = dict(
+    path="sawtooth", area_length=0.6, area_width=0.1, zeta=0.05, p_offset=0.15, s_offset=0.30,
+    pause=1.0, v_scan=0.06, v_transit=0.06, k_comp=0.66,
+)
+_PULSE_PAPER = dict(
+    path="pulse", area_length=2.0, area_width=0.9, zeta=0.3, p_offset=0.25, s_offset=0.30,
+    pause=0.0, v_scan=0.06, v_transit=0.06, k_comp=0.66,
+)
+
+#: preset name -> scenario. The paper's Fig. 7 and Fig. 8 experiments and two wall cases.
+SCENARIOS: dict[str, ScenarioConfig] = {
+    # Fig. 7: sawtooth on an inverted flat surface (ceiling)
+    "paper-sawtooth-ceiling": ScenarioConfig(inclination_deg=180.0, **_SAWTOOTH_PAPER),
+    # Fig. 8: pulse on the floor
+    "paper-pulse-floor": ScenarioConfig(inclination_deg=0.0, **_PULSE_PAPER),
+    # vertical wall, horizontal scan lines: no turns, backward returns (the paper's argument)
+    "wall-sawtooth": ScenarioConfig(inclination_deg=90.0, **_SAWTOOTH_PAPER),
+    # vertical wall, pulse path: in-place 90 deg turns slide a skid-steer robot (SPEC §6). Kept as
+    # is: a challenge for learned policies. Area reduced to 1.0 x 0.6 m (2 lines) to keep it short.
+    "wall-pulse": ScenarioConfig(
+        inclination_deg=90.0, **{**_PULSE_PAPER, "area_length": 1.0, "area_width": 0.6}
+    ),
+}
+
+#: the default scenario of each registered id
+DEFAULT_SCENARIO = {"sawtooth": "paper-sawtooth-ceiling", "pulse": "paper-pulse-floor"}
+
+
+def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | None = None
+                     ) -> ScenarioConfig:
+    """The preset ``name`` (or a config) with ``overrides`` applied; errors name the bad key."""
+    if isinstance(name, ScenarioConfig):
+        base = name
+    elif name in SCENARIOS:
+        base = SCENARIOS[name]
+    else:
+        raise unknown_key_error("scenario", str(name), list(SCENARIOS))
+    if not overrides:
+        return base
+    valid = [f for f in base.__dataclass_fields__]
+    for key in overrides:
+        if key not in valid:
+            raise unknown_key_error("scenario field", key, valid)
+    data = {k: getattr(base, k) for k in valid}
+    data.update(overrides)
+    if "obstacles" in overrides and overrides["obstacles"] is not None:
+        data["obstacles"] = tuple(dict(o) if isinstance(o, Mapping) else o
+                                  for o in overrides["obstacles"])
+    return ScenarioConfig(**data)
+
+
+@dataclass(frozen=True)
+class RandomizationConfig:
+    """Ranges of domain randomisation, as relative half-widths around the nominal value [-]."""
+
+    mu: float = 0.15  # wheel friction mu_s and mu_k scaled by U(1-x, 1+x)
+    mass: float = 0.05  # robot mass
+    f_max: float = 0.10  # EDF maximum force
+    edf_tau: float = 0.30  # EDF time constant
+    servo_tau: float = 0.30  # servo time constant
+    tether_mass: float = 0.30  # tether weight per length
+    noise: float = 0.50  # every sensor sigma scaled by U(1-x, 1+x)
+    start_position: float = 0.01  # start position offset, each axis U(-x, x) [m]
+    start_yaw: float = 0.05  # start yaw offset U(-x, x) [rad]
+
+    def __post_init__(self) -> None:
+        for name in ("mu", "mass", "f_max", "edf_tau", "servo_tau", "tether_mass", "noise"):
+            check_range(f"randomization.{name}", getattr(self, name), 0.0, 0.9)
+        check_range("randomization.start_position", self.start_position, 0.0, 0.5)
+        check_range("randomization.start_yaw", self.start_yaw, 0.0, math.pi)
+
+
+__all__ = [
+    "SCENARIOS", "ScenarioConfig", "RandomizationConfig", "resolve_scenario", "DEFAULT_SCENARIO",
+]
