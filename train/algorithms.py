@@ -1,0 +1,132 @@
+"""PPO / SAC / residual-on-PID construction from plain hyperparameters, and the training envs.
+
+The training envs draw a scenario from the mix at every reset (``ScenarioMix``); the residual
+algorithm wraps each env so that its action is the PID's plus a bounded learned correction
+(``ResidualWrapper``, whose PID part is ``baselines.PIDPolicy`` itself).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+from baselines import PIDPolicy
+from train.policies import RESIDUAL_SCALE, ResidualComposer
+
+ALGOS = ("ppo", "sac", "residual")
+#: the default training mix: both paper scenarios and the wall presets
+DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
+HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
+#: keys of the YAML files that are not arguments of the SB3 algorithm
+NON_ALGO_KEYS = ("n_envs", "policy", "net_arch", "log_std_init", "normalize_reward",
+                 "residual_scale")
+PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
+            "clip_range", "ent_coef", "vf_coef", "max_grad_norm")
+SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "tau", "gamma",
+            "train_freq", "gradient_steps")
+
+
+def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None = None
+                     ) -> dict[str, Any]:
+    """Hyperparameters of ``algo`` for ``env_id`` (falling back to ``default``), validated."""
+    if algo not in ALGOS:
+        raise ValueError(f"--algo {algo!r} is not one of {list(ALGOS)}")
+    path = Path(path) if path else HYPERPARAMS_DIR / f"{algo}.yaml"
+    data = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a mapping of env id -> hyperparameters")
+    hp = dict(data.get("default", {}))
+    hp.update(data.get(env_id, {}) or {})
+    allowed = set(NON_ALGO_KEYS) | set(SAC_KEYS if algo == "sac" else PPO_KEYS)
+    for key, value in hp.items():
+        if key not in allowed:
+            from vortex_env.config import unknown_key_error
+
+            raise unknown_key_error(f"{algo} hyperparameter in {path}", key, sorted(allowed))
+        if isinstance(value, str) and key != "policy":
+            raise ValueError(f"{path}: {key}={value!r} must be a plain number, not a string")
+    if int(hp.get("n_envs", 1)) < 1:
+        raise ValueError(f"{path}: n_envs={hp['n_envs']!r} must be >= 1")
+    return hp
+
+
+class ScenarioMix(gym.Wrapper):
+    """At each reset, switch the env to a scenario drawn (seeded) from ``scenarios``."""
+
+    def __init__(self, env: gym.Env, scenarios: tuple[str, ...]) -> None:
+        super().__init__(env)
+        if not scenarios:
+            raise ValueError("scenarios must name at least one preset")
+        self.scenarios = tuple(scenarios)
+        self._rng = np.random.default_rng(0)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+        if len(self.scenarios) > 1 or options is None:
+            name = self.scenarios[int(self._rng.integers(len(self.scenarios)))]
+            options = {**(options or {}), "scenario": name}
+        return self.env.reset(seed=seed, options=options)
+
+
+class ResidualWrapper(gym.Wrapper):
+    """The agent's action is a correction in [-1, 1] added (times ``scale``) to the PID's."""
+
+    def __init__(self, env: gym.Env, scale: float = RESIDUAL_SCALE) -> None:
+        super().__init__(env)
+        self.composer = ResidualComposer(PIDPolicy(env), scale)
+        self._obs: np.ndarray | None = None
+        self._start = True
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self._obs, self._start = obs, True
+        self.composer.pid.reset()
+        return obs, info
+
+    def step(self, action):
+        start = np.array([self._start])
+        self._start = False
+        full = self.composer.compose(self._obs, np.asarray(action, dtype=np.float32), start)
+        obs, reward, terminated, truncated, info = self.env.step(full)
+        self._obs = obs
+        return obs, reward, terminated, truncated, info
+
+
+def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: float,
+                env_kwargs: dict | None = None):
+    """A picklable env factory for SB3's ``make_vec_env``."""
+
+    def _make() -> gym.Env:
+        import vortex_env  # noqa: F401  (registers the ids in subprocesses)
+
+        env = gym.make("vortex_env:VortexSawtooth-v0", scenario=scenarios[0],
+                       **(env_kwargs or {}))
+        env = ScenarioMix(env, scenarios)
+        if residual:
+            env = ResidualWrapper(env, residual_scale)
+        return env
+
+    return _make
+
+
+def build_model(algo: str, venv: Any, hp: dict[str, Any], seed: int,
+                tensorboard_log: str | None = None):
+    """The SB3 model for ``algo`` on ``venv`` with hyperparameters ``hp``."""
+    from stable_baselines3 import PPO, SAC
+
+    policy_kwargs: dict[str, Any] = {"net_arch": list(hp.get("net_arch", [64, 64]))}
+    if "log_std_init" in hp:
+        policy_kwargs["log_std_init"] = float(hp["log_std_init"])
+    if algo == "sac":
+        kwargs = {k: hp[k] for k in SAC_KEYS if k in hp}
+        policy_kwargs.pop("log_std_init", None)
+        return SAC(hp.get("policy", "MlpPolicy"), venv, seed=seed, device="cpu", verbose=0,
+                   policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, **kwargs)
+    kwargs = {k: hp[k] for k in PPO_KEYS if k in hp}
+    return PPO(hp.get("policy", "MlpPolicy"), venv, seed=seed, device="cpu", verbose=0,
+               policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, **kwargs)

@@ -1,0 +1,18 @@
+# Residual-on-PID PPO: the action is the PID's plus residual_scale times the learned correction.
+default:
+  n_envs: 2
+  policy: MlpPolicy
+  learning_rate: 0.0001
+  n_steps: 2048
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  clip_range: 0.1
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  log_std_init: -2.5   # start close to the PID: correction noise std ~0.08 * residual_scale
+  net_arch: [64, 64]
+  normalize_reward: true
+  residual_scale: 0.3  # bound of the correction, fraction of the action range

@@ -1,0 +1,113 @@
+"""Policies by name: ``pid``, ``pid-paper``, or a trained model file; all with ``predict()``.
+
+A trained model is a stable-baselines3 ``.zip``; beside it may lie ``<stem>.vecnormalize.pkl``
+(observation normalisation statistics) and ``<stem>.json`` (its run record, which says whether it
+is a residual policy and the residual scale). Model files are pickles: load only trusted ones.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baselines import ControllerConfig, PIDPolicy
+
+#: default bound on the residual correction, as a fraction of the action range [-]
+RESIDUAL_SCALE = 0.3
+
+
+class ResidualComposer:
+    """Action = clip(PID action + scale * learned correction); the PID is ``PIDPolicy`` itself."""
+
+    def __init__(self, pid: PIDPolicy, scale: float = RESIDUAL_SCALE) -> None:
+        if not 0.0 < scale <= 1.0:
+            raise ValueError(f"residual scale={scale!r} is out of range; allowed (0, 1]")
+        self.pid, self.scale = pid, scale
+
+    def compose(self, obs: np.ndarray, correction: np.ndarray,
+                episode_start: np.ndarray | None = None) -> np.ndarray:
+        base, _ = self.pid.predict(obs, episode_start=episode_start)
+        return np.clip(base + self.scale * np.asarray(correction), -1.0, 1.0).astype(np.float32)
+
+
+class LearnedPolicy:
+    """An SB3 model with its normalisation (and residual PID), as one ``predict`` policy."""
+
+    def __init__(self, model: Any, obs_rms: Any = None, clip_obs: float = 10.0,
+                 epsilon: float = 1e-8, residual: ResidualComposer | None = None) -> None:
+        self.model, self.obs_rms, self.clip_obs, self.epsilon = model, obs_rms, clip_obs, epsilon
+        self.residual = residual
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        if self.obs_rms is None:
+            return obs
+        z = (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon)
+        return np.clip(z, -self.clip_obs, self.clip_obs).astype(np.float32)
+
+    def reset(self) -> None:
+        if self.residual is not None:
+            self.residual.pid.reset()
+
+    def predict(self, observation: np.ndarray, state: Any = None,
+                episode_start: np.ndarray | None = None, deterministic: bool = True
+                ) -> tuple[np.ndarray, Any]:
+        obs = np.asarray(observation, dtype=np.float32)
+        action, state = self.model.predict(self.normalize(obs), state=state,
+                                           episode_start=episode_start,
+                                           deterministic=deterministic)
+        if self.residual is not None:
+            action = self.residual.compose(obs, action, episode_start)
+        return action, state
+
+
+def sidecars(model_path: Path) -> tuple[Path, Path]:
+    """The VecNormalize statistics and run-record files that belong to a model file."""
+    stem = model_path.with_suffix("")
+    return Path(f"{stem}.vecnormalize.pkl"), Path(f"{stem}.json")
+
+
+def load_model(path: str | Path, env: Any) -> LearnedPolicy:
+    """Load a trained model for ``env``; a clear ``ValueError`` if it is corrupt or mismatched."""
+    from stable_baselines3 import PPO, SAC
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"--policy {str(path)!r}: no such model file (or use 'pid')")
+    norm_path, record_path = sidecars(path)
+    record = json.loads(record_path.read_text()) if record_path.is_file() else {}
+    algo = record.get("algo") or ("sac" if "sac" in path.name else "ppo")
+    residual = record.get("residual", "residual" in path.name)
+    cls = SAC if algo == "sac" else PPO
+    try:
+        model = cls.load(str(path), device="cpu")
+    except Exception as exc:  # zip, pickle or torch errors: all mean "not a usable model"
+        raise ValueError(f"cannot load model {str(path)!r} as {cls.__name__}: {exc}") from exc
+    if model.observation_space.shape != env.observation_space.shape:
+        raise ValueError(f"model {str(path)!r} expects observations of shape "
+                         f"{model.observation_space.shape}, the env gives "
+                         f"{env.observation_space.shape}")
+    if model.action_space.shape != env.action_space.shape:
+        raise ValueError(f"model {str(path)!r} acts with shape {model.action_space.shape}, the env "
+                         f"expects {env.action_space.shape}")
+    obs_rms = clip = None
+    if norm_path.is_file():
+        with norm_path.open("rb") as f:
+            vn = pickle.load(f)
+        obs_rms, clip = vn.obs_rms, vn.clip_obs
+    composer = (ResidualComposer(PIDPolicy(env), record.get("residual_scale", RESIDUAL_SCALE))
+                if residual else None)
+    return LearnedPolicy(model, obs_rms, clip if clip is not None else 10.0, residual=composer)
+
+
+def make_policy_factory(spec: str):
+    """``spec`` -> (name, factory(env) -> policy)."""
+    if spec == "pid":
+        return "pid", lambda env: PIDPolicy(env)
+    if spec == "pid-paper":
+        return "pid-paper", lambda env: PIDPolicy(env, ControllerConfig.paper())
+    name = Path(spec).stem
+    return name, lambda env: load_model(spec, env)

@@ -1,0 +1,218 @@
+"""One training run: a run folder, SB3 callbacks, atomic checkpoints, resume.
+
+A run folder holds ``config.json`` (resolved arguments and hyperparameters), ``command.txt``,
+``versions.json`` (packages, hardware), ``monitor/`` (episode logs), ``checkpoints/``,
+``evaluations.npz`` (SB3's ``EvalCallback`` log), and at the end ``model.zip`` with
+``model.vecnormalize.pkl`` and ``model.json`` (the run record) beside it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import shlex
+import signal
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from train.algorithms import (
+    DEFAULT_MIX,
+    build_model,
+    load_hyperparams,
+    make_env_fn,
+)
+
+CHECKPOINT_NAME = "last"
+
+
+@dataclass
+class TrainArgs:
+    """Arguments of one training run."""
+
+    algo: str = "ppo"  # "ppo", "sac" or "residual"
+    timesteps: int = 200_000  # total environment steps
+    scenarios: tuple[str, ...] = DEFAULT_MIX  # training mix, drawn at every reset
+    n_envs: int | None = None  # parallel envs (default: the hyperparameter file's)
+    seed: int = 0  # seed of the model and the envs
+    hyperparams: str | None = None  # YAML file (default: train/hyperparams/<algo>.yaml)
+    out: str = "runs"  # parent folder of run folders
+    name: str | None = None  # run folder name (default: <algo>-<seed>-<time>)
+    eval_freq: int = 20_000  # steps between periodic evaluations (0: off)
+    eval_episodes: int = 1  # episodes per scenario at each periodic evaluation
+    checkpoint_freq: int = 20_000  # steps between checkpoints (0: off)
+    tensorboard: bool = False  # also write TensorBoard logs
+    progress_bar: bool = True  # SB3's progress bar
+    resume: str | None = None  # run folder to continue from its last checkpoint
+    env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
+
+    def validate(self) -> None:
+        from train.algorithms import ALGOS
+        from vortex_env.scenarios import SCENARIOS
+
+        if self.algo not in ALGOS:
+            raise ValueError(f"--algo {self.algo!r} is not one of {list(ALGOS)}")
+        if self.timesteps < 1:
+            raise ValueError(f"--timesteps={self.timesteps} must be >= 1")
+        if self.n_envs is not None and not 1 <= self.n_envs <= 64:
+            raise ValueError(f"--n-envs={self.n_envs} is out of range; allowed [1, 64]")
+        for s in self.scenarios:
+            if s not in SCENARIOS:
+                from vortex_env.config import unknown_key_error
+
+                raise unknown_key_error("scenario", s, list(SCENARIOS))
+
+
+def versions() -> dict[str, Any]:
+    """Package versions and a hardware summary."""
+    import gymnasium
+    import pymunk
+    import stable_baselines3
+    import torch
+
+    return {"python": sys.version.split()[0], "numpy": np.__version__,
+            "gymnasium": gymnasium.__version__, "pymunk": pymunk.version,
+            "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
+            "platform": platform.platform(), "processor": platform.processor(),
+            "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads()}
+
+
+def atomic_save(save, path: Path) -> None:
+    """Call ``save(tmp)`` then rename onto ``path``: a reader never sees a half-written file."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    save(tmp)
+    os.replace(tmp, path)
+
+
+def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
+    from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    class AtomicCheckpoint(BaseCallback):
+        """Save model + VecNormalize every ``freq`` steps via temp file + rename."""
+
+        def __init__(self, freq: int) -> None:
+            super().__init__()
+            self.freq = freq
+            self.stop_requested = False
+
+        def _on_step(self) -> bool:
+            if self.freq and self.num_timesteps % self.freq < self.training_env.num_envs:
+                save_checkpoint(self.model, run)
+            return not self.stop_requested
+
+    ckpt = AtomicCheckpoint(args.checkpoint_freq)
+    cbs = [ckpt]
+    if args.eval_freq:
+        fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
+                         residual_scale=float(hp.get("residual_scale", 0.3)),
+                         env_kwargs=args.env_kwargs)
+        eval_env = make_vec_env(fn, n_envs=1, seed=10_000 + args.seed)
+        if venv_norm is not None:
+            eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
+            eval_env.obs_rms = venv_norm.obs_rms
+        n_envs = venv_norm.num_envs if venv_norm is not None else 1
+        cbs.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes * len(args.scenarios),
+                                eval_freq=max(1, args.eval_freq // n_envs),
+                                log_path=str(run), best_model_save_path=None,
+                                deterministic=True, verbose=0))
+    return CallbackList(cbs), ckpt
+
+
+def save_checkpoint(model, run: Path) -> None:
+    """Atomically write ``checkpoints/last.zip`` and its VecNormalize statistics."""
+    d = run / "checkpoints"
+    d.mkdir(parents=True, exist_ok=True)
+    atomic_save(lambda p: model.save(str(p)), d / f"{CHECKPOINT_NAME}.zip")
+    venv = model.get_env()
+    if hasattr(venv, "obs_rms"):
+        atomic_save(lambda p: venv.save(str(p)), d / f"{CHECKPOINT_NAME}.vecnormalize.pkl")
+
+
+def _fix_tmp_suffix(model_save):
+    """SB3 appends ``.zip`` to a name without it; keep our temp name exact."""
+    return model_save
+
+
+def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
+    """Train; return the run folder. SIGINT stops cleanly after saving a checkpoint."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
+
+    args.validate()
+    resume = Path(args.resume) if args.resume else None
+    if resume is not None:
+        saved = json.loads((resume / "config.json").read_text())
+        prev = saved["args"]
+        args = TrainArgs(**{**prev, "scenarios": tuple(prev["scenarios"]),
+                            "timesteps": args.timesteps, "resume": str(resume),
+                            "progress_bar": args.progress_bar})
+        run = resume
+    else:
+        name = args.name or f"{args.algo}-s{args.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
+        run = Path(args.out) / name
+        run.mkdir(parents=True, exist_ok=True)
+    hp = load_hyperparams(args.algo, "default", args.hyperparams)
+    n_envs = args.n_envs or int(hp.get("n_envs", 1))
+    fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
+                     residual_scale=float(hp.get("residual_scale", 0.3)),
+                     env_kwargs=args.env_kwargs)
+    (run / "monitor").mkdir(exist_ok=True)
+    venv = make_vec_env(fn, n_envs=n_envs, seed=args.seed, monitor_dir=str(run / "monitor"),
+                        vec_env_cls=SubprocVecEnv if n_envs > 1 else None)
+    ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
+    ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
+    if args.algo != "sac" or hp.get("normalize_reward"):
+        if resume is not None and ckpt_norm.is_file():
+            venv = VecNormalize.load(str(ckpt_norm), venv)
+        else:
+            venv = VecNormalize(venv, norm_obs=True,
+                                norm_reward=bool(hp.get("normalize_reward", True)),
+                                gamma=float(hp.get("gamma", 0.99)))
+    else:
+        venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
+    tb = str(run / "tb") if args.tensorboard else None
+    if resume is not None and ckpt_model.is_file():
+        from stable_baselines3 import PPO, SAC
+
+        model = (SAC if args.algo == "sac" else PPO).load(str(ckpt_model), env=venv, device="cpu")
+    else:
+        model = build_model(args.algo, venv, hp, args.seed, tb)
+    cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
+    (run / "command.txt").write_text(cmd + "\n")
+    record = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
+              "n_envs": n_envs, "versions": versions()}
+    (run / "config.json").write_text(json.dumps(record, indent=1))
+    callbacks, ckpt = _callbacks(args, run, hp, venv)
+    previous = signal.getsignal(signal.SIGINT)
+
+    def _stop(signum, frame):  # finish the current step, save, return
+        ckpt.stop_requested = True
+
+    signal.signal(signal.SIGINT, _stop)
+    t0 = time.time()
+    try:
+        remaining = max(0, args.timesteps - model.num_timesteps)
+        model.learn(total_timesteps=remaining, callback=callbacks,
+                    reset_num_timesteps=resume is None, progress_bar=args.progress_bar)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    wall = time.time() - t0
+    save_checkpoint(model, run)
+    atomic_save(lambda p: model.save(str(p)), run / "model.zip")
+    atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
+    summary = {"algo": args.algo, "residual": args.algo == "residual",
+               "residual_scale": float(hp.get("residual_scale", 0.3)),
+               "timesteps": int(model.num_timesteps), "wall_time_s": wall,
+               "fps": (model.num_timesteps - (0 if resume is None else 0)) / max(wall, 1e-9),
+               "seed": args.seed, "scenarios": list(args.scenarios), "command": cmd,
+               "interrupted": ckpt.stop_requested}
+    (run / "model.json").write_text(json.dumps({**record, **summary}, indent=1))
+    venv.close()
+    return run

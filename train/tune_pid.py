@@ -1,0 +1,129 @@
+"""Tune the reference controller's gains by a grid search over seeds, per surface class.
+
+    python -m train.tune_pid            # print the ranking
+    python -m train.tune_pid --write    # and rewrite baselines/tuned.py with the winners
+
+Two gain sets are tuned (``ControllerConfig.floor_gains`` for floor and ceiling, ``wall_gains``
+for inclined and vertical surfaces; the controller schedules them on the measured inclination).
+Each candidate runs every scenario of its class for ``--seeds`` seeds with noise and the default
+tether. Score, in order: success rate (higher), worst max cross-track error on scan segments
+(lower), mean completion time (lower). Re-run after changing the physical model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import os
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from baselines import LoopGains, PIDPolicy
+from baselines.tuned import TUNED
+from train.evaluate import make_env, rollout
+from vortex_env.config import replace
+
+#: scenario (with overrides) per surface class
+CLASSES = {
+    "floor": [("paper-sawtooth-ceiling", {}), ("paper-pulse-floor", {})],
+    "wall": [("wall-sawtooth", {}), ("wall-sawtooth", {"inclination_deg": 45.0}),
+             ("wall-sawtooth", {"inclination_deg": 135.0})],
+}
+#: the grid of each gain, per surface class (the rest of LoopGains stays at the start values)
+GRID = {
+    "floor": {"heading_kp": (2.0, 3.0, 4.0), "heading_kd": (0.05, 0.2), "lag_set": (0.02, 0.04),
+              "los_lookahead": (0.05, 0.1)},
+    "wall": {"heading_kp": (0.5, 1.0, 2.0), "heading_kd": (0.05, 0.2), "lag_set": (0.02, 0.05),
+             "los_lookahead": (0.1, 0.2)},
+}
+#: start values: on walls line-of-sight guidance always (los_distance 0)
+START = {"floor": LoopGains(los_distance=0.06), "wall": LoopGains(los_distance=0.0)}
+
+
+def _run(args: tuple) -> tuple[bool, float, float]:
+    cls, gains, scenario, overrides, seed = args
+    cfg = replace(TUNED, **{f"{cls}_gains": gains})
+    env = make_env(scenario, **overrides)
+    metrics, _ = rollout(env, PIDPolicy(env, cfg), seed)
+    env.close()
+    ct = metrics["max_cross_track_scan_mm"]
+    return metrics["success"], (ct if ct is not None else 1e9), metrics["episode_time_s"]
+
+
+def score(cls: str, gains: LoopGains, seeds: int, pool: ProcessPoolExecutor) -> tuple:
+    """(success rate, worst max cross-track [mm], mean time [s]) of one candidate."""
+    jobs = [(cls, gains, sc, ov, s) for sc, ov in CLASSES[cls] for s in range(seeds)]
+    res = list(pool.map(_run, jobs))
+    ok = np.mean([r[0] for r in res])
+    worst = max(r[1] for r in res)
+    return float(ok), float(worst), float(np.mean([r[2] for r in res]))
+
+
+def candidates(cls: str):
+    grid = GRID[cls]
+    for values in itertools.product(*grid.values()):
+        yield replace(START[cls], **dict(zip(grid, values)))
+
+
+def write_tuned(floor: LoopGains, wall: LoopGains, path: Path) -> None:
+    """Rewrite ``baselines/tuned.py`` with the chosen gain sets."""
+
+    def fmt(g: LoopGains) -> str:
+        return ("LoopGains(\n        "
+                f"heading_kp={g.heading_kp!r}, heading_ki={g.heading_ki!r}, "
+                f"heading_kd={g.heading_kd!r},\n        "
+                f"velocity_kp={g.velocity_kp!r}, velocity_ki={g.velocity_ki!r}, "
+                f"lag_set={g.lag_set!r},\n        "
+                f"los_distance={g.los_distance!r}, los_lookahead={g.los_lookahead!r},\n    )")
+
+    text = f'''"""The shipped controller gains, found by ``python -m train.tune_pid``.
+
+Re-tune after changing the model: ``python -m train.tune_pid --write`` rewrites this file.
+"""
+
+from baselines.gains import ControllerConfig, LoopGains
+
+TUNED = ControllerConfig(
+    heading_limit={TUNED.heading_limit!r},
+    floor_gains={fmt(floor)},
+    wall_gains={fmt(wall)},
+)
+'''
+    path.write_text(text)
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seeds", type=int, default=2, help="seeds per scenario (>= 1)")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes")
+    p.add_argument("--classes", nargs="+", default=list(CLASSES), choices=list(CLASSES))
+    p.add_argument("--write", action="store_true", help="rewrite baselines/tuned.py")
+    a = p.parse_args(argv)
+    if a.seeds < 1:
+        p.error(f"--seeds={a.seeds} must be >= 1")
+    best = {"floor": TUNED.floor_gains, "wall": TUNED.wall_gains}
+    with ProcessPoolExecutor(max_workers=max(1, a.workers)) as pool:
+        for cls in a.classes:
+            ranked = []
+            for g in candidates(cls):
+                s = score(cls, g, a.seeds, pool)
+                ranked.append((-s[0], s[1], s[2], g))
+                print(f"{cls:5s} kp={g.heading_kp:<4} kd={g.heading_kd:<5} lag={g.lag_set:<5} "
+                      f"los={g.los_lookahead:<5} success={s[0]:.2f} worst_ct={s[1]:8.2f} mm "
+                      f"time={s[2]:.1f} s", flush=True)
+            ranked.sort(key=lambda r: r[:3])
+            best[cls] = ranked[0][3]
+            print(f"best {cls}: {best[cls]}")
+    if a.write:
+        path = Path(__file__).resolve().parent.parent / "baselines" / "tuned.py"
+        write_tuned(best["floor"], best["wall"], path)
+        print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
+
+
+
