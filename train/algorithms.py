@@ -55,21 +55,27 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
 
 
 class ScenarioMix(gym.Wrapper):
-    """At each reset, switch the env to a scenario drawn (seeded) from ``scenarios``."""
+    """At each reset, switch the env to a scenario of ``scenarios``: drawn with a seeded
+    generator, or in turn with ``cycle=True`` (evaluation: each scenario once per round)."""
 
-    def __init__(self, env: gym.Env, scenarios: tuple[str, ...]) -> None:
+    def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False) -> None:
         super().__init__(env)
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
         self.scenarios = tuple(scenarios)
+        self.cycle = cycle
         self._rng = np.random.default_rng(0)
+        self._count = 0
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         if seed is not None:
             self._rng = np.random.default_rng(seed)
-        if len(self.scenarios) > 1 or options is None:
+        if self.cycle:
+            name = self.scenarios[self._count % len(self.scenarios)]
+        else:
             name = self.scenarios[int(self._rng.integers(len(self.scenarios)))]
-            options = {**(options or {}), "scenario": name}
+        self._count += 1
+        options = {**(options or {}), "scenario": name}
         return self.env.reset(seed=seed, options=options)
 
 
@@ -98,7 +104,7 @@ class ResidualWrapper(gym.Wrapper):
 
 
 def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: float,
-                env_kwargs: dict | None = None):
+                env_kwargs: dict | None = None, cycle: bool = False):
     """A picklable env factory for SB3's ``make_vec_env``."""
 
     def _make() -> gym.Env:
@@ -106,7 +112,7 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: f
 
         env = gym.make("vortex_env:VortexSawtooth-v0", scenario=scenarios[0],
                        **(env_kwargs or {}))
-        env = ScenarioMix(env, scenarios)
+        env = ScenarioMix(env, scenarios, cycle)
         if residual:
             env = ResidualWrapper(env, residual_scale)
         return env

@@ -112,7 +112,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                          residual_scale=float(hp.get("residual_scale", 0.3)),
-                         env_kwargs=args.env_kwargs)
+                         env_kwargs=args.env_kwargs, cycle=True)
         eval_env = make_vec_env(fn, n_envs=1, seed=10_000 + args.seed)
         if venv_norm is not None:
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
@@ -133,11 +133,6 @@ def save_checkpoint(model, run: Path) -> None:
     venv = model.get_env()
     if hasattr(venv, "obs_rms"):
         atomic_save(lambda p: venv.save(str(p)), d / f"{CHECKPOINT_NAME}.vecnormalize.pkl")
-
-
-def _fix_tmp_suffix(model_save):
-    """SB3 appends ``.zip`` to a name without it; keep our temp name exact."""
-    return model_save
 
 
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:

@@ -6,14 +6,16 @@
 Two gain sets are tuned (``ControllerConfig.floor_gains`` for floor and ceiling, ``wall_gains``
 for inclined and vertical surfaces; the controller schedules them on the measured inclination).
 Each candidate runs every scenario of its class for ``--seeds`` seeds with noise and the default
-tether. Score, in order: success rate (higher), worst max cross-track error on scan segments
-(lower), mean completion time (lower). Re-run after changing the physical model.
+tether. Score, in order: success rate (higher), worst max cross-track error on scan segments in
+steps of ``CT_QUANTUM`` (lower; finer differences are noise), mean max tracking error (lower:
+closer to the paper's few-mm tracking). Re-run after changing the physical model.
 """
 
 from __future__ import annotations
 
 import argparse
 import itertools
+import math
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -31,6 +33,8 @@ CLASSES = {
     "wall": [("wall-sawtooth", {}), ("wall-sawtooth", {"inclination_deg": 45.0}),
              ("wall-sawtooth", {"inclination_deg": 135.0})],
 }
+#: resolution at which worst cross-track errors count as different [mm]
+CT_QUANTUM = 0.5
 #: the grid of each gain, per surface class (the rest of LoopGains stays at the start values)
 GRID = {
     "floor": {"heading_kp": (2.0, 3.0, 4.0), "heading_kd": (0.05, 0.2), "lag_set": (0.02, 0.04),
@@ -43,17 +47,18 @@ START = {"floor": LoopGains(los_distance=0.06), "wall": LoopGains(los_distance=0
 
 
 def _run(args: tuple) -> tuple[bool, float, float]:
+    """(success, max cross-track on scan [mm], max tracking error [mm]) of one episode."""
     cls, gains, scenario, overrides, seed = args
     cfg = replace(TUNED, **{f"{cls}_gains": gains})
     env = make_env(scenario, **overrides)
     metrics, _ = rollout(env, PIDPolicy(env, cfg), seed)
     env.close()
     ct = metrics["max_cross_track_scan_mm"]
-    return metrics["success"], (ct if ct is not None else 1e9), metrics["episode_time_s"]
+    return metrics["success"], (ct if ct is not None else 1e9), metrics["max_tracking_error_mm"]
 
 
 def score(cls: str, gains: LoopGains, seeds: int, pool: ProcessPoolExecutor) -> tuple:
-    """(success rate, worst max cross-track [mm], mean time [s]) of one candidate."""
+    """(success rate, worst max cross-track [mm], mean max tracking error [mm]) of a candidate."""
     jobs = [(cls, gains, sc, ov, s) for sc, ov in CLASSES[cls] for s in range(seeds)]
     res = list(pool.map(_run, jobs))
     ok = np.mean([r[0] for r in res])
@@ -109,10 +114,10 @@ def main(argv: list[str] | None = None) -> None:
             ranked = []
             for g in candidates(cls):
                 s = score(cls, g, a.seeds, pool)
-                ranked.append((-s[0], s[1], s[2], g))
+                ranked.append((-s[0], math.ceil(s[1] / CT_QUANTUM), s[2], g))
                 print(f"{cls:5s} kp={g.heading_kp:<4} kd={g.heading_kd:<5} lag={g.lag_set:<5} "
                       f"los={g.los_lookahead:<5} success={s[0]:.2f} worst_ct={s[1]:8.2f} mm "
-                      f"time={s[2]:.1f} s", flush=True)
+                      f"tracking={s[2]:.1f} mm", flush=True)
             ranked.sort(key=lambda r: r[:3])
             best[cls] = ranked[0][3]
             print(f"best {cls}: {best[cls]}")

@@ -1,0 +1,18 @@
+"""The README's quick start is what CI runs."""
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_ci_runs_the_readme_test_command():
+    readme = ROOT / "README.md"
+    ci = (ROOT / ".ci" / "run").read_text()
+    blocks = readme.read_text().split("```bash")[1:3]
+    commands = [b.split("```")[0].strip().splitlines()[-1] for b in blocks]
+    assert len(commands) == 2, "the quick start has exactly two commands"
+    assert commands[1].endswith("python -m pytest")
+    assert commands[1] in ci.splitlines()
+    assert commands[0].startswith(commands[1].rsplit("&&", 1)[0].strip())
+    assert "-c constraints.txt" in commands[0]
+    assert "torch==2.13.0" in (ROOT / "constraints.txt").read_text()

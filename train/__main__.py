@@ -1,0 +1,186 @@
+"""``python -m train``: train PPO and compare it with the paper's PID, and the subcommands.
+
+    python -m train                       # the main job: train PPO on the mix, compare with PID
+    python -m train --quick               # the whole pipeline in about a minute
+    python -m train train --algo residual --timesteps 200000
+    python -m train evaluate --policy pid --scenario paper-sawtooth-ceiling --episodes 5
+    python -m train compare --policies pid models/ppo_default.zip --episodes 3
+    python -m train.tune_pid --write      # re-tune the PID gains
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from vortex_env.scenarios import SCENARIOS
+
+PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
+EVAL_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
+
+
+def _positive(name: str):
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if v < 1:
+            raise argparse.ArgumentTypeError(f"{name}={v} is out of range; allowed >= 1")
+        return v
+
+    return parse
+
+
+def _scenario(text: str) -> str:
+    if text not in SCENARIOS:
+        import difflib
+
+        near = difflib.get_close_matches(text, list(SCENARIOS), n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise argparse.ArgumentTypeError(f"unknown scenario {text!r}{hint} "
+                                         f"Valid: {sorted(SCENARIOS)}")
+    return text
+
+
+def _env_kwarg(text: str) -> tuple[str, object]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"--env {text!r}: expected KEY=VALUE")
+    key, value = text.split("=", 1)
+    try:
+        parsed = json.loads(value)
+    except json.JSONDecodeError:
+        parsed = value
+    return key, parsed
+
+
+def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
+    p.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
+                   default=list(PAPER_SCENARIOS if not many else EVAL_MIX),
+                   help="scenario preset(s)")
+    p.add_argument("--episodes", type=_positive("--episodes"), default=5, help="seeds per scenario")
+    p.add_argument("--seed", type=int, default=0, help="first seed; episode k uses seed + k")
+    p.add_argument("--out", default="runs/eval", help="folder for results.json and results.csv")
+    p.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
+                   metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. inclination_deg=135")
+    p.add_argument("--plot", metavar="DIR", help="write the paper-style figures (PNG) here")
+    p.add_argument("--video", metavar="DIR", help="record the first episode as MP4 here")
+    p.add_argument("--dpi", type=_positive("--dpi"), default=100, help="figure resolution")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m train", description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="the whole pipeline in about a minute")
+    p.add_argument("--timesteps", type=_positive("--timesteps"), default=None,
+                   help="training budget of the main job")
+    p.add_argument("--out", default="runs/main", help="folder of the main job's outputs")
+    sub = p.add_subparsers(dest="command")
+
+    t = sub.add_parser("train", help="train one policy")
+    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default="ppo")
+    t.add_argument("--timesteps", type=_positive("--timesteps"), default=200_000)
+    t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
+                   default=list(EVAL_MIX), help="training mix")
+    t.add_argument("--n-envs", type=_positive("--n-envs"), default=None)
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--hyperparams", metavar="FILE", help="YAML hyperparameters")
+    t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
+    t.add_argument("--out", default="runs", help="parent folder of run folders")
+    t.add_argument("--name", help="run folder name")
+    t.add_argument("--eval-freq", type=int, default=20_000)
+    t.add_argument("--checkpoint-freq", type=int, default=20_000)
+    t.add_argument("--tensorboard", action="store_true")
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes")
+    e.add_argument("--policy", required=True, help="'pid', 'pid-paper' or a model .zip")
+    _add_eval_args(e, many=False)
+
+    c = sub.add_parser("compare", help="several policies on the same seeds, one table")
+    c.add_argument("--policies", nargs="+", required=True, help="'pid', 'pid-paper', model files")
+    _add_eval_args(c, many=True)
+    return p
+
+
+def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bool) -> list[dict]:
+    from train.evaluate import evaluate, write_results
+    from train.policies import make_policy_factory
+    from train.report import compare_table, paper_table, write_csv
+
+    env_kwargs = dict(a.env)
+    records, all_traces = [], {}
+    for spec in policies:
+        name, factory = make_policy_factory(spec)
+        for sc in a.scenarios:
+            t0 = time.time()
+            recs, traces = evaluate(name, factory, sc, a.episodes, a.seed, env_kwargs,
+                                    keep_traces=bool(a.plot))
+            records += recs
+            all_traces[(name, sc)] = traces
+            print(f"evaluated {name} on {sc}: {a.episodes} episodes in {time.time() - t0:.1f} s",
+                  file=sys.stderr)
+    out = Path(a.out)
+    path = write_results(records, out)
+    write_csv(records, out / "results.csv")
+    print(compare_table(records))
+    ok = True
+    if paper_tables:
+        for spec in policies:
+            name = make_policy_factory(spec)[0]
+            for sc in a.scenarios:
+                table, good = paper_table(sc, [r for r in records
+                                               if r["policy"] == name and r["scenario"] == sc],
+                                          name)
+                if table:
+                    print("\n" + table)
+                    ok &= good
+    if a.plot:
+        from train.plots import paper_figures
+
+        for f in paper_figures(all_traces, a.plot, dpi=a.dpi):
+            print(f"figure: {f}", file=sys.stderr)
+    if a.video:
+        from train.video import record_video
+
+        name, factory = make_policy_factory(policies[0])
+        for sc in a.scenarios:
+            print(f"video: {record_video(factory, sc, a.seed, a.video, env_kwargs)}",
+                  file=sys.stderr)
+    print(f"\nwrote {path}" + ("" if ok or not paper_tables else "  (some rows not met)"),
+          file=sys.stderr)
+    return records
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    p = build_parser()
+    a = p.parse_args(argv)
+    if a.command == "evaluate":
+        cmd_evaluate([a.policy], a, paper_tables=True)
+    elif a.command == "compare":
+        cmd_evaluate(a.policies, a, paper_tables=False)
+    elif a.command == "train":
+        from train.training import TrainArgs, train
+
+        args = TrainArgs(algo=a.algo, timesteps=a.timesteps, scenarios=tuple(a.scenarios),
+                         n_envs=a.n_envs, seed=a.seed, hyperparams=a.hyperparams, out=a.out,
+                         name=a.name, eval_freq=a.eval_freq, checkpoint_freq=a.checkpoint_freq,
+                         tensorboard=a.tensorboard, progress_bar=not a.no_progress,
+                         resume=a.resume)
+        try:
+            run = train(args, ["train", *argv[argv.index("train") + 1:]])
+        except ValueError as exc:
+            p.error(str(exc))
+        print(f"run folder: {run}")
+    else:
+        from train.main_job import main_job
+
+        main_job(quick=a.quick, timesteps=a.timesteps, out=a.out, argv=argv)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

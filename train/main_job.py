@@ -1,0 +1,83 @@
+"""The main job: train PPO on the scenario mix, then compare it with the PID on fixed seeds.
+
+Outputs in ``--out`` (default ``runs/main``): the training run folder, ``results.json``,
+``results.csv``, ``comparison.md`` and ``learning_curve.png`` (PPO's evaluation return with the
+PID's level on the same evaluation episodes drawn in).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from train.algorithms import DEFAULT_MIX
+from train.evaluate import evaluate, make_env, rollout, write_results
+from train.policies import make_policy_factory
+from train.report import compare_table, write_csv
+from train.training import TrainArgs, train
+
+#: default budget: about 15 minutes on 2 cores
+FULL_TIMESTEPS = 1_000_000
+QUICK_TIMESTEPS = 4_096
+#: seeds of the fixed evaluation set (disjoint from training seeds)
+EVAL_SEED = 1000
+
+
+def pid_level(scenarios: tuple[str, ...], seed: int, episodes: int) -> float:
+    """Mean episode return of the PID on the same scenarios and seeds the learning curve uses."""
+    _, factory = make_policy_factory("pid")
+    returns = []
+    for sc in scenarios:
+        env = make_env(sc)
+        pol = factory(env)
+        for k in range(episodes):
+            metrics, _ = rollout(env, pol, seed + k)
+            returns.append(metrics["return"])
+        env.close()
+    return float(np.mean(returns))
+
+
+def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "runs/main",
+             argv: list[str] | None = None) -> Path:
+    """Train PPO, evaluate PPO and PID, print and write the comparison."""
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    steps = timesteps or (QUICK_TIMESTEPS if quick else FULL_TIMESTEPS)
+    episodes = 1 if quick else 3
+    t0 = time.time()
+    args = TrainArgs(algo="ppo", timesteps=steps, scenarios=DEFAULT_MIX, out=str(out_dir),
+                     name="ppo", eval_freq=0 if quick else 50_000,
+                     checkpoint_freq=0 if quick else 50_000, eval_episodes=1)
+    run = train(args, argv or [])
+    train_time = time.time() - t0
+    print(f"trained PPO for {steps} steps in {train_time:.0f} s -> {run}", file=sys.stderr)
+    records = []
+    for spec in ("pid", str(run / "model.zip")):
+        name, factory = make_policy_factory(spec)
+        name = "ppo" if spec != "pid" else name
+        for sc in DEFAULT_MIX:
+            recs, _ = evaluate(name, factory, sc, episodes, EVAL_SEED)
+            records += recs
+    write_results(records, out_dir)
+    write_csv(records, out_dir / "results.csv")
+    table = compare_table(records)
+    (out_dir / "comparison.md").write_text(table + "\n")
+    print(table)
+    _learning_curve(run, out_dir, DEFAULT_MIX, episodes)
+    print(f"\nwall time {time.time() - t0:.0f} s; outputs in {out_dir}", file=sys.stderr)
+    return out_dir
+
+
+def _learning_curve(run: Path, out_dir: Path, scenarios: tuple[str, ...], episodes: int) -> None:
+    log = run / "evaluations.npz"
+    if not log.is_file():
+        return
+    from train.plots import learning_curve
+
+    data = np.load(log)
+    level = pid_level(scenarios, 10_000, 1)
+    path = learning_curve(data["timesteps"], data["results"], level, out_dir / "learning_curve.png")
+    print(f"learning curve: {path}", file=sys.stderr)
