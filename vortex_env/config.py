@@ -291,8 +291,8 @@ class TaskConfig:
 class RewardConfig:
     """Weights of the named reward terms; the reward is their weighted sum (see the env docs)."""
 
-    tracking: float = 1.0  # weight of -min(tracking_error / tracking_scale, 1) per step
-    tracking_scale: float = 0.02  # tracking error that costs a full unit [m]
+    tracking: float = 1.0  # weight of 1 - min(tracking_error / tracking_scale, 1) per step
+    tracking_scale: float = 0.05  # tracking error at which the tracking term reaches 0 [m]
     heading: float = 0.3  # weight of -|e_delta| / (pi/2) on scan segments
     coverage: float = 20.0  # weight of the coverage gained this step (0-1 over the episode)
     progress: float = 5.0  # weight of the trajectory fraction p_ref advanced this step

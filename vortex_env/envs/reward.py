@@ -1,11 +1,13 @@
 """Named reward terms; the reward is their weighted sum (weights in ``RewardConfig``).
 
-Each term is a unit-free number, positive for what we want and negative for what we don't:
+Each term is a unit-free number, positive for what we want and negative for what we don't. The
+tracking term is positive (a robot near p_ref earns up to 1 per step), so ending an episode early
+always loses reward: a failure can never pay better than going on.
 
 ============  ==========================================================  ================
 term          per step                                                    range
 ============  ==========================================================  ================
-tracking      ``-min(tracking_error / tracking_scale, 1)``                [-1, 0]
+tracking      ``1 - min(tracking_error / tracking_scale, 1)``             [0, 1]
 heading       ``-|e_delta| / (pi/2)`` on scan segments, else 0            [-1, 0]
 coverage      coverage gained this step (sums to the final coverage)      [0, 1]
 progress      fraction of the trajectory p_ref advanced this step         [0, 1]
@@ -42,7 +44,7 @@ def reward_terms(*, tracking_error: float, heading_error: float, scan: bool,
     pa = prev_action.tolist()
     n = len(a)
     return {
-        "tracking": -min(tracking_error / cfg.tracking_scale, 1.0),
+        "tracking": 1.0 - min(tracking_error / cfg.tracking_scale, 1.0),
         "heading": -abs(heading_error) / (0.5 * math.pi) if scan else 0.0,
         "coverage": coverage_gain,
         "progress": progress_gain,
