@@ -1,0 +1,107 @@
+"""Unit tests of the controller's pieces on hand-made inputs."""
+
+import math
+
+import numpy as np
+import pytest
+
+from baselines import ControllerConfig, PIDPolicy, TrackingController
+from baselines.tracking import direction_filter, wrap
+from vortex_env.config import PhysicsConfig
+from vortex_env.control import PID
+from vortex_env.envs import observation as O
+
+
+def test_wrap_to_minus_pi_pi():
+    assert wrap(1.5 * math.pi) == pytest.approx(-0.5 * math.pi)
+    assert wrap(-1.5 * math.pi) == pytest.approx(0.5 * math.pi)
+    assert wrap(0.3) == pytest.approx(0.3)
+    assert -math.pi <= wrap(math.pi) < math.pi
+
+
+def test_direction_filter_paper_and_hysteresis():
+    half = math.pi / 2
+    assert direction_filter(half + 0.01, False, "paper", 0.35) is True  # Eq. 5: backwards
+    assert direction_filter(half - 0.01, True, "paper", 0.35) is False
+    # hysteresis: forward stays forward up to pi/2 + 0.35, backward stays backward down to pi/2 - 0.35
+    assert direction_filter(half + 0.30, False, "hysteresis", 0.35) is False
+    assert direction_filter(half + 0.40, False, "hysteresis", 0.35) is True
+    assert direction_filter(half - 0.30, True, "hysteresis", 0.35) is True
+    assert direction_filter(half - 0.40, True, "hysteresis", 0.35) is False
+    assert direction_filter(math.pi, False, "forward_only", 0.35) is False
+
+
+def _obs(x, y, seg=0.0, v_ref=0.06, pause=False, cos_alpha=1.0):
+    obs = np.zeros(O.SIZE, dtype=np.float32)
+    obs[0], obs[1] = x, y
+    obs[O.HEADING_ERROR] = math.atan2(y, x)
+    obs[O.SEGMENT_HEADING] = seg
+    obs[O.IS_PAUSE] = float(pause)
+    obs[O.IS_SCAN] = float(not pause)
+    obs[O.V_REF] = 0.0 if pause else v_ref
+    obs[O.COS_ALPHA] = cos_alpha
+    return obs
+
+
+def _controller(**changes):
+    cfg = ControllerConfig(**changes)
+    return TrackingController(cfg, PhysicsConfig())
+
+
+def test_velocity_gate_turns_in_place_beyond_e_delta_c():
+    # p_ref 5 cm away at a bearing of 0.3 rad > e_delta_c = 0.1: no common speed, only a turn
+    left, right, _ = _controller(los_guidance=False)(_obs(0.05 * math.cos(0.3),
+                                                          0.05 * math.sin(0.3), seg=0.3))
+    assert left == pytest.approx(-right) and right > 0
+    # at 0.05 rad the gate is open: both wheels forward
+    left, right, _ = _controller(los_guidance=False)(_obs(0.05, 0.05 * math.tan(0.05)))
+    assert left > 0 and right > 0
+
+
+def test_backward_branch_negates_velocity():
+    # p_ref 4 cm behind on a segment pointing backwards (sawtooth return): both wheels reverse
+    ctrl = _controller()
+    left, right, _ = ctrl(_obs(-0.04, 0.0, seg=math.pi))
+    assert ctrl.backward and left < 0 and right < 0
+    # paper mode from the bearing alone: same decision
+    ctrl = TrackingController(ControllerConfig.paper(), PhysicsConfig())
+    left, right, _ = ctrl(_obs(-0.04, 0.0, seg=math.pi))
+    assert ctrl.backward and left < 0 and right < 0
+
+
+def test_pause_holds_still_near_p_ref():
+    ctrl = _controller()
+    left, right, _ = ctrl(_obs(0.005, 0.0, pause=True))  # within the 15 mm hold radius
+    assert left == pytest.approx(0.0, abs=1e-9) and right == pytest.approx(0.0, abs=1e-9)
+
+
+def test_anti_windup_integrator_stops_at_saturation():
+    pid = PID(1.0, 10.0, 0.0, dt=0.02, u_min=-1.0, u_max=1.0)
+    for _ in range(200):
+        assert pid(5.0) == 1.0  # saturated
+    assert pid.i_term <= 1.0 + 1e-9  # it only grew until the output saturated
+    # the error reverses: the output leaves saturation at once instead of unwinding for seconds
+    assert pid(-0.5) < 1.0
+
+
+def test_derivative_filter_first_order_response():
+    dt, tau, kd = 0.02, 0.05, 0.1
+    pid = PID(0.0, 0.0, kd, dt=dt, d_tau=tau)
+    pid(0.0)
+    u1 = pid(1.0)  # step of 1: raw derivative 1 / dt = 50; filtered by alpha = dt / (tau + dt)
+    alpha = dt / (tau + dt)
+    assert u1 == pytest.approx(alpha * kd / dt)
+    u2 = pid(1.0)  # raw derivative now 0: the filtered term decays by (1 - alpha)
+    assert u2 == pytest.approx((1 - alpha) * u1)
+
+
+def test_policy_predict_batch_and_agent_throttle():
+    pol = PIDPolicy(PhysicsConfig(), adhesion_agent=True)
+    batch = np.stack([_obs(0.02, 0.0), _obs(0.02, 0.0)])
+    batch[:, O.FORCE_REF] = 36.0
+    batch[:, O.FORCE] = 36.0
+    batch[:, O.THROTTLE] = (36.0 / 70.0) ** (2 / 3)
+    actions, state = pol.predict(batch, episode_start=np.array([True, True]))
+    assert actions.shape == (2, 3) and state is None
+    # at F_VA = F_ref the adhesion PI holds the steady throttle, mapped to [-1, 1]
+    assert actions[0, 2] == pytest.approx(2 * (36.0 / 70.0) ** (2 / 3) - 1, abs=1e-3)
