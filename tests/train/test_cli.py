@@ -1,0 +1,96 @@
+"""The command line: evaluate writes valid records; train, save/load and resume work."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from train.__main__ import main
+from train.evaluate import make_env
+from train.policies import load_model
+
+API_METRICS = ("success", "termination_reason", "completion_time_s", "max_cross_track_scan_mm",
+               "rms_cross_track_scan_mm", "max_tracking_error_mm", "max_abs_heading_scan_rad",
+               "mean_adhesion_ref_N", "max_abs_force_error_N", "mean_throttle", "peak_throttle",
+               "mean_speed_scan_mps", "coverage", "energy_J")
+
+
+def test_evaluate_pid_writes_valid_results(tmp_path, capsys):
+    main(["evaluate", "--policy", "pid", "--scenario", "paper-sawtooth-ceiling", "--episodes",
+          "2", "--seed", "3", "--out", str(tmp_path), "--env", "area_length=0.2"])
+    records = json.loads((tmp_path / "results.json").read_text())
+    assert [r["seed"] for r in records] == [3, 4]
+    for r in records:
+        assert r["policy"] == "pid" and r["scenario"] == "paper-sawtooth-ceiling"
+        for key in API_METRICS:
+            assert key in r["metrics"], key
+        assert r["metrics"]["success"] is True
+    out = capsys.readouterr().out
+    assert "paper-sawtooth-ceiling" in out and "| max cross-track on scan [mm] |" in out
+    assert (tmp_path / "results.csv").read_text().count("\n") == 3
+
+
+def test_evaluate_is_deterministic(tmp_path):
+    for d in ("a", "b"):
+        main(["evaluate", "--policy", "pid", "--scenario", "paper-pulse-floor", "--episodes", "1",
+              "--out", str(tmp_path / d), "--env", "area_length=0.5", "--env", "area_width=0.3"])
+    a = json.loads((tmp_path / "a" / "results.json").read_text())
+    b = json.loads((tmp_path / "b" / "results.json").read_text())
+    assert a == b
+
+
+def test_bad_arguments_are_named(capsys):
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--policy", "pid", "--scenario", "paper-sawtooth-celing"])
+    assert "paper-sawtooth-ceiling" in capsys.readouterr().err  # the suggestion
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--policy", "pid", "--episodes", "0"])
+    assert "--episodes" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "residual"])
+def test_train_smoke_then_save_load_same_actions(tmp_path, tiny_hp, algo):
+    cmd = [sys.executable, "-m", "train", "train", "--algo", algo, "--timesteps", "256",
+           "--hyperparams", tiny_hp(algo), "--out", str(tmp_path), "--name", "run",
+           "--eval-freq", "0", "--checkpoint-freq", "128", "--no-progress",
+           "--scenario", "paper-sawtooth-ceiling"]
+    subprocess.run(cmd, check=True, capture_output=True, timeout=300)
+    run = tmp_path / "run"
+    for name in ("model.zip", "model.vecnormalize.pkl", "model.json", "config.json",
+                 "command.txt", "checkpoints/last.zip"):
+        assert (run / name).is_file(), name
+    record = json.loads((run / "model.json").read_text())
+    assert record["timesteps"] >= 256 and record["algo"] == algo
+    assert "torch" in record["versions"] and record["versions"]["cpus"] >= 1
+    env = make_env("paper-sawtooth-ceiling")
+    p1, p2 = load_model(run / "model.zip", env), load_model(run / "model.zip", env)
+    obs, _ = env.reset(seed=0)
+    a1, _ = p1.predict(obs, episode_start=np.array([True]))
+    a2, _ = p2.predict(obs, episode_start=np.array([True]))
+    assert np.array_equal(a1, a2) and a1.shape == (2,)
+
+
+def test_resume_continues_the_timestep_count(tmp_path, tiny_hp):
+    base = ["train", "--algo", "ppo", "--hyperparams", tiny_hp("ppo"), "--out", str(tmp_path),
+            "--name", "run", "--eval-freq", "0", "--checkpoint-freq", "64", "--no-progress",
+            "--scenario", "paper-pulse-floor"]
+    main(base + ["--timesteps", "128"])
+    first = json.loads((tmp_path / "run" / "model.json").read_text())["timesteps"]
+    main(["train", "--resume", str(tmp_path / "run"), "--timesteps", "256", "--no-progress"])
+    second = json.loads((tmp_path / "run" / "model.json").read_text())["timesteps"]
+    assert first == 128 and second == 256
+
+
+def test_mismatched_model_is_a_clear_error(tmp_path, tiny_hp):
+    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
+          "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
+          "--scenario", "paper-sawtooth-ceiling"])
+    agent_env = make_env("paper-sawtooth-ceiling", adhesion="agent")  # 3 actions, not 2
+    with pytest.raises(ValueError, match="acts with shape"):
+        load_model(tmp_path / "run" / "model.zip", agent_env)
+    bad = tmp_path / "corrupt.zip"
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match="cannot load model"):
+        load_model(bad, make_env("paper-sawtooth-ceiling"))
