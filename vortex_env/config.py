@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -80,6 +82,29 @@ def from_dict(cls: type[T], data: Mapping[str, Any] | None, *, kind: str | None 
                 value = from_dict(type(sub), value, kind=f"{key} field")
         kwargs[key] = value
     return cls(**kwargs)
+
+
+def load_file(path: str | Path) -> dict[str, Any]:
+    """Plain data from a ``.yaml``/``.yml`` or ``.json`` file (YAML read with ``safe_load``)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"config file {str(path)!r} does not exist")
+    text = path.read_text()
+    if path.suffix in (".yaml", ".yml"):
+        import yaml
+
+        data = yaml.safe_load(text)
+    elif path.suffix == ".json":
+        data = json.loads(text)
+    else:
+        raise ValueError(f"config file {str(path)!r}: suffix {path.suffix!r} is not one of "
+                         "['.yaml', '.yml', '.json']")
+    if data is None:
+        return {}
+    if not isinstance(data, Mapping):
+        raise ValueError(f"config file {str(path)!r} must hold a mapping, not "
+                         f"{type(data).__name__}")
+    return dict(data)
 
 
 def replace(obj: T, **changes: Any) -> T:
@@ -323,3 +348,8 @@ class PhysicsConfig:
     def from_dict(cls, data: Mapping[str, Any] | None) -> PhysicsConfig:
         """Build from nested plain data; unknown keys raise with a suggestion."""
         return from_dict(cls, data)
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> PhysicsConfig:
+        """Build from a YAML or JSON file of nested plain data, validated like ``from_dict``."""
+        return from_dict(cls, load_file(path))

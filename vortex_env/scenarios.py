@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
-from vortex_env.config import check_choice, check_range, from_dict, unknown_key_error
+from vortex_env.config import check_choice, check_range, from_dict, load_file, unknown_key_error
 
 PATH_KINDS = ("sawtooth", "pulse")
 ADHESION_MODES = ("auto", "agent")
@@ -84,7 +85,22 @@ class ScenarioConfig:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> ScenarioConfig:
         """Build from plain data; unknown keys raise with a suggestion."""
+        data = dict(data)
+        for key in ("area_origin",):
+            if key in data and isinstance(data[key], list):
+                data[key] = tuple(data[key])
+        if "obstacles" in data:
+            data["obstacles"] = tuple(data["obstacles"] or ())
         return from_dict(cls, data, kind="scenario field")
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> ScenarioConfig:
+        """Build from a YAML or JSON file; a ``base`` key names a preset the rest overrides."""
+        data = load_file(path)
+        base = data.pop("base", None)
+        if base is not None:
+            return resolve_scenario(base, data)
+        return cls.from_dict(data)
 
 
 _SAWTOOTH_PAPER = dict(
@@ -132,6 +148,8 @@ def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | 
             raise unknown_key_error("scenario field", key, valid)
     data = {k: getattr(base, k) for k in valid}
     data.update(overrides)
+    if isinstance(data.get("area_origin"), list):
+        data["area_origin"] = tuple(data["area_origin"])
     if "obstacles" in overrides and overrides["obstacles"] is not None:
         data["obstacles"] = tuple(dict(o) if isinstance(o, Mapping) else o
                                   for o in overrides["obstacles"])
