@@ -23,7 +23,7 @@ def test_direction_filter_paper_and_hysteresis():
     half = math.pi / 2
     assert direction_filter(half + 0.01, False, "paper", 0.35) is True  # Eq. 5: backwards
     assert direction_filter(half - 0.01, True, "paper", 0.35) is False
-    # hysteresis: forward stays forward up to pi/2 + 0.35, backward stays backward down to pi/2 - 0.35
+    # hysteresis: forward holds up to pi/2 + 0.35; backward holds down to pi/2 - 0.35
     assert direction_filter(half + 0.30, False, "hysteresis", 0.35) is False
     assert direction_filter(half + 0.40, False, "hysteresis", 0.35) is True
     assert direction_filter(half - 0.30, True, "hysteresis", 0.35) is True

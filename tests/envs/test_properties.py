@@ -1,0 +1,79 @@
+"""Property tests: valid configs and any actions give bounded observations and finite rewards;
+invalid configs always raise ValueError, never anything else."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+SETTINGS = settings(max_examples=12, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def valid_kwargs(draw):
+    zeta = draw(st.sampled_from([0.05, 0.1, 0.2, 0.3]))
+    n = draw(st.integers(1, 3))
+    kw = {
+        "scenario": draw(st.sampled_from(["paper-sawtooth-ceiling", "paper-pulse-floor",
+                                          "wall-sawtooth", "wall-pulse"])),
+        "inclination_deg": draw(st.floats(0.0, 180.0)),
+        "area_yaw_deg": draw(st.floats(-180.0, 180.0)),
+        "area_length": draw(st.floats(0.2, 1.5)),
+        "area_width": zeta * n,
+        "zeta": zeta,
+        "p_offset": draw(st.floats(0.125, 0.4)),
+        "s_offset": draw(st.floats(0.25, 0.5)),
+        "tether": draw(st.sampled_from(["none", "lumped", "chain"])),
+        "randomize": draw(st.booleans()),
+        "reference": draw(st.sampled_from(["time", "progress"])),
+    }
+    if draw(st.booleans()):  # one obstacle 0.5 m below the area (area frame), off every waypoint
+        yaw = math.radians(kw["area_yaw_deg"])
+        lx, ly = kw["area_length"] / 2, -0.5
+        center = (math.cos(yaw) * lx - math.sin(yaw) * ly, math.sin(yaw) * lx + math.cos(yaw) * ly)
+        kw["obstacles"] = [{"type": "circle", "center": center, "radius": 0.05}]
+    return kw
+
+
+@SETTINGS
+@given(kw=valid_kwargs(), actions=st.lists(
+    st.tuples(st.floats(-3, 3), st.floats(-3, 3)), min_size=5, max_size=40),
+    seed=st.integers(0, 2**16))
+def test_valid_configs_and_actions_stay_bounded(kw, actions, seed):
+    env = gym.make("vortex_env:VortexSawtooth-v0", **kw)
+    obs, _ = env.reset(seed=seed)
+    assert env.observation_space.contains(obs)
+    for a in actions:
+        obs, r, term, trunc, info = env.step(np.array(a, dtype=np.float32))
+        assert env.observation_space.contains(obs)
+        assert math.isfinite(r) and all(math.isfinite(v) for v in info["rewards"].values())
+        if term or trunc:
+            obs, _ = env.reset()
+
+
+INVALID = [
+    {"inclination_deg": -1.0}, {"inclination_deg": 180.5}, {"inclination_deg": float("nan")},
+    {"zeta": 0.0}, {"zeta": 0.5, "area_width": 0.1}, {"area_width": 0.12, "zeta": 0.05},
+    {"area_length": -0.6}, {"p_offset": 0.05}, {"s_offset": 0.1}, {"tether": "rope"},
+    {"adhesion": "manual"}, {"reference": "space"}, {"v_scan": 0.0}, {"pause": 0.01},
+    {"randomize": "yes"}, {"obstacles": [{"type": "star"}]}, {"obstacles": "rock"},
+    {"obstacles": [{"type": "circle", "center": (0.0, 0.025), "radius": 0.05}]},  # on A1
+    {"inclinaton_deg": 90}, {"scenario": "moon"}, {"area_origin": (0.0,)},
+    {"physics": {"robot": {"mass": 0}}}, {"reward": {"tracking": -1}}, {"task": {"lost": 1}},
+]
+
+
+@SETTINGS
+@given(bad=st.sampled_from(INVALID), good=valid_kwargs())
+def test_invalid_configs_raise_value_error(bad, good):
+    kw = {**good, **bad}
+    if "area_width" not in bad and "zeta" in bad:
+        kw.pop("area_width")
+    try:
+        gym.make("vortex_env:VortexSawtooth-v0", **kw).reset(seed=0)
+    except ValueError:
+        return
+    raise AssertionError(f"no ValueError for {bad}")
