@@ -43,3 +43,19 @@ def test_reward_is_weighted_sum_of_terms():
     cfg = env.unwrapped.reward_cfg
     assert r == sum(getattr(cfg, k) * v for k, v in info["rewards"].items())
     assert O.SIZE == env.observation_space.shape[0]
+
+
+def test_progress_reference_waits_for_the_robot():
+    env = gym.make("vortex_env:VortexSawtooth-v0", reference="progress", noise=False)
+    env.reset(seed=0)
+    for _ in range(200):
+        env.step(np.zeros(2, dtype=np.float32))
+    task = env.unwrapped.task
+    pause = int(round(1.0 / 0.02))  # the 1 s pause at A1'' is held for its duration
+    # standing still, p_ref only runs ahead to the reach radius (2 cm at 1.2 mm per point)
+    assert pause <= task.idx <= pause + int(0.02 / (0.06 * 0.02)) + 2
+    timed = gym.make("vortex_env:VortexSawtooth-v0", noise=False)
+    timed.reset(seed=0)
+    for _ in range(200):
+        timed.step(np.zeros(2, dtype=np.float32))
+    assert timed.unwrapped.task.idx == 200
