@@ -86,3 +86,19 @@ def test_wheel_loads_sum_and_transfer_on_wall():
     d = R.mass * G * R.com_height / (4 * R.wheel_a)
     assert loads[0] == pytest.approx(w.normal_force / 4 - d, rel=1e-3)
     assert loads[2] == pytest.approx(w.normal_force / 4 + d, rel=1e-3)
+
+
+def test_turning_on_a_wall_costs_down_slope_slip():
+    """SPEC §6: a skidding turn uses the friction that holds the robot up; the prototype lost
+    about 0.1 m of height per radian of in-place yaw on a vertical wall, whatever the turn rate
+    (Coulomb friction is rate-independent)."""
+    fc = critical_force(R.mass, R.mu_static, math.pi / 2)
+    slips = []
+    for frac in (0.2, 1.0):
+        w, thr = make_world(90, 1.66 * fc)
+        while w.robot.yaw < 0.5:
+            w.step(-frac, frac, thr)
+        slips.append(-w.robot.position[1] / w.robot.yaw)  # [m per rad]
+    for s in slips:
+        assert 0.05 < s < 0.15
+    assert slips[0] == pytest.approx(slips[1], rel=0.1)
