@@ -102,6 +102,10 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("compare", help="several policies on the same seeds, one table")
     c.add_argument("--policies", nargs="+", required=True, help="'pid', 'pid-paper', model files")
     _add_eval_args(c, many=True)
+
+    from train.sweep import add_arguments as add_sweep_arguments
+
+    add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray"))
     return p
 
 
@@ -162,6 +166,10 @@ def main(argv: list[str] | None = None) -> int:
         cmd_evaluate([a.policy], a, paper_tables=True)
     elif a.command == "compare":
         cmd_evaluate(a.policies, a, paper_tables=False)
+    elif a.command == "sweep":
+        from train.sweep import cli as sweep_cli
+
+        return sweep_cli(a, p, argv)
     elif a.command == "train":
         from train.training import TrainArgs, train
 

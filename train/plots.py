@@ -1,4 +1,8 @@
-"""Figures with matplotlib (Agg): learning curves and the paper's Fig. 7/8 layout for any policy."""
+"""Figures with matplotlib (Agg): learning curves and the paper's Fig. 7/8 layout for any policy.
+
+Every figure is saved at exactly ``figsize * dpi`` pixels (no ``bbox_inches="tight"``; the layout
+engine fits the axes inside the figure instead).
+"""
 
 from __future__ import annotations
 
@@ -6,6 +10,15 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+
+#: size of the learning-curve figure and of the paper figure [in]
+LEARNING_FIGSIZE = (6.4, 3.8)
+PAPER_FIGSIZE = (10.0, 8.0)
+#: below this height/width ratio of the path's bounding box the x-y plot is stretched in y
+#: (a sawtooth strip of 1.5 x 0.05 m would otherwise be a line) [-]
+MIN_EQUAL_ASPECT = 0.15
+#: colour of the reference curves and the shading of scan intervals
+REF_COLOUR, SCAN_SHADE = "0.15", "#dbe8f7"
 
 
 def _plt():
@@ -17,66 +30,130 @@ def _plt():
     return plt
 
 
+def _save(fig, path: str | Path, dpi: int) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)  # no bbox_inches="tight": pixels = figsize * dpi
+    _plt().close(fig)
+    return path
+
+
 def learning_curve(timesteps: np.ndarray, returns: np.ndarray, pid_level: float | None,
                    path: str | Path, dpi: int = 100) -> Path:
     """Evaluation return against training steps (mean ± std over episodes), PID level dashed."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    r = np.atleast_2d(np.asarray(returns, dtype=float))
+    fig, ax = plt.subplots(figsize=LEARNING_FIGSIZE, layout="constrained")
+    t = np.asarray(timesteps, dtype=float)
+    r = np.asarray(returns, dtype=float)
+    if r.ndim == 1:
+        r = r[:, None]
     mean, std = r.mean(axis=1), r.std(axis=1)
-    ax.plot(timesteps, mean, label="PPO (evaluation)")
-    ax.fill_between(timesteps, mean - std, mean + std, alpha=0.2)
+    ax.plot(t, mean, color="C0", marker="o", ms=3, label="PPO (evaluation mean ± std)")
+    ax.fill_between(t, mean - std, mean + std, color="C0", alpha=0.2, lw=0)
     if pid_level is not None:
-        ax.axhline(pid_level, color="k", ls="--", label="PID (same scenarios)")
+        ax.axhline(pid_level, color="k", ls="--", lw=1.2, label="PID (same scenarios)")
     ax.set_xlabel("environment steps")
     ax.set_ylabel("episode return")
-    ax.legend()
+    ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 4))
+    ax.legend(loc="lower right", fontsize=9)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
+    return _save(fig, path, dpi)
+
+
+def _scan_spans(t: np.ndarray, scan: np.ndarray) -> list[tuple[float, float]]:
+    """Time intervals [s] where ``scan`` is True."""
+    if not len(t):
+        return []
+    s = np.asarray(scan, dtype=bool).astype(np.int8)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], s, [0]])))
+    return [(float(t[a]), float(t[min(b, len(t)) - 1])) for a, b in zip(edges[::2], edges[1::2],
+                                                                         strict=True)]
+
+
+def _summary(tr) -> str:
+    """Short metrics of a trace for its legend label."""
+    scan = tr.array("scan").astype(bool)
+    ct = tr.array("cross_track_error")
+    if scan.any():
+        return f"max cross-track on scan {1000 * ct[scan].max():.1f} mm"
+    return f"max cross-track {1000 * ct.max():.1f} mm"
 
 
 def paper_figure(traces: Mapping[str, object], scenario: str, path: str | Path,
                  dpi: int = 100) -> Path:
     """Fig. 7/8 layout: path in x-y (reference vs actual), and the time responses of heading
     error, speed with v_ref, F_VA with F_ref, and throttle. ``traces``: policy name -> Trace
-    (several policies are overlaid)."""
+    (several policies are overlaid). Scan intervals (of the first trace) are shaded."""
     plt = _plt()
-    fig = plt.figure(figsize=(10, 6.5))
-    gs = fig.add_gridspec(4, 2, width_ratios=(1.1, 1.0))
-    ax_xy = fig.add_subplot(gs[:, 0])
-    axes = [fig.add_subplot(gs[i, 1]) for i in range(4)]
+    fig = plt.figure(figsize=PAPER_FIGSIZE, layout="constrained")
+    gs = fig.add_gridspec(3, 2, height_ratios=(1.15, 1.0, 1.0))
+    ax_xy = fig.add_subplot(gs[0, :])
+    ax_e = fig.add_subplot(gs[1, 0])
+    ax_v = fig.add_subplot(gs[1, 1], sharex=ax_e)
+    ax_f = fig.add_subplot(gs[2, 0], sharex=ax_e)
+    ax_t = fig.add_subplot(gs[2, 1], sharex=ax_e)
+    times = [ax_e, ax_v, ax_f, ax_t]
+    several = len(traces) > 1
+    lw = 0.8 if several else 0.9
     for k, (name, tr) in enumerate(traces.items()):
+        colour = f"C{k}"
         t = tr.array("time")
         if k == 0:
-            ax_xy.plot(tr.array("ref_x"), tr.array("ref_y"), "k--", lw=1, label="reference")
-            axes[1].plot(t, tr.array("v_ref"), "k--", lw=1, label="v_ref")
-            axes[2].plot(t, tr.array("adhesion_ref"), "k--", lw=1, label="F_ref")
-        ax_xy.plot(tr.array("x"), tr.array("y"), lw=1.2, label=name)
-        axes[0].plot(t, tr.array("heading_error"), lw=0.8, label=name)
-        axes[1].plot(t, np.abs(tr.array("speed")), lw=0.8, label=name)
-        axes[2].plot(t, tr.array("adhesion_force"), lw=0.8, label=f"F_VA {name}")
-        axes[3].plot(t, tr.array("throttle"), lw=0.8, label=name)
-    ax_xy.set_aspect("equal", adjustable="datalim")
+            for a, b in _scan_spans(t, tr.array("scan")):
+                for ax in times:
+                    ax.axvspan(a, b, color=SCAN_SHADE, lw=0, zorder=0)
+            ax_xy.plot(tr.array("ref_x"), tr.array("ref_y"), color=REF_COLOUR, ls="--", lw=1.0,
+                       label="reference", zorder=3)
+            ax_xy.plot(tr.array("ref_x")[:1], tr.array("ref_y")[:1], "o", color=REF_COLOUR,
+                       ms=5, mfc="white", zorder=4, label="start")
+            ax_v.plot(t, tr.array("v_ref"), color=REF_COLOUR, lw=1.0, label="v_ref", zorder=3)
+            ax_f.plot(t, tr.array("adhesion_ref"), color=REF_COLOUR, lw=0.7, label="F_ref",
+                      zorder=1)
+        label = f"{name} ({_summary(tr)})"
+        ax_xy.plot(tr.array("x"), tr.array("y"), color=colour, lw=1.3, label=label, zorder=2)
+        ax_e.plot(t, tr.array("heading_error"), color=colour, lw=lw, label=name)
+        ax_v.plot(t, np.abs(tr.array("speed")), color=colour, lw=lw, label=f"|v| {name}")
+        ax_f.plot(t, tr.array("adhesion_force"), color=colour, lw=0.7, alpha=0.8,
+                  label=f"F_VA {name}", zorder=2)
+        ax_t.plot(t, tr.array("throttle"), color=colour, lw=lw, label=name)
+    _xy_limits(ax_xy, traces)
     ax_xy.set_xlabel("x [m]")
     ax_xy.set_ylabel("y [m]")
-    ax_xy.set_title(scenario)
-    ax_xy.legend(fontsize=8)
+    fig.suptitle(f"{scenario}: " + " vs ".join(traces), fontsize=12)
+    ax_xy.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3,
+                 frameon=False)
     ax_xy.grid(alpha=0.3)
-    for ax, label in zip(axes, ("e_δ [rad]", "|v| [m/s]", "F [N]", "throttle [-]")):
-        ax.set_ylabel(label)
+    for ax, title, ylabel in ((ax_e, "heading error", "e_δ [rad]"),
+                              (ax_v, "speed", "v [m/s]"),
+                              (ax_f, "adhesion force", "F [N]"),
+                              (ax_t, "throttle", "T [-]")):
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
-    axes[-1].set_xlabel("time [s]")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
-    return path
+        ax.margins(x=0.01)
+        if ax is not ax_e or several:
+            ax.legend(fontsize=7, loc="upper right", framealpha=0.9)
+    for ax in (ax_f, ax_t):
+        ax.set_xlabel("time [s]  (shaded: scan segments)")
+    return _save(fig, path, dpi)
+
+
+def _xy_limits(ax, traces: Mapping[str, object]) -> None:
+    """Equal axes, unless the path is a thin strip: then y is stretched and the title says so."""
+    xs = np.concatenate([np.r_[tr.array("x"), tr.array("ref_x")] for tr in traces.values()])
+    ys = np.concatenate([np.r_[tr.array("y"), tr.array("ref_y")] for tr in traces.values()])
+    x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
+    dx, dy = max(x1 - x0, 1e-6), max(y1 - y0, 1e-6)
+    if dy / dx >= MIN_EQUAL_ASPECT:
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_xlim(x0 - 0.04 * dx, x1 + 0.04 * dx)
+        ax.set_ylim(y0 - 0.08 * dy, y1 + 0.08 * dy)
+    else:
+        pad = 0.35 * dy + 0.005
+        ax.set_xlim(x0 - 0.03 * dx, x1 + 0.03 * dx)
+        ax.set_ylim(y0 - pad, y1 + pad)
+        ax.text(0.005, 0.03, "y axis stretched (not to scale)", transform=ax.transAxes,
+                fontsize=7, color="0.4")
 
 
 def paper_figures(all_traces: Mapping[tuple[str, str], Sequence], out: str | Path,

@@ -107,7 +107,10 @@ def make_policy_factory(spec: str):
     """``spec`` -> (name, factory(env) -> policy)."""
     if spec == "pid":
         return "pid", lambda env: PIDPolicy(env)
-    if spec == "pid-paper":
-        return "pid-paper", lambda env: PIDPolicy(env, ControllerConfig.paper())
+    if spec == "pid-paper":  # the paper's loop with the shipped (tuned) floor gains
+        from baselines.tuned import TUNED
+
+        cfg = ControllerConfig.paper(floor_gains=TUNED.floor_gains, wall_gains=TUNED.wall_gains)
+        return "pid-paper", lambda env: PIDPolicy(env, cfg)
     name = Path(spec).stem
     return name, lambda env: load_model(spec, env)
