@@ -6,7 +6,8 @@ keep long episodes (4000-7000 control steps at 50 Hz) practical:
 
 * a frame stride: only every ``stride``-th step is rendered and recorded, with
   ``stride = round(speedup * render_fps / fps)``; the default 25 fps at 2x real time renders every
-  4th step (a 83 s episode becomes a 42 s video of ~1000 frames, a few MB);
+  4th step (the 135 s paper-pulse-floor episode becomes a 68 s video of ~1700 frames, ~1.2 MB,
+  recorded in ~10 s);
 * frames are streamed to moviepy's ffmpeg writer as they come instead of being held in memory
   until the episode ends (``RecordVideo`` keeps every frame: 1 MB each at 600 x 600).
 

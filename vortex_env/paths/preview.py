@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from .coverage import CoveragePath
+from .coverage import DETOUR_SEPARATOR, CoveragePath
 from .obstacles import parse_obstacles
 from .trajectory import LABEL_PAUSE, LABEL_SCAN, Trajectory
 
@@ -23,6 +23,10 @@ CONTOUR_CELLS_PER_METRE = 200
 POINT_SIZE, NAME_FONTSIZE = 2.0, 6
 #: opacity of the trajectory points drawn under the segments [-]
 TRAJECTORY_ALPHA = 0.4
+#: size of a figure made by ``plot_path`` itself [in]
+PREVIEW_FIGSIZE = (8.0, 4.0)
+#: waypoint names containing this are intermediate detour vertices (left unlabelled)
+DETOUR_MARK = DETOUR_SEPARATOR
 
 
 def plot_path(path: CoveragePath, ax: Any = None, trajectory: Trajectory | None = None) -> Any:
@@ -32,7 +36,7 @@ def plot_path(path: CoveragePath, ax: Any = None, trajectory: Trajectory | None 
     import matplotlib.pyplot as plt
 
     if ax is None:
-        _, ax = plt.subplots()
+        _, ax = plt.subplots(figsize=PREVIEW_FIGSIZE, layout="constrained")
     area = np.vstack([path.corners, path.corners[:1]])
     ax.plot(area[:, 0], area[:, 1], color="0.6", linestyle="--", linewidth=OTHER_LINEWIDTH,
             label="scan area")
@@ -59,6 +63,8 @@ def plot_path(path: CoveragePath, ax: Any = None, trajectory: Trajectory | None 
         seen.add(label)
     ax.plot(path.waypoints[:, 0], path.waypoints[:, 1], "k.", markersize=3)
     for (x, y), name in zip(path.waypoints, path.names, strict=True):
+        if DETOUR_MARK in name:
+            continue  # intermediate detour vertices: unnamed, they would overlap
         ax.annotate(name, (x, y), fontsize=NAME_FONTSIZE, xytext=(2, 2),
                     textcoords="offset points")
     if trajectory is not None:
@@ -70,5 +76,7 @@ def plot_path(path: CoveragePath, ax: Any = None, trajectory: Trajectory | None 
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(f"{path.pattern} path: {path.length:g} × {path.width:g} m, zeta {path.zeta:g} m")
-    ax.legend(fontsize=NAME_FONTSIZE, loc="best")
+    # outside the axes: inside, it hides the end of a thin strip such as the paper's sawtooth
+    ax.legend(fontsize=NAME_FONTSIZE, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+              borderaxespad=0.0)
     return ax
