@@ -57,7 +57,8 @@ def test_valid_configs_and_actions_stay_bounded(kw, actions, seed):
 INVALID = [
     {"inclination_deg": -1.0}, {"inclination_deg": 180.5}, {"inclination_deg": float("nan")},
     {"zeta": 0.0}, {"zeta": 0.5, "area_width": 0.1}, {"area_width": 0.12, "zeta": 0.05},
-    {"area_length": -0.6}, {"p_offset": 0.05}, {"s_offset": 0.1}, {"tether": "rope"},
+    {"area_length": -0.6}, {"p_offset": 0.05}, {"s_offset": 0.1, "scenario": "wall-sawtooth"},
+    {"tether": "rope"},
     {"adhesion": "manual"}, {"reference": "space"}, {"v_scan": 0.0}, {"pause": 0.01},
     {"randomize": "yes"}, {"obstacles": [{"type": "star"}]}, {"obstacles": "rock"},
     {"obstacles": [{"type": "circle", "center": (0.0, 0.025), "radius": 0.05}]},  # on A1
