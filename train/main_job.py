@@ -49,7 +49,7 @@ def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "r
     episodes = 1 if quick else 3
     t0 = time.time()
     args = TrainArgs(algo="ppo", timesteps=steps, scenarios=DEFAULT_MIX, out=str(out_dir),
-                     name="ppo", eval_freq=0 if quick else 50_000,
+                     name="ppo", eval_freq=steps // 2 if quick else 50_000,
                      checkpoint_freq=0 if quick else 50_000, eval_episodes=1)
     run = train(args, argv or [])
     train_time = time.time() - t0
