@@ -13,6 +13,6 @@ def test_ci_runs_the_readme_test_command():
     assert len(commands) == 2, "the quick start has exactly two commands"
     assert commands[1].endswith("python -m pytest")
     assert commands[1] in ci.splitlines()
-    assert commands[0].startswith(commands[1].rsplit("&&", 1)[0].strip())
-    assert "-c constraints.txt" in commands[0]
+    assert commands[0].endswith("python -m train")
+    assert all("pip install -c constraints.txt -e " in c for c in commands)
     assert "torch==2.13.0" in (ROOT / "constraints.txt").read_text()

@@ -312,7 +312,8 @@ def validate_grid(data: Any, source: str = "grid") -> dict:
     from vortex_env.config import unknown_key_error
 
     if not isinstance(data, Mapping):
-        raise ValueError(f"{source}: expected a mapping at the top level, got {type(data).__name__}")
+        raise ValueError(f"{source}: expected a mapping at the top level, "
+                         f"got {type(data).__name__}")
     _check_keys(data, TOP_KEYS, f"key in {source}")
     learned = data.get("learned", "model")
     if learned not in LEARNED_MODES:
@@ -536,8 +537,8 @@ def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -
                 if not Path(spec).is_file():
                     hint = (f"; or train it with --learned train (budget "
                             f"{a['train']['timesteps']} steps)" if a["train"] else "")
-                    raise ValueError(f"{where}: model file {spec!r} does not exist (from "
-                                     f"{Path.cwd()}){hint}")
+                    raise ValueError(f"{where}: model file {spec!r} does not exist (relative "
+                                     f"to {Path.cwd()}){hint}")
                 source = {"kind": "model", "file": Path(spec).name, "sha256": model_digest(spec)}
             for scenario, env_kwargs, axes, seed in combos:
                 key = {"format": CELL_FORMAT, "policy": a["name"], "source": source,
@@ -878,7 +879,9 @@ def _run_trials(ray, trials: list[tuple[Trial, list[Cell]]], out: Path, argv: li
         payload = (res.metrics or {}).get("records_json")
         if res.error is not None or payload is None:
             failed += len(pending)
-            log(f"trial {tname} FAILED: {res.error or 'no final report (interrupted?)'}")
+            why = (f"FAILED: {res.error}" if res.error is not None else
+                   "did not finish (interrupted); run the sweep again to resume it")
+            log(f"trial {tname} {why}")
             continue
         got = json.loads(payload)
         for c in pending:
@@ -1028,11 +1031,14 @@ def summary_table(records: list[dict], metrics: list[str], order: list[str] | No
             f = fmts.get(m, "{:.3g}")
             if s["n"] == 0:
                 row.append("—")
-            elif s["n"] == 1:
-                row.append(f.format(s["mean"]))
-            else:
-                row.append(f"{f.format(s['mean'])} ± {f.format(s['std'])} "
-                           f"[{f.format(s['lo'])}, {f.format(s['hi'])}]")
+                continue
+            text = f.format(s["mean"])
+            if s["n"] > 1:
+                text += (f" ± {f.format(s['std'])} "
+                         f"[{f.format(s['lo'])}, {f.format(s['hi'])}]")
+            if s["n"] < len(recs):  # some episodes have no value (e.g. never on a scan line)
+                text += f" (n={s['n']})"
+            row.append(text)
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines)
 

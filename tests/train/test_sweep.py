@@ -1,0 +1,225 @@
+"""Sweeps: grid expansion, config hashing and validation (no Ray needed), then the tiny grid on a
+local Ray instance with 2 CPUs (skipped only if Ray is not installed)."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import pytest
+import yaml
+
+from train import sweep
+
+TINY = sweep.GRID_DIR / "tiny.yaml"
+
+
+def tiny() -> dict:
+    return yaml.safe_load(TINY.read_text())
+
+
+def plan_of(grid: dict, **kw) -> sweep.Plan:
+    return sweep.expand(sweep.validate_grid(grid), **kw)
+
+
+# ---------------------------------------------------------------------------- expansion
+
+def test_tiny_grid_expands_to_its_cells_and_one_trial():
+    plan = sweep.expand(sweep.load_grid("tiny"))
+    pid = [(c.scenario, c.seed) for c in plan.cells if c.policy == "pid"]
+    assert sorted(pid) == [("paper-pulse-floor", 0), ("paper-pulse-floor", 1),
+                           ("paper-sawtooth-ceiling", 0), ("paper-sawtooth-ceiling", 1)]
+    (trial,) = plan.trials.values()
+    assert trial.key["algo"] == "ppo" and trial.key["timesteps"] == 256
+    assert trial.key["hyperparams"]["n_steps"] == 128  # grid value over the default file's
+    assert [(c.policy, c.scenario, c.seed, c.kind) for c in trial.cells] == [
+        ("ppo", "paper-sawtooth-ceiling", 0, "train")]
+    assert len(plan.cells) == 5
+
+
+def test_axes_multiply_and_set_env_kwargs():
+    g = {"scenarios": ["wall-sawtooth", {"paper-pulse-floor": {"area_length": 0.5}}],
+         "inclinations": [None, 135], "area_yaws": [0, 90], "tethers": ["lumped", "chain"],
+         "seeds": {"start": 10, "count": 3}, "env_kwargs": {"noise": False},
+         "algorithms": ["pid", "pid-paper"]}
+    plan = plan_of(g, check_envs=False)
+    assert len(plan.cells) == 2 * 2 * 2 * 2 * 3 * 2
+    assert {c.seed for c in plan.cells} == {10, 11, 12}
+    c = next(c for c in plan.cells if c.scenario == "paper-pulse-floor"
+             and c.info["inclination_deg"] == 135 and c.info["tether"] == "chain")
+    assert c.env_kwargs["area_length"] == 0.5 and c.env_kwargs["noise"] is False
+    assert c.env_kwargs["inclination_deg"] == 135 and c.env_kwargs["tether"] == "chain"
+    preset = next(c for c in plan.cells if c.info["inclination_deg"] is None)
+    assert "inclination_deg" not in preset.env_kwargs  # null: the preset's own value
+    assert len({c.hash for c in plan.cells}) == len(plan.cells)
+
+
+def test_hyperparameter_grid_and_samples_expand_deterministically():
+    g = {"scenarios": ["wall-sawtooth"], "algorithms": [
+        {"algo": "ppo", "train": {"timesteps": 1000, "seeds": [0, 1],
+                                  "hyperparams": {"learning_rate": {"grid": ["1e-4", 3e-4]}}}},
+        {"algo": "residual", "train": {"timesteps": 1000, "num_samples": 3, "hyperparams": {
+            "clip_range": {"uniform": [0.1, 0.3]}, "n_epochs": {"choice": [5, 10]}}}}]}
+    plan = plan_of(g, check_envs=False)
+    ppo = [t for t in plan.trials.values() if t.key["algo"] == "ppo"]
+    res = [t for t in plan.trials.values() if t.key["algo"] == "residual"]
+    assert len(ppo) == 4 and len(res) == 3
+    assert sorted({t.hyperparams["learning_rate"] for t in ppo}) == [1e-4, 3e-4]
+    assert all(0.1 <= t.hyperparams["clip_range"] <= 0.3 for t in res)
+    assert len({t.label for t in res}) == 3  # a label per sampled point
+    again = plan_of(g, check_envs=False)
+    assert [t.hash for t in again.trials.values()] == [t.hash for t in plan.trials.values()]
+
+
+# ---------------------------------------------------------------------------- hashing
+
+def test_config_hash_is_stable_and_canonical():
+    cfg = {"scenario": "wall-pulse", "env_kwargs": {"inclination_deg": 135, "tether": "chain"},
+           "seed": 3, "net_arch": (64, 64)}
+    assert sweep.config_hash(cfg) == "eda9aa4cb2fedc40"  # a change here re-runs stored sweeps
+    same = {"seed": 3, "net_arch": [64, 64], "scenario": "wall-pulse",
+            "env_kwargs": {"tether": "chain", "inclination_deg": 135.0}}
+    assert sweep.config_hash(same) == sweep.config_hash(cfg)
+    assert sweep.config_hash({**cfg, "seed": 4}) != sweep.config_hash(cfg)
+
+
+def test_cell_hashes_follow_the_config_only():
+    a = plan_of(tiny(), check_envs=False)
+    assert [c.hash for c in plan_of(tiny(), check_envs=False).cells] == [c.hash for c in a.cells]
+    g = tiny()
+    g["algorithms"][1]["train"]["timesteps"] = 512  # another training config
+    b = plan_of(g, check_envs=False)
+    pid = lambda p: [c.hash for c in p.cells if c.policy == "pid"]  # noqa: E731
+    trained = lambda p: [c.hash for c in p.cells if c.kind == "train"]  # noqa: E731
+    assert pid(a) == pid(b) and trained(a) != trained(b)
+
+
+def test_model_cells_are_keyed_by_file_content(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "ppo_x.zip").write_bytes(b"one")
+    g = {"scenarios": ["wall-sawtooth"], "algorithms": [{"algo": "ppo", "model": "ppo_x.zip"}]}
+    h1 = [c.hash for c in plan_of(g, check_envs=False).cells]
+    (tmp_path / "ppo_x.json").write_text("{}")  # a sidecar is part of the policy
+    h2 = [c.hash for c in plan_of(g, check_envs=False).cells]
+    (tmp_path / "ppo_x.zip").write_bytes(b"two")
+    h3 = [c.hash for c in plan_of(g, check_envs=False).cells]
+    assert len({h1[0], h2[0], h3[0]}) == 3
+    (cell,) = plan_of(g, check_envs=False).cells
+    assert cell.kind == "model" and cell.policy == "ppo"
+
+
+# ---------------------------------------------------------------------------- validation
+
+def _with(**changes) -> dict:
+    g = tiny()
+    for path, value in changes.items():
+        node = g
+        *parents, last = path.split("__")
+        for p in parents:
+            node = node[int(p)] if p.isdigit() else node[p]
+        node[last] = value
+    return g
+
+
+@pytest.mark.parametrize("grid, words", [
+    ({**tiny(), "scenarioss": []}, ["'scenarioss'", "did you mean 'scenarios'"]),
+    ({**tiny(), "inclination": [90]}, ["'inclination'", "did you mean 'inclinations'"]),
+    (_with(algorithms__1__trian={}), ["'trian'", "did you mean 'train'"]),
+    (_with(algorithms__1__train__timestep=3), ["'timestep'", "did you mean 'timesteps'"]),
+    (_with(scenarios=["paper-sawtooth-cieling"]),
+     ["'paper-sawtooth-cieling'", "did you mean 'paper-sawtooth-ceiling'"]),
+    (_with(algorithms=["pid", "ppo2"]), ["algorithm", "'ppo2'", "did you mean 'ppo'"]),
+    (_with(algorithms__1__train__hyperparams={"learning_rat": 1e-3}),
+     ["'learning_rat'", "did you mean 'learning_rate'"]),
+    (_with(algorithms__1__train__hyperparams={"gamma": {"unifrom": [0.9, 0.99]}}),
+     ["'unifrom'", "did you mean 'uniform'"]),
+    (_with(tethers=["chian"]), ["'chian'", "did you mean 'chain'"]),
+    (_with(env_kwargs={"area_lenght": 0.2}), ["'area_lenght'", "did you mean 'area_length'"]),
+    (_with(seeds=[0, 0]), ["repeated seeds"]),
+    (_with(algorithms__1__train__timesteps=0), ["timesteps=0"]),
+    (_with(metrics=["sucess"]), ["'sucess'", "did you mean 'success'"]),
+    (_with(algorithms=["pid", "pid"]), ["appear twice"]),
+])
+def test_bad_grids_are_named(grid, words):
+    with pytest.raises(ValueError) as err:
+        sweep.validate_grid(grid, "g.yaml")
+    for w in words:
+        assert w in str(err.value)
+
+
+def test_bad_override_values_fail_before_running():
+    with pytest.raises(ValueError, match="inclination_deg"):
+        sweep.expand(sweep.validate_grid(_with(inclinations=[200])))
+
+
+def test_missing_model_file_is_named(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    grid = sweep.load_grid("paper_comparison")
+    with pytest.raises(ValueError, match=r"models/ppo_default\.zip.*does not exist"):
+        sweep.expand(grid)
+    trained = sweep.expand(grid, "train", check_envs=False)  # or train them with the budget
+    assert {t.key["algo"] for t in trained.trials.values()} == {"ppo", "residual"}
+    assert len(trained.cells) == 3 * 4 * 5
+
+
+def test_without_ray_the_error_says_how_to_install(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "ray", None)
+    with pytest.raises(sweep.RayMissing, match=r'pip install -e "\.\[sweep\]"'):
+        sweep.import_ray()
+
+
+def test_cli_dry_run(tmp_path, capsys):
+    from train.__main__ import main
+
+    assert main(["sweep", "--grid", "tiny", "--out", str(tmp_path), "--dry-run"]) == 0
+    assert "5 cells (0 done)" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["sweep", "--grid", "no-such-grid"])
+
+
+def test_stats_interval():
+    s = sweep.stats([1.0, 2.0, 3.0, None])
+    assert s["n"] == 3 and s["mean"] == 2.0 and s["std"] == 1.0
+    assert s["hi"] - s["mean"] == pytest.approx(4.303 / 3**0.5)
+
+
+# ---------------------------------------------------------------------------- on Ray
+
+def test_tiny_sweep_on_local_ray(tmp_path, capsys):
+    pytest.importorskip("ray", reason='Ray is an optional extra: pip install -e ".[sweep]"')
+    pytest.importorskip("ray.tune", reason='Ray Tune is missing: pip install -e ".[sweep]"')
+    from train.evaluate import evaluate
+    from train.policies import make_policy_factory
+
+    out = tmp_path / "tiny"
+    t0 = time.time()
+    res = sweep.run_sweep(TINY, out, num_cpus=2, verbose=0)
+    first_s = time.time() - t0
+    assert (res["executed"], res["failed"], res["cells"]) == (5, 0, 5)
+
+    plan = sweep.expand(sweep.load_grid(TINY))
+    records = json.loads((out / "results.json").read_text())
+    assert sorted(r["cell"]["hash"] for r in records) == sorted(c.hash for c in plan.cells)
+    for r in records:
+        assert {"policy", "scenario", "seed", "metrics", "cell"} <= set(r)
+    _, factory = make_policy_factory("pid")
+    for c in (c for c in plan.cells if c.policy == "pid"):
+        (rec,) = [r for r in records if r["cell"]["hash"] == c.hash]
+        fresh, _ = evaluate("pid", factory, c.scenario, 1, c.seed, c.env_kwargs)
+        assert rec["metrics"] == json.loads(json.dumps(fresh[0]["metrics"]))
+        assert (rec["policy"], rec["scenario"], rec["seed"]) == ("pid", c.scenario, c.seed)
+    (ppo,) = [r for r in records if r["policy"] == "ppo"]
+    assert (out / "runs" / ppo["cell"]["trial"] / "model.zip").is_file()
+    assert (out / "results.csv").is_file() and (out / "plots" / "success.png").is_file()
+    assert "| pid | paper-pulse-floor |" in (out / "summary.md").read_text()
+
+    cells = {p: p.stat().st_mtime_ns for p in (out / "cells").glob("*.json")}
+    assert len(cells) == 5
+    capsys.readouterr()
+    again = sweep.run_sweep(TINY, out, num_cpus=2, verbose=0)
+    assert again["executed"] == 0 and again["done_before"] == 5
+    assert {p: p.stat().st_mtime_ns for p in (out / "cells").glob("*.json")} == cells
+    assert "all 5 cells are done" in capsys.readouterr().err
+    assert first_s < 120
