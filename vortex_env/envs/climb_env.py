@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from array import array
 from collections.abc import Mapping
 from typing import Any
 
@@ -23,9 +24,10 @@ from vortex_env.config import (
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.randomize import sample_physics
-from vortex_env.envs.reward import reward_terms, weighted_sum
+from vortex_env.envs.reward import step_reward
 from vortex_env.envs.task import KIND_NAMES, PAUSE, SCAN, TRANSIT, CoverageTask
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
+from vortex_env.physics.robot import cp
 from vortex_env.physics.sensors import Sensors
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import make_tether
@@ -130,6 +132,7 @@ class VortexClimbEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
         lo, hi = O.bounds(self.task_cfg.obs_position_range)
         self.observation_space = spaces.Box(lo, hi, dtype=np.float32)
+        self._lookahead = tuple(int(k) for k in self.task_cfg.lookahead_steps[: O.N_LOOKAHEAD])
         self._renderer = None
         self.world: World | None = None
 
@@ -162,6 +165,11 @@ class VortexClimbEnv(gym.Env):
         self.tether_length = tc.length if tc.length is not None else far + tc.slack  # [m]
         d0 = wps[1] - wps[0]
         self.start_pose = (float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0]))
+        reach = math.hypot(wps[0, 0] - anchor[0], wps[0, 1] - anchor[1])
+        if sc.tether != "none" and self.tether_length < reach:
+            raise ValueError(f"tether.length={self.tether_length!r} m does not reach the start "
+                             f"{self.path.names[0]} ({reach:.3g} m from the anchor); allowed >= "
+                             f"{reach:.3g} m")
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -198,62 +206,98 @@ class VortexClimbEnv(gym.Env):
         self.task.reset()
         self.yaw0 = yaw0
         self.steps = 0
-        self.prev_action = np.zeros(self.action_space.shape, dtype=np.float32)
+        self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
+        # per-episode constants of the step
+        self._alpha = sc.alpha
+        self._gravity = cfg.sim.gravity
+        self._control_dt = cfg.sim.control_dt
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
         self._speed_meas = 0.0
         self.f_ref = self._measured_f_ref()
-        self._obs = self._observation()
-        info = self._info(None, {}, 0.0)
+        self._obs_list = self._observation_list()
+        state = _body_state(self.world.robot._cbody)
+        rx, ry = self.task.reference()
+        err = math.hypot(state[0] - rx, state[1] - ry)
+        info = self._info(None, {}, state, rx, ry, err,
+                          _heading_error(state[0], state[1], state[2], rx, ry, err))
         if sc.randomize:
             info["randomized"] = randomized
-        return self._obs.copy(), info
+        return self._obs, info
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float64)
+        # Speed (the benchmarks issue): the per-step work is plain Python on floats, the robot's
+        # state is read from Chipmunk once, and numpy is used only where an array is handed out;
+        # a Python call costs ~1k instructions, a numpy call ~3-8k, a float operation ~50.
+        if type(action) is np.ndarray and action.dtype.kind == "f":
+            a = action  # its tolist() gives the same doubles as a float64 copy's
+        else:
+            a = np.asarray(action, dtype=np.float64)
         if a.shape != self.action_space.shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action {a.tolist()} has a non-finite value")
-        a = np.clip(a, -1.0, 1.0)
+        act = a.tolist()
+        if not all(map(math.isfinite, act)):
+            raise ValueError(f"action {act} has a non-finite value")
+        act = [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
         if self.world is None:
             raise RuntimeError("call reset() before step()")
-        world, task, sc = self.world, self.task, self.scenario
-        if sc.adhesion == "agent":
-            self.throttle = 0.5 * (float(a[2]) + 1.0)
+        world, task = self.world, self.task
+        if self.scenario.adhesion == "agent":
+            self.throttle = 0.5 * (act[2] + 1.0)
         else:
             self.throttle = self.adhesion(self._reading.f_va, self.f_ref)
-        world.step(float(a[0]), float(a[1]), self.throttle)
+        world.step(act[0], act[1], self.throttle)
         self.steps += 1
-        reason = self._numerical_fault()
+        x, y, yaw, vx, vy, w = state = _body_state(world.robot._cbody)
+        reason = self._numerical_fault(state)
+        pos = (x, y)
         if reason is None:
-            pos = world.robot.position
             advanced = task.advance(pos)
             cov_gain = task.update_coverage(pos)
-            self._reading = self._read()
-            r = self._reading
-            dt = self.cfg.sim.control_dt
-            self._speed_meas = ((r.x - self._prev_xy[0]) * math.cos(r.yaw)
-                                + (r.y - self._prev_xy[1]) * math.sin(r.yaw)) / dt
+            self._reading = r = self.sensors.read(x, y, yaw, w, self._alpha, world.edf.force,
+                                                  self._gravity)
+            px, py = self._prev_xy
+            self._speed_meas = ((r.x - px) * math.cos(r.yaw)
+                                + (r.y - py) * math.sin(r.yaw)) / self._control_dt
             self._prev_xy = (r.x, r.y)
             self.f_ref = self._measured_f_ref()
-            self._obs = self._observation()
-            reason = self._termination(pos)
+            self._obs_list = self._observation_list()
         else:
             advanced, cov_gain = 0, 0.0
-        terms = reward_terms(
-            tracking_error=self._tracking_error(), heading_error=self._heading_error(),
-            scan=bool(task.scan[task.idx]), coverage_gain=cov_gain,
-            progress_gain=advanced / max(1, task.n - 1), action=a,
-            prev_action=self.prev_action, throttle=world.edf.throttle,
-            exponent=self.cfg.edf.exponent, termination_reason=reason, cfg=self.reward_cfg)
-        self.prev_action = a.astype(np.float32)
-        reward = weighted_sum(terms, self.reward_cfg)
+        idx = task.idx
+        rx, ry = task._px[idx], task._py[idx]  # p_ref
+        err = math.hypot(x - rx, y - ry)  # tracking error
+        if reason is None:
+            reason = self._termination(pos, yaw, err)
+        heading_error = _heading_error(x, y, yaw, rx, ry, err)
+        reward, terms = step_reward(  # = weighted_sum(reward_terms(...)) and the terms
+            err, heading_error, task._scan[task.idx], cov_gain,
+            advanced / max(1, task.n - 1), act, self._prev_action, world.edf.throttle,
+            self.cfg.edf.exponent, reason, self.reward_cfg)
+        self._prev_action = array("f", act).tolist()  # rounded to float32 as prev_action is
         truncated = reason is None and self.steps >= self.max_steps
-        info = self._info(reason, terms, reward)
+        info = self._info(reason, terms, state, rx, ry, err, heading_error)
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), float(reward), reason is not None, truncated, info
+        return self._obs, float(reward), reason is not None, truncated, info
+
+    @property
+    def prev_action(self) -> np.ndarray:
+        """The previous step's clipped action (float32; zeros after a reset)."""
+        return np.array(self._prev_action, dtype=np.float32)
+
+    @property
+    def _obs(self) -> np.ndarray:
+        """The last observation: a new float32 array, clipped to the observation space.
+
+        = ``np.clip(float64 obs, low, high).astype(float32)``: the bounds are float32 numbers
+        and rounding is monotonic, so clipping after the cast gives the same values (NaN kept).
+        """
+        space = self.observation_space
+        out = np.fromiter(self._obs_list, np.float32, len(self._obs_list))
+        np.maximum(out, space.low, out=out)
+        np.minimum(out, space.high, out=out)
+        return out
 
     def render(self):
         if self.render_mode is None:
@@ -286,10 +330,8 @@ class VortexClimbEnv(gym.Env):
         self._configure(new)
 
     def _read(self):
-        body = self.world.robot.body
-        p = body.position
-        return self.sensors.read(p.x, p.y, body.angle, body.angular_velocity,
-                                 self.scenario.alpha, self.world.edf.force, self.cfg.sim.gravity)
+        x, y, yaw, _, _, w = _body_state(self.world.robot._cbody)
+        return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity)
 
     def _measured_f_ref(self) -> float:
         """F_ref from the IMU angles with the nominal mass and friction (the robot's own model)."""
@@ -299,117 +341,145 @@ class VortexClimbEnv(gym.Env):
         return reference_force(fc, self.scenario.k_comp)
 
     def _observation(self) -> np.ndarray:
+        """The observation of the current state (float32)."""
+        self._obs_list = self._observation_list()
+        return self._obs
+
+    def _observation_list(self) -> list[float]:
+        """The observation as a list of floats (not yet clipped: see ``_obs``)."""
         r, task, world = self._reading, self.task, self.world
-        c, s = math.cos(r.yaw), math.sin(r.yaw)
-        obs = np.empty(O.SIZE, dtype=np.float64)
-        rx, ry = task.reference()
-        bx, by = O.to_body(rx - r.x, ry - r.y, c, s)
-        obs[0], obs[1] = bx, by
-        k = 2
-        for off in self.task_cfg.lookahead_steps[: O.N_LOOKAHEAD]:
-            lx, ly = task.reference(int(off))
-            obs[k], obs[k + 1] = O.to_body(lx - r.x, ly - r.y, c, s)
-            k += 2
-        obs[O.HEADING_ERROR] = math.atan2(by, bx) if (bx or by) else 0.0
-        obs[O.SEGMENT_HEADING] = O.wrap(task.segment_heading() - r.yaw)
-        obs[O.CROSS_TRACK] = task.line_offset((r.x, r.y))
-        obs[O.SPEED] = self._speed_meas
-        obs[O.YAW_RATE] = r.yaw_rate
-        kind = task.kind[task.idx]
-        obs[O.IS_SCAN], obs[O.IS_TRANSIT] = float(kind == SCAN), float(kind == TRANSIT)
-        obs[O.IS_PAUSE] = float(kind == PAUSE)
-        obs[O.V_REF] = task.v_ref[task.idx]
-        obs[O.FORCE], obs[O.FORCE_REF], obs[O.THROTTLE] = r.f_va, self.f_ref, self.throttle
+        x, y, yaw = r.x, r.y, r.yaw
+        c, s = math.cos(yaw), math.sin(yaw)
+        # task.reference(k), .segment_heading(), .line_offset() and O.to_body, O.wrap inlined
+        px_, py_, idx, last = task._px, task._py, task.idx, task.n - 1
+        rx, ry = px_[idx], py_[idx]
+        dx, dy = rx - x, ry - y
+        bx, by = c * dx + s * dy, -s * dx + c * dy
+        obs = [bx, by]  # in the order of the index table of vortex_env.envs.observation
+        for off in self._lookahead:
+            k = idx + off
+            if k > last:
+                k = last
+            lx, ly = px_[k], py_[k]
+            dx, dy = lx - x, ly - y
+            obs.append(c * dx + s * dy)
+            obs.append(-s * dx + c * dy)
+        if len(obs) < O.HEADING_ERROR:  # fewer than N_LOOKAHEAD look-ahead steps configured
+            obs += [0.0] * (O.HEADING_ERROR - len(obs))
+        j = task._seg[idx]
+        ux, uy = task._seg_u[j]
+        ax, ay = task._seg_a[j]
+        kind = task._kind[idx]
         ca = math.cos(r.phi) * math.cos(r.theta)
-        obs[O.COS_ALPHA] = ca
         # down-slope is -y in the surface frame; in the body frame (-sin yaw, -cos yaw) * sin(alpha)
         sa = math.sqrt(max(0.0, 1.0 - ca * ca))
-        obs[O.DOWNSLOPE.start], obs[O.DOWNSLOPE.start + 1] = -s * sa, -c * sa
         px, py = world.tether.pull
-        obs[O.TETHER.start], obs[O.TETHER.start + 1] = O.to_body(px, py, c, s)
-        obs[O.PROGRESS] = task.idx / max(1, task.n - 1)
-        lo, hi = self.observation_space.low, self.observation_space.high
-        return np.clip(obs, lo, hi).astype(np.float32)
+        obs += (
+            math.atan2(by, bx) if (bx or by) else 0.0,  # HEADING_ERROR
+            (math.atan2(uy, ux) - yaw + math.pi) % _TWO_PI - math.pi,  # SEGMENT_HEADING
+            ux * (y - ay) - uy * (x - ax),  # CROSS_TRACK (offset from the segment's line)
+            self._speed_meas,  # SPEED
+            r.yaw_rate,  # YAW_RATE
+            float(kind == SCAN), float(kind == TRANSIT), float(kind == PAUSE),  # IS_*
+            task._v_ref[idx],  # V_REF
+            r.f_va, self.f_ref, self.throttle,  # FORCE, FORCE_REF, THROTTLE
+            ca,  # COS_ALPHA
+            -s * sa, -c * sa,  # DOWNSLOPE
+            c * px + s * py, -s * px + c * py,  # TETHER
+            idx / (last if last > 1 else 1),  # PROGRESS
+        )
+        return obs
 
-    def _tracking_error(self) -> float:
-        return self.task.tracking_error(self.world.robot.position)
-
-    def _heading_error(self) -> float:
-        """True e_delta after the direction filter, in [-pi/2, pi/2] [rad]."""
-        x, y = self.world.robot.position
-        rx, ry = self.task.reference()
-        if math.hypot(rx - x, ry - y) < 1e-9:
-            return 0.0
-        e = O.wrap(math.atan2(ry - y, rx - x) - self.world.robot.yaw)
-        if abs(e) > 0.5 * math.pi:
-            e -= math.copysign(math.pi, e)
-        return e
-
-    def _numerical_fault(self) -> str | None:
-        body = self.world.robot.body
-        vals = (body.position.x, body.position.y, body.angle, body.velocity.x, body.velocity.y,
-                body.angular_velocity)
+    def _numerical_fault(self, state: tuple[float, ...]) -> str | None:
+        """``"numerical"`` (with a warning) for a non-finite or absurd robot state, else None."""
+        x, y, yaw, vx, vy, w = state
+        isfinite = math.isfinite
         what = None
-        if not all(math.isfinite(v) for v in vals):
+        if not (isfinite(x) and isfinite(y) and isfinite(yaw) and isfinite(vx)
+                and isfinite(vy) and isfinite(w)):
             what = "non-finite robot state"
-        elif math.hypot(body.velocity.x, body.velocity.y) > (
-                ABSURD_SPEED_FACTOR * self.cfg.robot.max_wheel_speed):
-            what = f"robot speed {math.hypot(body.velocity.x, body.velocity.y):.3g} m/s is absurd"
+        elif math.hypot(vx, vy) > ABSURD_SPEED_FACTOR * self.cfg.robot.max_wheel_speed:
+            what = f"robot speed {math.hypot(vx, vy):.3g} m/s is absurd"
         if what is None:
             return None
         warnings.warn(f"VortexClimbEnv: {what}; episode ended as 'numerical'", RuntimeWarning,
                       stacklevel=3)
         return "numerical"
 
-    def _termination(self, pos: tuple[float, float]) -> str | None:
+    def _termination(self, pos: tuple[float, float], yaw: float, err: float) -> str | None:
+        """The termination reason at robot position ``pos``, yaw and tracking error, or None."""
         x0, y0, x1, y1 = self.panel
         tc: TetherConfig = self.cfg.tether
-        if self.world.detached:
+        world = self.world
+        if world.robot.normal_force <= 0.0:
             return "detached"
         if not (x0 <= pos[0] <= x1 and y0 <= pos[1] <= y1):
             return "off_surface"
-        if self.world.tether.extension > tc.overstretch:
+        if world.tether.extension > tc.overstretch:
             return "tether_overstretch"
-        if abs(self.world.robot.yaw - self.yaw0) > tc.twist_limit:
+        if abs(yaw - self.yaw0) > tc.twist_limit:
             return "tether_twist"
-        err = self.task.tracking_error(pos)
         if err > self.task_cfg.lost_distance:
             return "lost_path"
-        if self.task.done and err < self.task_cfg.finish_radius:
+        if self.task.idx >= self.task.n - 1 and err < self.task_cfg.finish_radius:
             return "completed"
         return None
 
-    def _info(self, reason: str | None, terms: dict, reward: float) -> dict[str, Any]:
+    def _info(self, reason: str | None, terms: dict, state: tuple[float, ...], rx: float,
+              ry: float, err: float, heading_error: float) -> dict[str, Any]:
+        """The info dict; ``state`` is the robot's true (x, y, yaw, vx, vy, yaw rate)."""
         world, task = self.world, self.task
         robot = world.robot
-        pos = robot.position
+        x, y, yaw, vx, vy, _ = state
+        idx = task.idx
         return {
-            "position": np.array(pos),
-            "yaw": robot.yaw,
-            "speed": robot.forward_speed(),
-            "reference": np.array(task.reference()),
-            "cross_track_error": abs(task.cross_track(pos)),
-            "tracking_error": task.tracking_error(pos),
-            "heading_error": self._heading_error(),
-            "segment": KIND_NAMES[task.kind[task.idx]],
-            "label": str(task.labels[task.idx]),
-            "scan": bool(task.scan[task.idx]),
-            "v_ref": float(task.v_ref[task.idx]),
+            "position": np.array((x, y)),
+            "yaw": yaw,
+            "speed": vx * math.cos(yaw) + vy * math.sin(yaw),  # robot.forward_speed()
+            "reference": np.array((rx, ry)),
+            "cross_track_error": abs(task.cross_track((x, y))),
+            "tracking_error": err,
+            "heading_error": heading_error,
+            "segment": KIND_NAMES[task._kind[idx]],
+            "label": str(task.labels[idx]),
+            "scan": task._scan[idx],
+            "v_ref": task._v_ref[idx],
             "adhesion_force": world.edf.force,
             "adhesion_force_measured": self._reading.f_va,
             "adhesion_ref": self.f_ref,
             "throttle": world.edf.throttle,
-            "normal_force": world.normal_force,
-            "wheels_lifted": sum(robot.lifted),
+            "normal_force": robot.normal_force,
+            "wheels_lifted": robot.n_lifted,
             "coverage": task.coverage,
             "tether_force": world.tether.magnitude,
-            "tether_twist": robot.yaw - self.yaw0,
+            "tether_twist": yaw - self.yaw0,
             "energy": world.throttle_energy,
             "time": world.time,
             "step": self.steps,
             "rewards": terms,
             "termination_reason": reason,
         }
+
+
+_TWO_PI = 2.0 * math.pi
+
+
+def _body_state(cbody) -> tuple[float, float, float, float, float, float]:
+    """The chassis' true ``(x, y, yaw, vx, vy, yaw_rate)``, read from Chipmunk (SI units)."""
+    p = cp.cpBodyGetPosition(cbody)
+    v = cp.cpBodyGetVelocity(cbody)
+    return (p.x, p.y, cp.cpBodyGetAngle(cbody), v.x, v.y, cp.cpBodyGetAngularVelocity(cbody))
+
+
+def _heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
+    """True e_delta of a robot at ``(x, y)``, ``yaw`` towards p_ref ``(rx, ry)`` at ``dist``,
+    after the direction filter, in [-pi/2, pi/2] [rad]."""
+    if dist < 1e-9:
+        return 0.0
+    e = (math.atan2(ry - y, rx - x) - yaw + math.pi) % _TWO_PI - math.pi  # O.wrap
+    if abs(e) > 0.5 * math.pi:
+        e -= math.copysign(math.pi, e)
+    return e
 
 
 def _as(cls, value):

@@ -36,26 +36,42 @@ FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tethe
 
 
 def reward_terms(*, tracking_error: float, heading_error: float, scan: bool,
-                 coverage_gain: float, progress_gain: float, action: np.ndarray,
-                 prev_action: np.ndarray, throttle: float, exponent: float,
+                 coverage_gain: float, progress_gain: float, action: np.ndarray | list[float],
+                 prev_action: np.ndarray | list[float], throttle: float, exponent: float,
                  termination_reason: str | None, cfg: RewardConfig) -> dict[str, float]:
-    """The named terms of one step (unweighted)."""
-    a = action.tolist()
-    pa = prev_action.tolist()
+    """The named terms of one step (unweighted); the actions are arrays or lists of floats."""
+    return step_reward(tracking_error, heading_error, scan, coverage_gain, progress_gain,
+                       action, prev_action, throttle, exponent, termination_reason, cfg)[1]
+
+
+def step_reward(tracking_error: float, heading_error: float, scan: bool, coverage_gain: float,
+                progress_gain: float, action: np.ndarray | list[float],
+                prev_action: np.ndarray | list[float], throttle: float, exponent: float,
+                termination_reason: str | None, cfg: RewardConfig
+                ) -> tuple[float, dict[str, float]]:
+    """``(weighted_sum(terms, cfg), terms)`` with the terms of :func:`reward_terms`, in one go
+    (the env's per-step call: no lookup of the weights by name)."""
+    a = action.tolist() if isinstance(action, np.ndarray) else action
+    pa = prev_action.tolist() if isinstance(prev_action, np.ndarray) else prev_action
     n = len(a)
-    return {
-        "tracking": 1.0 - min(tracking_error / cfg.tracking_scale, 1.0),
-        "heading": -abs(heading_error) / (0.5 * math.pi) if scan else 0.0,
-        "coverage": coverage_gain,
-        "progress": progress_gain,
-        "effort": -sum(x * x for x in a) / n,
-        "smoothness": -sum((x - y) ** 2 for x, y in zip(a, pa)) / n,
-        "energy": -(throttle**exponent),
-        "terminal": -1.0 if termination_reason in FAILURES else 0.0,
-        "completion": 1.0 if termination_reason == "completed" else 0.0,
-    }
+    tracking = 1.0 - min(tracking_error / cfg.tracking_scale, 1.0)
+    heading = -abs(heading_error) / (0.5 * math.pi) if scan else 0.0
+    effort = -sum([x * x for x in a]) / n
+    smoothness = -sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
+    energy = -(throttle**exponent)
+    terminal = -1.0 if termination_reason in FAILURES else 0.0
+    completion = 1.0 if termination_reason == "completed" else 0.0
+    terms = {"tracking": tracking, "heading": heading, "coverage": coverage_gain,
+             "progress": progress_gain, "effort": effort, "smoothness": smoothness,
+             "energy": energy, "terminal": terminal, "completion": completion}
+    # = weighted_sum(terms, cfg): the same products, summed in the same order
+    reward = sum([cfg.tracking * tracking, cfg.heading * heading, cfg.coverage * coverage_gain,
+                  cfg.progress * progress_gain, cfg.effort * effort,
+                  cfg.smoothness * smoothness, cfg.energy * energy, cfg.terminal * terminal,
+                  cfg.completion * completion])
+    return reward, terms
 
 
 def weighted_sum(terms: dict[str, float], cfg: RewardConfig) -> float:
     """The reward: the sum of each term times its weight."""
-    return sum(getattr(cfg, k) * v for k, v in terms.items())
+    return sum([getattr(cfg, k) * v for k, v in terms.items()])

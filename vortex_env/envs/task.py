@@ -2,6 +2,8 @@
 
 Pure numpy on the planner's output (no pymunk, no gymnasium). All per-step work is O(1) in the
 path's length: the current reference index says which segment and which scan line to look at.
+The per-step methods read plain-Python copies of the arrays (``_px``, ``_seg_u``, ...): indexing
+a numpy array for one scalar costs ~0.1-0.2 us, a list ~0.02 us; the values are the same doubles.
 """
 
 from __future__ import annotations
@@ -62,6 +64,17 @@ class CoverageTask:
                 cur = j
             latest[j] = cur
         self._latest_scan = latest
+        # plain-Python mirrors of the arrays for the per-step methods (same values)
+        xy = pts.reshape(-1, 2)
+        self._px, self._py = xy[:, 0].tolist(), xy[:, 1].tolist()  # trajectory points [m]
+        self._kind = kind.tolist()
+        self._scan = self.scan.tolist()
+        self._v_ref = self.v_ref.tolist()
+        self._seg = seg.tolist()
+        self._seg_a = [tuple(r) for r in self.seg_a.tolist()]
+        self._seg_u = [tuple(r) for r in self.seg_u.tolist()]
+        self._seg_len = self.seg_len.tolist()
+        self._latest_scan_l = latest.tolist()
         self.reset()
 
     # ------------------------------------------------------------------ lifecycle
@@ -85,33 +98,33 @@ class CoverageTask:
     def advance(self, position: tuple[float, float]) -> int:
         """Move p_ref for one control step; return how many points it advanced."""
         old = self.idx
+        last = self.n - 1
         if self.mode == "time":
-            self.idx = min(self.idx + 1, self.n - 1)
+            self.idx = min(self.idx + 1, last)
         else:
             # a pause keeps its duration; elsewhere advance while the robot is close to p_ref
-            if self.kind[self.idx] == PAUSE and self.idx < self.n - 1:
-                if self._distance(position, self.idx) < self.cfg.reach_radius:
+            kind, reach = self._kind, self.cfg.reach_radius
+            if kind[self.idx] == PAUSE and self.idx < last:
+                if self._distance(position, self.idx) < reach:
                     self.idx += 1
             else:
                 for _ in range(self.cfg.max_advance):
-                    if self.idx >= self.n - 1 or self.kind[self.idx + 1] == PAUSE:
-                        if (self.idx < self.n - 1
-                                and self._distance(position, self.idx) < self.cfg.reach_radius):
+                    if self.idx >= last or kind[self.idx + 1] == PAUSE:
+                        if self.idx < last and self._distance(position, self.idx) < reach:
                             self.idx += 1
                         break
-                    if self._distance(position, self.idx) >= self.cfg.reach_radius:
+                    if self._distance(position, self.idx) >= reach:
                         break
                     self.idx += 1
         return self.idx - old
 
     def _distance(self, position: tuple[float, float], i: int) -> float:
-        p = self.points[i]
-        return math.hypot(position[0] - p[0], position[1] - p[1])
+        return math.hypot(position[0] - self._px[i], position[1] - self._py[i])
 
     def reference(self, offset: int = 0) -> tuple[float, float]:
         """The reference point ``offset`` points ahead of p_ref (clamped to the end) [m]."""
-        p = self.points[min(self.idx + offset, self.n - 1)]
-        return (float(p[0]), float(p[1]))
+        k = min(self.idx + offset, self.n - 1)
+        return (self._px[k], self._py[k])
 
     def tracking_error(self, position: tuple[float, float]) -> float:
         """Distance from the robot centre to p_ref [m]."""
@@ -124,26 +137,42 @@ class CoverageTask:
         that a robot lagging behind p_ref across a waypoint, still on the collinear segment
         before, is not counted as off the path. The sign is that of the nearest segment's side.
         """
-        j = int(self.seg[self.idx])
+        j = self._seg[self.idx]
+        seg_u, seg_a, seg_len = self._seg_u, self._seg_a, self._seg_len
+        px, py = position
         best, best_signed = math.inf, 0.0
         for k in (j - 1, j, j + 1):
-            if k < 0 or k >= len(self.seg_len):
+            if k < 0 or k >= len(seg_len):
                 continue
-            signed = self._segment_distance(position, k)
+            # _segment_distance(position, k), inlined
+            ux, uy = seg_u[k]
+            ax, ay = seg_a[k]
+            dx, dy = px - ax, py - ay
+            if ux == 0.0 and uy == 0.0:
+                signed = math.hypot(dx, dy)
+            else:
+                s = dx * ux + dy * uy
+                cross = ux * dy - uy * dx
+                length = seg_len[k]
+                if 0.0 <= s <= length:
+                    signed = cross
+                else:
+                    ex, ey = (dx, dy) if s < 0.0 else (dx - ux * length, dy - uy * length)
+                    signed = math.copysign(math.hypot(ex, ey), cross if cross != 0.0 else 1.0)
             if abs(signed) < best:
                 best, best_signed = abs(signed), signed
         return best_signed if best < math.inf else self.tracking_error(position)
 
     def _segment_distance(self, position: tuple[float, float], k: int) -> float:
         """Signed distance from ``position`` to segment ``k`` (clamped at its ends) [m]."""
-        ux, uy = self.seg_u[k]
-        ax, ay = self.seg_a[k]
+        ux, uy = self._seg_u[k]
+        ax, ay = self._seg_a[k]
         dx, dy = position[0] - ax, position[1] - ay
         if ux == 0.0 and uy == 0.0:
             return math.hypot(dx, dy)
         s = dx * ux + dy * uy
         cross = ux * dy - uy * dx
-        length = self.seg_len[k]
+        length = self._seg_len[k]
         if 0.0 <= s <= length:
             return cross
         ex, ey = (dx, dy) if s < 0.0 else (dx - ux * length, dy - uy * length)
@@ -151,26 +180,26 @@ class CoverageTask:
 
     def line_offset(self, position: tuple[float, float]) -> float:
         """Signed perpendicular distance to the current segment's line (left positive) [m]."""
-        j = int(self.seg[self.idx])
-        ux, uy = self.seg_u[j]
-        ax, ay = self.seg_a[j]
+        j = self._seg[self.idx]
+        ux, uy = self._seg_u[j]
+        ax, ay = self._seg_a[j]
         return ux * (position[1] - ay) - uy * (position[0] - ax)
 
     def segment_heading(self) -> float:
         """Direction of travel of the current reference segment [rad]."""
-        ux, uy = self.seg_u[int(self.seg[self.idx])]
+        ux, uy = self._seg_u[self._seg[self.idx]]
         return math.atan2(uy, ux)
 
     def update_coverage(self, position: tuple[float, float]) -> float:
         """Mark the scan-line cells the sensor swath covers now; return the coverage gained."""
-        j = int(self._latest_scan[int(self.seg[self.idx])])
+        j = self._latest_scan_l[self._seg[self.idx]]
         if j < 0:
             return 0.0
-        ux, uy = self.seg_u[j]
-        ax, ay = self.seg_a[j]
+        ux, uy = self._seg_u[j]
+        ax, ay = self._seg_a[j]
         dx, dy = position[0] - ax, position[1] - ay
         s = dx * ux + dy * uy
-        if abs(ux * dy - uy * dx) > 0.5 * self.zeta or s < 0.0 or s > self.seg_len[j]:
+        if abs(ux * dy - uy * dx) > 0.5 * self.zeta or s < 0.0 or s > self._seg_len[j]:
             return 0.0
         k = self._cell_offset[j] + min(int(s / self.cfg.coverage_cell), self._n_cells[j] - 1)
         if self.covered[k]:

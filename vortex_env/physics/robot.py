@@ -36,6 +36,11 @@ neglected: at the robot's accelerations (< 1 m/s^2) it is < 1 % of the load. A w
 (``detached``).
 
 Body frame: x forward, y to the left. Left wheels at ``y = +b``, right wheels at ``y = -b``.
+
+Speed: ``pre_step`` runs at every physics step, so it talks to Chipmunk through pymunk's cffi
+``lib`` (:data:`cp`) on the bodies' and joints' C handles: a pymunk property costs ~0.5-1 us (its
+``__setattr__`` mixin, the ``Vec2d`` it builds), the bare C call ~0.1 us. The values read and
+written are the same doubles, so the simulation is bit-for-bit the one of the property API.
 """
 
 from __future__ import annotations
@@ -43,6 +48,7 @@ from __future__ import annotations
 import math
 
 import pymunk
+from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=7,<8)
 
 from vortex_env.config import RobotConfig, SimConfig
 
@@ -51,6 +57,12 @@ SATURATION = 0.999
 
 #: wheel contact points in the body frame, as (sign_x, sign_y): FL, FR, RL, RR
 WHEEL_SIGNS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
+
+#: the attributes holding cffi pointers, rebuilt after unpickling
+_C_HANDLES = ("_cbody", "_cleft", "_cright", "_cjoints")
+
+#: ``pre_step``'s per-wheel data off the surface: no load on any wheel
+_OFF_SURFACE = ((0.0, 0.0, 0.0, 0.0, 0.0),) * 4
 
 
 class Robot:
@@ -87,10 +99,32 @@ class Robot:
             self.joints.append(joint)
         space.add(self.body, self.shape, self.control_left, self.control_right, *self.wheels,
                   *pins, *self.joints)
+        self._bind()
+        self._max_force = [0.0, 0.0, 0.0, 0.0]  # the friction joints' max_force, as last set [N]
+        self._four_a = 4.0 * a
+        self._four_b = 4.0 * b
+        self._stick2 = cfg.stick_speed * cfg.stick_speed
         self.wheel_loads = [0.0, 0.0, 0.0, 0.0]  # normal load N_i per wheel, FL FR RL RR [N]
         self.wheel_sliding = [False] * 4
         self.normal_force = 0.0  # total normal force N [N]
         self.reset(position, yaw)
+
+    def _bind(self) -> None:
+        """The C handles the per-physics-step code uses (see the module docstring)."""
+        self._cbody = self.body._body
+        self._cleft = self.control_left._body
+        self._cright = self.control_right._body
+        self._cjoints = tuple(joint._constraint for joint in self.joints)
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        for key in _C_HANDLES:  # cffi pointers do not pickle; pymunk's objects do
+            state.pop(key, None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind()
 
     # ------------------------------------------------------------------ state
     def reset(self, position: tuple[float, float], yaw: float) -> None:
@@ -138,63 +172,87 @@ class Robot:
                 (gravity's in-plane part plus the tether's in-plane pull), for load transfer.
         """
         cfg = self.cfg
-        self.v_left += (self.cmd_left - self.v_left) * self._servo_alpha
-        self.v_right += (self.cmd_right - self.v_right) * self._servo_alpha
-        body = self.body
-        angle = body.angle
+        v_left = self.v_left + (self.cmd_left - self.v_left) * self._servo_alpha
+        v_right = self.v_right + (self.cmd_right - self.v_right) * self._servo_alpha
+        self.v_left, self.v_right = v_left, v_right
+        cbody = self._cbody
+        angle = cp.cpBodyGetAngle(cbody)
         c, s = math.cos(angle), math.sin(angle)
-        self.control_left.velocity = (self.v_left * c, self.v_left * s)
-        self.control_right.velocity = (self.v_right * c, self.v_right * s)
+        lc, ls, rc, rs = v_left * c, v_left * s, v_right * c, v_right * s
+        cp.cpBodySetVelocity(self._cleft, (lc, ls))
+        cp.cpBodySetVelocity(self._cright, (rc, rs))
 
         self.normal_force = normal_force
         fx_w, fy_w = inplane_force
         fx = c * fx_w + s * fy_w  # body frame
         fy = -s * fx_w + c * fy_w
         h = cfg.com_height
-        dx = fx * h / (4.0 * cfg.wheel_a)
-        dy = fy * h / (4.0 * cfg.wheel_b)
+        dx = fx * h / self._four_a
+        dy = fy * h / self._four_b
         base = normal_force / 4.0
-        vx, vy = body.velocity
-        w = body.angular_velocity
+        vel = cp.cpBodyGetVelocity(cbody)
+        vx, vy = vel.x, vel.y
+        w = cp.cpBodyGetAngularVelocity(cbody)
+        if normal_force > 0.0:
+            # per wheel (FL FR RL RR, at (+-a, +-b)): load base +- dx +- dy, the contact point's
+            # offset R(psi) (+-a, +-b) from the centre, and its side's commanded ground velocity
+            a, b = cfg.wheel_a, cfg.wheel_b
+            ca, sa, cb, sb = c * a, s * a, c * b, s * b
+            wheels = ((base + dx + dy, ca - sb, sa + cb, lc, ls),
+                      (base + dx - dy, ca + sb, sa - cb, rc, rs),
+                      (base - dx + dy, -ca - sb, -sa + cb, lc, ls),
+                      (base - dx - dy, -ca + sb, -sa - cb, rc, rs))
+        else:
+            wheels = _OFF_SURFACE
         loads = self.wheel_loads
-        stick2 = cfg.stick_speed * cfg.stick_speed
-        for i, (sx, sy) in enumerate(WHEEL_SIGNS):
-            n_i = base + sx * dx + sy * dy if normal_force > 0.0 else 0.0
+        max_force = self._max_force
+        sliding_flags = self.wheel_sliding
+        stick2 = self._stick2
+        cjoints = self._cjoints
+        set_max_force = cp.cpConstraintSetMaxForce
+        i = -1
+        for n_i, rx, ry, vc, vs in wheels:
+            i += 1
             loads[i] = n_i
-            if n_i <= 0.0:
-                self.joints[i].max_force = 0.0
+            if n_i <= 0.0:  # lifted: no friction
+                if max_force[i] != 0.0:
+                    max_force[i] = 0.0
+                    set_max_force(cjoints[i], 0.0)
                 continue
             # slip: contact-point velocity of the chassis minus the commanded ground velocity
-            ox, oy = sx * cfg.wheel_a, sy * cfg.wheel_b
-            rx, ry = c * ox - s * oy, s * ox + c * oy
-            v_side = self.v_left if sy > 0 else self.v_right
-            slip_x = vx - w * ry - v_side * c
-            slip_y = vy + w * rx - v_side * s
-            joint = self.joints[i]
+            slip_x = vx - w * ry - vc
+            slip_y = vy + w * rx - vs
             slipping = slip_x * slip_x + slip_y * slip_y > stick2
-            if slipping and not self.wheel_sliding[i]:
+            if slipping and not sliding_flags[i]:
                 # break away only where static friction was used up in the last step
-                cap = joint.max_force * self.dt
-                slipping = cap <= 0.0 or joint.impulse >= SATURATION * cap
-            sliding = slipping
-            self.wheel_sliding[i] = sliding
-            mu = cfg.mu_kinetic if sliding else cfg.mu_static
-            joint.max_force = mu * n_i
+                cap = max_force[i] * self.dt
+                slipping = cap <= 0.0 or cp.cpConstraintGetImpulse(cjoints[i]) >= SATURATION * cap
+            sliding_flags[i] = slipping
+            f = (cfg.mu_kinetic if slipping else cfg.mu_static) * n_i
+            if f != max_force[i]:
+                max_force[i] = f
+                set_max_force(cjoints[i], f)
 
     # ------------------------------------------------------------------ readings
     @property
     def position(self) -> tuple[float, float]:
         """Robot centre in surface coordinates [m]."""
-        p = self.body.position
+        p = cp.cpBodyGetPosition(self._cbody)
         return (p.x, p.y)
 
     @property
     def yaw(self) -> float:
         """Heading in the surface plane [rad] (unwrapped: the accumulated net yaw)."""
-        return self.body.angle
+        return cp.cpBodyGetAngle(self._cbody)
 
     def forward_speed(self) -> float:
         """Signed speed along the heading [m/s]."""
-        vx, vy = self.body.velocity
-        a = self.body.angle
-        return vx * math.cos(a) + vy * math.sin(a)
+        v = cp.cpBodyGetVelocity(self._cbody)
+        a = cp.cpBodyGetAngle(self._cbody)
+        return v.x * math.cos(a) + v.y * math.sin(a)
+
+    @property
+    def n_lifted(self) -> int:
+        """How many wheels have lifted (``N_i <= 0``)."""
+        n_fl, n_fr, n_rl, n_rr = self.wheel_loads
+        return (n_fl <= 0.0) + (n_fr <= 0.0) + (n_rl <= 0.0) + (n_rr <= 0.0)

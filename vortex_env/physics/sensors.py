@@ -16,7 +16,7 @@ from vortex_env.physics.adhesion import g2_calibration, load_cell_reading
 from vortex_env.physics.surface import imu_angles
 
 
-@dataclass
+@dataclass(slots=True)
 class Reading:
     """One set of sensor readings."""
 
@@ -30,6 +30,11 @@ class Reading:
     f_va: float  # adhesion force after G2 calibration [N]
 
 
+#: one sensor vector's noise-free draw
+_NO_NOISE = (0.0,) * 7
+_TWO_PI = 2 * math.pi
+
+
 class Sensors:
     """Noisy readings of the world's true state; ``enabled=False`` gives exact readings."""
 
@@ -40,23 +45,23 @@ class Sensors:
         s = cfg
         self.sigma = np.array([s.position_sigma, s.position_sigma, s.yaw_sigma, s.gyro_sigma,
                                s.imu_sigma, s.imu_sigma, s.load_cell_sigma])
+        self._sigma = self.sigma.tolist()
         self.enabled = enabled
 
     def read(self, x: float, y: float, yaw: float, yaw_rate: float, alpha: float,
              f_va: float, g: float) -> Reading:
         """Readings of the true pose [m, rad], yaw rate [rad/s] and adhesion force [N]."""
         if self.enabled:
-            n = (self.rng.standard_normal(7) * self.sigma).tolist()
+            # = (standard_normal(7) * sigma).tolist(), the multiplication in Python floats
+            n0, n1, n2, n3, n4, n5, n6 = map(float.__mul__, self.rng.standard_normal(7).tolist(),
+                                             self._sigma)
         else:
-            n = [0.0] * 7
-        phi, theta = imu_angles(alpha, yaw)
-        phi += n[4]
-        theta += n[5]
+            n0, n1, n2, n3, n4, n5, n6 = _NO_NOISE
+        true_phi, true_theta = imu_angles(alpha, yaw)
+        phi = true_phi + n4
+        theta = true_theta + n5
         # the load cells see the true angles; G2 corrects with the measured ones
-        true_phi, true_theta = phi - n[4], theta - n[5]
-        f_s = load_cell_reading(f_va, self.edf_mass, true_phi, true_theta, n[6], g)
-        return Reading(
-            x=x + n[0], y=y + n[1], yaw=math.remainder(yaw + n[2], 2 * math.pi),
-            yaw_rate=yaw_rate + n[3], phi=phi, theta=theta, load_cells=f_s,
-            f_va=g2_calibration(f_s, self.edf_mass, phi, theta, g),
-        )
+        true_phi, true_theta = phi - n4, theta - n5
+        f_s = load_cell_reading(f_va, self.edf_mass, true_phi, true_theta, n6, g)
+        return Reading(x + n0, y + n1, math.remainder(yaw + n2, _TWO_PI), yaw_rate + n3, phi,
+                       theta, f_s, g2_calibration(f_s, self.edf_mass, phi, theta, g))

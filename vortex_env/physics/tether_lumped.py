@@ -1,6 +1,8 @@
 """The lumped tether model (SPEC §4): the cable's effect on the robot as one force per physics step.
 
-With the catenary helpers it needs. Pure ``math``, no numpy: the update runs at every physics step.
+With the catenary helpers it needs. Pure ``math``, no numpy: the update runs at every physics step
+(it reads the robot body through pymunk's cffi ``lib``, like ``Robot.pre_step``, and the Newton
+loop of :func:`catenary_parameter` has :func:`_log_sinhc` and :func:`langevin` inlined).
 """
 
 from __future__ import annotations
@@ -8,6 +10,7 @@ from __future__ import annotations
 import math
 
 from vortex_env.config import TetherConfig
+from vortex_env.physics.robot import cp
 from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
 
 #: the catenary is solved for a chord no longer than ``(1 - TAUT_SLACK) * length``; closer to taut
@@ -28,6 +31,8 @@ NEWTON_ITERATIONS = 60
 
 #: the catenary force is re-solved only once the attachment point has moved this far [m]
 CATENARY_CACHE_DISTANCE = 1e-4
+
+_ZERO = (0.0, 0.0)
 
 #: fraction of the lying cable length whose Coulomb friction the moving robot feels [-]
 #: (power balance: the cable's points move on average at half the robot's speed, see LumpedTether)
@@ -75,8 +80,19 @@ def catenary_parameter(h: float, v: float, length: float, u_start: float = 0.0) 
     else:
         u = target + math.log(2.0 * max(1.0, target))  # sinh(u)/u ~ e^u / (2u)
         u = target + math.log(2.0 * u)
+    # Newton with _log_sinhc and langevin inlined (the same operations, in the same order)
+    log, log1p, exp, tanh, isinf = math.log, math.log1p, math.exp, math.tanh, math.isinf
     for _ in range(NEWTON_ITERATIONS):
-        step = (_log_sinhc(u) - target) / langevin(u)
+        if u < SERIES_U:
+            u2 = u * u
+            s = u2 / 6.0 * (1.0 + u2 / 20.0 * (1.0 + u2 / 42.0 * (1.0 + u2 / 72.0
+                                                                   * (1.0 + u2 / 110))))
+            f = log1p(s)
+            slope = u / 3.0 * (1.0 - u2 / 15.0 * (1.0 - 2.0 * u2 / 21.0 * (1.0 - u2 / 10.0)))
+        else:
+            f = u + log1p(-exp(-2.0 * u)) - log(2.0 * u)
+            slope = 1.0 if isinf(u) else 1.0 / tanh(u) - 1.0 / u
+        step = (f - target) / slope
         u_new = u - step
         if u_new <= 0.0:
             u_new = 0.5 * u
@@ -181,7 +197,9 @@ class LumpedTether(TetherBase):
         cfg = self.cfg
         surface = world.surface
         lam = cfg.mass_per_length
-        self._weight_in = lam * surface.g_inplane if surface.g_inplane > 0.0 else 0.0
+        # sin(pi) is 1.2e-16, not 0: a ceiling, like a floor, has no in-plane cable weight (the
+        # catenary of a 1e-17 N/m cable is a force of ~1e-16 N, not worth a Newton solve per step)
+        self._weight_in = (lam * surface.g_inplane if surface.g_inplane > G_NORMAL_EPS else 0.0)
         g_n = surface.g_normal
         self._drag = (cfg.friction * lam * g_n * DRAG_LENGTH_FRACTION * self.length
                       if g_n > G_NORMAL_EPS else 0.0)
@@ -193,35 +211,41 @@ class LumpedTether(TetherBase):
     def update(self, world, dt: float) -> None:  # noqa: ANN001
         """Compute ``pull``, ``point`` and ``extension`` for the robot's current state."""
         cfg = self.cfg
-        body = world.robot.body
-        px, py = body.local_to_world((cfg.attach_x, 0.0))
+        cbody = world.robot._cbody
+        p = cp.cpBodyLocalToWorld(cbody, (cfg.attach_x, 0.0))
+        px, py = p.x, p.y
         self.point = (px, py)
-        dx = px - self.anchor[0]
-        dy = py - self.anchor[1]
+        ax, ay = self.anchor
+        dx = px - ax
+        dy = py - ay
         fx = fy = 0.0
         # 1. weight share (catenary), re-solved once the point has moved
         if self._weight_in > 0.0:
             cx, cy = self._cache_point
             if abs(px - cx) + abs(py - cy) > CATENARY_CACHE_DISTANCE:
+                u0 = self._u
                 wx, wy, u = catenary_end_force(dx, dy, self.length, self._weight_in,
-                                               self._u if 0.0 < self._u < math.inf else 0.0)
+                                               u0 if 0.0 < u0 < math.inf else 0.0)
                 self._u = u
                 self._cache_point = (px, py)
                 self._cache_force = (wx, wy)
             fx, fy = self._cache_force
         self.weight_pull = (fx, fy)
-        vx, vy = body.velocity_at_world_point((px, py))
-        # 2. drag of the lying cable, opposing the attachment point's velocity
-        if self._drag > 0.0:
-            k = self._drag / (math.hypot(vx, vy) + cfg.drag_speed)
-            self.drag_pull = (-k * vx, -k * vy)
-            fx -= k * vx
-            fy -= k * vy
-        # 3. length limit: stiff damped spring, pulls only
         d = math.hypot(dx, dy)
         ext = d - self.length
-        self.spring_pull = (0.0, 0.0)
+        drag = self._drag
+        if drag > 0.0 or ext > 0.0:  # the attachment point's velocity is needed
+            v = cp.cpBodyGetVelocityAtWorldPoint(cbody, (px, py))
+            vx, vy = v.x, v.y
+            # 2. drag of the lying cable, opposing the attachment point's velocity
+            if drag > 0.0:
+                k = drag / (math.hypot(vx, vy) + cfg.drag_speed)
+                self.drag_pull = (-k * vx, -k * vy)
+                fx -= k * vx
+                fy -= k * vy
+        # 3. length limit: stiff damped spring, pulls only
         if ext > 0.0:
+            self.spring_pull = (0.0, 0.0)
             ux, uy = dx / d, dy / d
             tension = cfg.stiffness * ext + cfg.damping * (ux * vx + uy * vy)
             if tension > 0.0:
@@ -230,5 +254,6 @@ class LumpedTether(TetherBase):
                 fy -= tension * uy
             self.extension = ext
         else:
+            self.spring_pull = _ZERO
             self.extension = 0.0
         self.pull = (fx, fy)

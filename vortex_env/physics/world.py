@@ -2,6 +2,13 @@
 obstacles, stepped at the physics rate inside each control period (SPEC §1-4).
 
 No gymnasium here. All quantities in SI units, surface coordinates (x along the panel, y up-slope).
+
+Speed: the physics-step loop calls Chipmunk through pymunk's cffi ``lib`` (``cpSpaceStep``,
+``cpBodyApplyForceAtWorldPoint``) instead of the pymunk wrappers, whose bookkeeping (deferred
+adds and removes, keeping removed shapes alive for one step, post-step callbacks, the new-body
+mass check, the lock for Python collision callbacks) is only needed while such work is pending:
+``Space.step`` is used for the first step after a change, whenever any is queued, and always
+once a collision handler is registered.
 """
 
 from __future__ import annotations
@@ -13,7 +20,7 @@ import pymunk
 
 from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
-from vortex_env.physics.robot import Robot
+from vortex_env.physics.robot import Robot, cp
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether
 
@@ -47,6 +54,15 @@ def obstacle_shapes(body: pymunk.Body, obstacles: Sequence[dict]) -> list[pymunk
     return shapes
 
 
+def _needs_wrapper(space: pymunk.Space) -> bool:
+    """True while ``space.step`` has pymunk-side work beyond ``cpSpaceStep`` (see the module
+    docstring): a new body to check, removed shapes to keep alive for a step, deferred adds or
+    removes, post-step callbacks, collision handlers (Python callbacks), threading."""
+    return bool(space._bodies_to_check or space._removed_shapes or space._add_later
+                or space._remove_later or space._post_step_callbacks or space._handlers
+                or space.threaded)
+
+
 class World:
     """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period."""
 
@@ -63,8 +79,19 @@ class World:
         if obstacles:
             self.space.add(*obstacle_shapes(self.space.static_body, obstacles))
         self.tether = tether if tether is not None else NoTether()
+        self._substeps = cfg.sim.substeps
+        self._cspace = self.space._space
         self.time = 0.0  # simulated time since reset [s]
         self.throttle_energy = 0.0  # EDF electrical energy since reset [J]
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state.pop("_cspace", None)  # a cffi pointer: rebuilt from the unpickled space
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._cspace = self.space._space
 
     # ------------------------------------------------------------------ lifecycle
     def reset(self, position: tuple[float, float], yaw: float, throttle: float) -> None:
@@ -87,25 +114,40 @@ class World:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
         robot, edf, tether = self.robot, self.edf, self.tether
         robot.command(left, right)
-        dt = self.cfg.sim.physics_dt
-        m = self.cfg.robot.mass
+        cfg = self.cfg
+        dt = cfg.sim.physics_dt
+        m = cfg.robot.mass
         gx, gy = self.surface.gravity_vector
-        g_normal = self.surface.g_normal
-        p_max = self.cfg.edf.power_max
-        body = robot.body
+        mgx, mgy = m * gx, m * gy
+        mg_normal = m * self.surface.g_normal
+        p_max = cfg.edf.power_max
+        exponent = cfg.edf.exponent
+        cbody = robot._cbody
+        space, cspace = self.space, self._cspace
+        edf_step, tether_update, pre_step = edf.step, tether.update, robot.pre_step
+        apply_force = cp.cpBodyApplyForceAtWorldPoint
+        space_step = cp.cpSpaceStep
         # a tether whose pull acts through pymunk joints (the chain) must not be applied again
         apply_pull = getattr(tether, "applies_force", True)
-        for _ in range(self.cfg.sim.substeps):
-            edf.step(throttle)
-            tether.update(self, dt)
-            n = edf.force + m * g_normal - tether.normal_pull
+        fast = not _needs_wrapper(space)
+        energy = None  # EDF energy per physics step: the throttle is the same in each [J]
+        for _ in range(self._substeps):
+            edf_step(throttle)
+            tether_update(self, dt)
+            n = edf.force + mg_normal - tether.normal_pull
             px, py = tether.pull
-            robot.pre_step(n, (m * gx + px, m * gy + py))
+            pre_step(n, (mgx + px, mgy + py))
             if apply_pull and (px or py):
-                body.apply_force_at_world_point((px, py), tether.point)
-            self.space.step(dt)
-            self.throttle_energy += p_max * edf.throttle ** self.cfg.edf.exponent * dt
-        self.time += self.cfg.sim.control_dt
+                apply_force(cbody, (px, py), tether.point)
+            if fast:
+                space_step(cspace, dt)
+            else:
+                space.step(dt)
+                fast = not _needs_wrapper(space)
+            if energy is None:
+                energy = p_max * edf.throttle ** exponent * dt
+            self.throttle_energy += energy
+        self.time += cfg.sim.control_dt
 
     # ------------------------------------------------------------------ readings
     @property
