@@ -49,6 +49,7 @@ class TrainArgs:
     tensorboard: bool = False  # also write TensorBoard logs
     progress_bar: bool = True  # SB3's progress bar
     resume: str | None = None  # run folder to continue from its last checkpoint
+    torch_threads: int = 1  # torch intra-op threads (1 is ~8x faster for 64x64 MLPs on 2 cores)
     env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
 
     def validate(self) -> None:
@@ -137,10 +138,12 @@ def save_checkpoint(model, run: Path) -> None:
 
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     """Train; return the run folder. SIGINT stops cleanly after saving a checkpoint."""
+    import torch
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
 
     args.validate()
+    torch.set_num_threads(max(1, args.torch_threads))
     resume = Path(args.resume) if args.resume else None
     if resume is not None:
         saved = json.loads((resume / "config.json").read_text())
