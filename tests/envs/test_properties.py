@@ -78,3 +78,34 @@ def test_invalid_configs_raise_value_error(bad, good):
     except ValueError:
         return
     raise AssertionError(f"no ValueError for {bad}")
+
+
+def test_numerical_guard_ends_the_episode_with_a_finite_observation():
+    import pytest
+
+    env = gym.make("vortex_env:VortexPulse-v0")
+    env.reset(seed=0)
+    tether = env.unwrapped.world.tether
+    update = tether.update
+
+    def broken(world, dt):  # a model bug: the tether's force becomes NaN
+        update(world, dt)
+        tether.pull = (float("nan"), 0.0)
+
+    tether.update = broken
+    with pytest.warns(RuntimeWarning, match="non-finite"):
+        obs, r, term, trunc, info = env.step(np.zeros(2, dtype=np.float32))
+    assert term and info["termination_reason"] == "numerical"
+    assert np.all(np.isfinite(obs)) and math.isfinite(r)
+
+
+def test_penetration_counts_as_numerical():
+    import pytest
+
+    ob = [{"type": "circle", "center": (1.0, -0.4), "radius": 0.05}]
+    env = gym.make("vortex_env:VortexPulse-v0", obstacles=ob)
+    env.reset(seed=0)
+    env.unwrapped.world.robot.body.position = (1.0, -0.4)  # teleported into the obstacle
+    with pytest.warns(RuntimeWarning, match="penetrates"):
+        _, _, term, _, info = env.step(np.zeros(2, dtype=np.float32))
+    assert term and info["termination_reason"] == "numerical"

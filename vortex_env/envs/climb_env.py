@@ -38,6 +38,8 @@ from vortex_env.scenarios import RandomizationConfig, ScenarioConfig, resolve_sc
 RESET_OPTIONS = ("scenario",)
 #: speed beyond which the state counts as numerically broken, times the max wheel speed [-]
 ABSURD_SPEED_FACTOR = 10.0
+#: overlap of the robot with an obstacle that counts as a solver failure [m]
+PENETRATION_LIMIT = 0.01
 
 
 class VortexClimbEnv(gym.Env):
@@ -394,12 +396,18 @@ class VortexClimbEnv(gym.Env):
         """``"numerical"`` (with a warning) for a non-finite or absurd robot state, else None."""
         x, y, yaw, vx, vy, w = state
         isfinite = math.isfinite
-        what = None
-        if not (isfinite(x) and isfinite(y) and isfinite(yaw) and isfinite(vx)
+        what = self.world.fault
+        if what is not None:
+            pass
+        elif not (isfinite(x) and isfinite(y) and isfinite(yaw) and isfinite(vx)
                 and isfinite(vy) and isfinite(w)):
             what = "non-finite robot state"
         elif math.hypot(vx, vy) > ABSURD_SPEED_FACTOR * self.cfg.robot.max_wheel_speed:
             what = f"robot speed {math.hypot(vx, vy):.3g} m/s is absurd"
+        elif self.world.obstacle_shapes:
+            depth = self.world.penetration()
+            if depth > PENETRATION_LIMIT:
+                what = f"robot penetrates an obstacle by {1000 * depth:.1f} mm"
         if what is None:
             return None
         warnings.warn(f"VortexClimbEnv: {what}; episode ended as 'numerical'", RuntimeWarning,

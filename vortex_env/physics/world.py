@@ -76,12 +76,14 @@ class World:
         self.space.gravity = surface.gravity_vector
         self.robot = Robot(self.space, cfg.robot, cfg.sim)
         self.edf = EDF(cfg.edf, cfg.sim.physics_dt)
-        if obstacles:
-            self.space.add(*obstacle_shapes(self.space.static_body, obstacles))
+        self.obstacle_shapes = obstacle_shapes(self.space.static_body, obstacles)
+        if self.obstacle_shapes:
+            self.space.add(*self.obstacle_shapes)
         self.tether = tether if tether is not None else NoTether()
         self._substeps = cfg.sim.substeps
         self._cspace = self.space._space
         self.time = 0.0  # simulated time since reset [s]
+        self.fault: str | None = None  # why stepping stopped (a non-finite input), if it did
         self.throttle_energy = 0.0  # EDF electrical energy since reset [J]
 
     def __getstate__(self) -> dict:
@@ -99,6 +101,7 @@ class World:
         self.robot.reset(position, yaw)
         self.edf.reset(throttle)
         self.time = 0.0
+        self.fault = None
         self.throttle_energy = 0.0
         self.tether.reset(self)
         self._update_normal()
@@ -131,11 +134,16 @@ class World:
         apply_pull = getattr(tether, "applies_force", True)
         fast = not _needs_wrapper(space)
         energy = None  # EDF energy per physics step: the throttle is the same in each [J]
+        isfinite = math.isfinite
         for _ in range(self._substeps):
             edf_step(throttle)
             tether_update(self, dt)
             n = edf.force + mg_normal - tether.normal_pull
             px, py = tether.pull
+            if not isfinite(n + px + py):
+                # Chipmunk aborts the process on a non-finite force: stop before feeding it one
+                self.fault = f"non-finite force (normal {n!r} N, tether {(px, py)!r} N)"
+                break
             pre_step(n, (mgx + px, mgy + py))
             if apply_pull and (px or py):
                 apply_force(cbody, (px, py), tether.point)
@@ -154,6 +162,17 @@ class World:
     def normal_force(self) -> float:
         """Total normal force on the wheels [N] (last physics step)."""
         return self.robot.normal_force
+
+    def penetration(self) -> float:
+        """Deepest overlap of the robot's footprint with an obstacle [m] (0 without obstacles)."""
+        if not self.obstacle_shapes:
+            return 0.0
+        deepest = 0.0
+        for hit in self.space.shape_query(self.robot.shape):  # only overlapping shapes
+            if hit.shape in self.obstacle_shapes:
+                for p in hit.contact_point_set.points:  # the sign convention varies: use |d|
+                    deepest = max(deepest, abs(p.distance))
+        return deepest
 
     @property
     def detached(self) -> bool:
