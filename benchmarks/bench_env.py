@@ -163,8 +163,8 @@ def async_speedup(reps: int, steps: int) -> tuple[float, float, float]:
 
 
 def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
-    """Median learning fps of SB3 PPO built as ``train.training.train`` builds it: with torch's
-    default threads (as training runs), then with ``torch.set_num_threads(1)``."""
+    """Median learning fps of SB3 PPO built as ``train.training.train`` builds it: with
+    ``torch.set_num_threads(1)`` (as training runs), then with torch's default threads."""
     import torch
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
@@ -193,14 +193,15 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
         return statistics.median(fps)
 
     try:
-        model.learn(total_timesteps=int(hp["n_steps"]) * n_envs)  # warm-up rollout + update
-        default = measure()
         torch.set_num_threads(1)
+        model.learn(total_timesteps=int(hp["n_steps"]) * n_envs)  # warm-up rollout + update
         one = measure()
+        torch.set_num_threads(threads)
+        default = measure()
     finally:
         torch.set_num_threads(threads)
         venv.close()
-    return default, one, {"n_envs": n_envs, "n_steps": int(hp["n_steps"]),
+    return one, default, {"n_envs": n_envs, "n_steps": int(hp["n_steps"]),
                           "steps_per_learn": per_learn, "torch_threads": threads,
                           "scenarios": list(DEFAULT_MIX)}
 
@@ -310,7 +311,7 @@ def main(argv: list[str] | None = None) -> dict:
         async_speedup(args.reps, n(2000)))
 
     if not args.quick:
-        res["ppo_fps"], res["ppo_fps_torch_1_thread"], res["ppo_setup"] = ppo_fps(5)
+        res["ppo_fps"], res["ppo_fps_torch_default_threads"], res["ppo_setup"] = ppo_fps(5)
     res["reps"] = args.reps
     res["wall_time_s"] = time.perf_counter() - t_start
     res["machine"] = machine()
@@ -345,7 +346,7 @@ def print_table(res: dict) -> None:
         ("async2_single_steps_per_s", "{:,.0f}", None),
         ("async2_speedup", "{:.2f}", "async2_speedup"),
         ("ppo_fps", "{:,.0f}", "ppo_fps"),
-        ("ppo_fps_torch_1_thread", "{:,.0f}", "ppo_fps"),
+        ("ppo_fps_torch_default_threads", "{:,.0f}", "ppo_fps"),
     ]
     print(f"{'figure':<28} {'value':>12}  {'target':<16} met")
     print("-" * 64)
