@@ -161,8 +161,11 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                      residual_scale=float(hp.get("residual_scale", 0.3)),
                      env_kwargs=args.env_kwargs)
+    # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
     (run / "monitor").mkdir(exist_ok=True)
-    venv = make_vec_env(fn, n_envs=n_envs, seed=args.seed, monitor_dir=str(run / "monitor"),
+    session = len([p for p in (run / "monitor").iterdir() if p.is_dir()])
+    monitor_dir = run / "monitor" / f"session{session}"
+    venv = make_vec_env(fn, n_envs=n_envs, seed=args.seed, monitor_dir=str(monitor_dir),
                         vec_env_cls=SubprocVecEnv if n_envs > 1 else None)
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
     ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
@@ -196,19 +199,24 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     signal.signal(signal.SIGINT, _stop)
     t0 = time.time()
     try:
-        remaining = max(0, args.timesteps - model.num_timesteps)
+        start_steps = model.num_timesteps
+        remaining = max(0, args.timesteps - start_steps)
         model.learn(total_timesteps=remaining, callback=callbacks,
                     reset_num_timesteps=resume is None, progress_bar=args.progress_bar)
     finally:
         signal.signal(signal.SIGINT, previous)
     wall = time.time() - t0
+    previous_wall = 0.0
+    if resume is not None and (run / "model.json").is_file():
+        previous_wall = float(json.loads((run / "model.json").read_text()).get("wall_time_s", 0.0))
     save_checkpoint(model, run)
     atomic_save(lambda p: model.save(str(p)), run / "model.zip")
     atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
     summary = {"algo": args.algo, "residual": args.algo == "residual",
                "residual_scale": float(hp.get("residual_scale", 0.3)),
-               "timesteps": int(model.num_timesteps), "wall_time_s": wall,
-               "fps": (model.num_timesteps - (0 if resume is None else 0)) / max(wall, 1e-9),
+               "timesteps": int(model.num_timesteps),
+               "wall_time_s": wall + previous_wall,  # all sessions of this run
+               "fps": (model.num_timesteps - start_steps) / max(wall, 1e-9),  # this session
                "seed": args.seed, "scenarios": list(args.scenarios), "command": cmd,
                "interrupted": ckpt.stop_requested}
     (run / "model.json").write_text(json.dumps({**record, **summary}, indent=1))

@@ -1,0 +1,26 @@
+"""The shipped policies load and evaluate right after install, deterministically."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from train.__main__ import main
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+
+
+@pytest.mark.parametrize("name", ["ppo_default", "residual_default"])
+def test_shipped_model_evaluates(tmp_path, name):
+    model = MODELS / f"{name}.zip"
+    assert model.is_file() and (MODELS / f"{name}.json").is_file()
+    assert (MODELS / f"{name}.vecnormalize.pkl").is_file()
+    record = json.loads((MODELS / f"{name}.json").read_text())
+    assert record["algo"] == ("residual" if "residual" in name else "ppo")
+    runs = []
+    for d in ("a", "b"):
+        main(["evaluate", "--policy", str(model), "--scenario", "paper-sawtooth-ceiling",
+              "--episodes", "1", "--out", str(tmp_path / d), "--env", "area_length=0.2"])
+        runs.append(json.loads((tmp_path / d / "results.json").read_text()))
+    assert runs[0] == runs[1]  # deterministic evaluation
+    assert runs[0][0]["policy"] == name and runs[0][0]["metrics"]["steps"] > 0
