@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import pymunk
+from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=7,<8)
 
 from vortex_env.config import TetherConfig
 from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
@@ -279,11 +280,13 @@ class ChainTether(TetherBase):
     def nodes(self) -> list[tuple[float, float]]:
         """The joint path [m]: anchor, midpoints of the joined link ends, attachment point."""
         half = 0.5 * self.seg
+        ahead, behind = (half, 0.0), (-half, 0.0)
+        to_world = cp.cpBodyLocalToWorld  # what Body.local_to_world calls, without the Vec2d
         pts = [self.anchor]
         for a, b in zip(self.links[:-1], self.links[1:], strict=True):
-            xa, ya = a.local_to_world((half, 0.0))
-            xb, yb = b.local_to_world((-half, 0.0))
-            pts.append((0.5 * (xa + xb), 0.5 * (ya + yb)))
+            pa = to_world(a._body, ahead)
+            pb = to_world(b._body, behind)
+            pts.append((0.5 * (pa.x + pb.x), 0.5 * (pa.y + pb.y)))
         pts.append(self.point)
         return pts
 
