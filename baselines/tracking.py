@@ -43,9 +43,8 @@ from vortex_env.envs import observation as O
 HALF_PI = 0.5 * math.pi
 
 
-def wrap(angle: float) -> float:
-    """Angle wrapped to [-pi, pi) [rad] (Eq. 4's range)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+#: angle wrapped to [-pi, pi) [rad] (Eq. 4's range); the observation's own helper
+wrap = O.wrap
 
 
 def direction_filter(e_delta: float, backward: bool, mode: str, band: float) -> bool:
