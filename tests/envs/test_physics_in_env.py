@@ -34,3 +34,10 @@ def test_start_attached_at_f_ref():
     assert info["adhesion_ref"] == __import__("pytest").approx(2.21 * 9.81 * 1.66, abs=0.3)
     assert abs(info["adhesion_force"] - 2.21 * 9.81 * 1.66) < 0.05
     assert math.isclose(info["throttle"], (2.21 * 9.81 * 1.66 / 70) ** (2 / 3), rel_tol=1e-6)
+
+
+def test_wheel_loads_are_set_at_reset():
+    _, info = gym.make("vortex_env:VortexPulse-v0").reset(seed=0)
+    # floor, no adhesion: each wheel carries m g / 4 = 5.42 N, none lifted
+    assert info["wheels_lifted"] == 0
+    assert info["normal_force"] == __import__("pytest").approx(2.21 * 9.81, rel=1e-3)

@@ -104,14 +104,12 @@ class World:
         self.fault = None
         self.throttle_energy = 0.0
         self.tether.reset(self)
-        self._update_normal()
-
-    # ------------------------------------------------------------------ forces
-    def _update_normal(self) -> float:
+        # wheel loads and friction limits of the resting robot, so readings at reset are real
         m = self.cfg.robot.mass
+        gx, gy = self.surface.gravity_vector
+        px, py = self.tether.pull
         n = self.edf.force + m * self.surface.g_normal - self.tether.normal_pull
-        self.robot.normal_force = n
-        return n
+        self.robot.pre_step(n, (m * gx + px, m * gy + py))
 
     def step(self, left: float, right: float, throttle: float) -> None:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
