@@ -40,7 +40,10 @@ def test_reward_is_weighted_sum_of_terms():
     env = gym.make("vortex_env:VortexSawtooth-v0")
     env.reset(seed=0)
     _, r, _, _, info = env.step(np.array([0.2, 0.2], dtype=np.float32))
+    from vortex_env.envs.reward import weighted_sum
+
     cfg = env.unwrapped.reward_cfg
+    assert r == weighted_sum(info["rewards"], cfg)
     assert r == sum(getattr(cfg, k) * v for k, v in info["rewards"].items())
     assert O.SIZE == env.observation_space.shape[0]
 

@@ -272,7 +272,7 @@ class VortexClimbEnv(gym.Env):
         if reason is None:
             reason = self._termination(pos, yaw, err)
         heading_error = _heading_error(x, y, yaw, rx, ry, err)
-        reward, terms = step_reward(  # = weighted_sum(reward_terms(...)) and the terms
+        reward, terms = step_reward(  # = (weighted_sum(terms), terms)
             err, heading_error, task._scan[task.idx], cov_gain,
             advanced / max(1, task.n - 1), act, self._prev_action, world.edf.throttle,
             self.cfg.edf.exponent, reason, self.reward_cfg)
@@ -341,11 +341,6 @@ class VortexClimbEnv(gym.Env):
         fc = critical_force_imu(nom.robot.mass, nom.robot.mu_static, self._reading.phi,
                                 self._reading.theta, nom.sim.gravity)
         return reference_force(fc, self.scenario.k_comp)
-
-    def _observation(self) -> np.ndarray:
-        """The observation of the current state (float32)."""
-        self._obs_list = self._observation_list()
-        return self._obs
 
     def _observation_list(self) -> list[float]:
         """The observation as a list of floats (not yet clipped: see ``_obs``)."""

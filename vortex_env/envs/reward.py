@@ -35,22 +35,13 @@ FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tethe
             "numerical")
 
 
-def reward_terms(*, tracking_error: float, heading_error: float, scan: bool,
-                 coverage_gain: float, progress_gain: float, action: np.ndarray | list[float],
-                 prev_action: np.ndarray | list[float], throttle: float, exponent: float,
-                 termination_reason: str | None, cfg: RewardConfig) -> dict[str, float]:
-    """The named terms of one step (unweighted); the actions are arrays or lists of floats."""
-    return step_reward(tracking_error, heading_error, scan, coverage_gain, progress_gain,
-                       action, prev_action, throttle, exponent, termination_reason, cfg)[1]
-
-
 def step_reward(tracking_error: float, heading_error: float, scan: bool, coverage_gain: float,
                 progress_gain: float, action: np.ndarray | list[float],
                 prev_action: np.ndarray | list[float], throttle: float, exponent: float,
                 termination_reason: str | None, cfg: RewardConfig
                 ) -> tuple[float, dict[str, float]]:
-    """``(weighted_sum(terms, cfg), terms)`` with the terms of :func:`reward_terms`, in one go
-    (the env's per-step call: no lookup of the weights by name)."""
+    """``(weighted_sum(terms, cfg), terms)``: the named terms of one step (unweighted) and the
+    reward, in one go (the env's per-step call: no lookup of the weights by name)."""
     a = action.tolist() if isinstance(action, np.ndarray) else action
     pa = prev_action.tolist() if isinstance(prev_action, np.ndarray) else prev_action
     n = len(a)
