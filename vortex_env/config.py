@@ -319,6 +319,8 @@ class RewardConfig:
     tracking: float = 1.0  # weight of 1 - min(tracking_error / tracking_scale, 1) per step
     tracking_scale: float = 0.05  # tracking error at which the tracking term reaches 0 [m]
     heading: float = 0.3  # weight of -|e_delta| / (pi/2) on scan segments
+    cross_track: float = 0.5  # weight of -min(cross_track_error / cross_track_scale, 1) on scan
+    cross_track_scale: float = 0.01  # cross-track error at which that term reaches -1 [m]
     coverage: float = 20.0  # weight of the coverage gained this step (0-1 over the episode)
     progress: float = 5.0  # weight of the trajectory fraction p_ref advanced this step
     effort: float = 0.01  # weight of -mean(action^2)
@@ -331,6 +333,7 @@ class RewardConfig:
         for f in dataclasses.fields(self):
             check_range(f"reward.{f.name}", getattr(self, f.name), 0, 1e4)
         check_range("reward.tracking_scale", self.tracking_scale, 0, 10, lo_open=True)
+        check_range("reward.cross_track_scale", self.cross_track_scale, 0, 10, lo_open=True)
 
 
 @dataclass(frozen=True)

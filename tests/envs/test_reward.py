@@ -62,3 +62,29 @@ def test_progress_reference_waits_for_the_robot():
     for _ in range(200):
         timed.step(np.zeros(2, dtype=np.float32))
     assert timed.unwrapped.task.idx == 200
+
+
+def test_cross_track_term_and_segment_direction():
+    """cross_track = -min(ct / scale, 1) on scan segments, 0 elsewhere; obs 26-27 is the unit
+    vector of the segment heading (entry 9) in the body frame."""
+    env = gym.make("vortex_env:VortexSawtooth-v0", reward={"cross_track_scale": 0.002})
+    obs, _ = env.reset(seed=3)
+    seen_scan = seen_other = saturated = False
+    for k in range(2500):
+        # veer left of the line: the cross-track error grows past the 2 mm scale
+        obs, _, term, trunc, info = env.step(np.array([0.30, 0.34], dtype=np.float32))
+        term_ct = info["rewards"]["cross_track"]
+        if info["scan"]:
+            seen_scan = True
+            expected = -min(info["cross_track_error"] / 0.002, 1.0)
+            assert term_ct == expected
+            saturated |= term_ct == -1.0
+        else:
+            seen_other = True
+            assert term_ct == 0.0
+        angle = float(obs[O.SEGMENT_HEADING])
+        np.testing.assert_allclose(obs[O.SEGMENT_DIR], [math.cos(angle), math.sin(angle)],
+                                   atol=1e-6)
+        if term or trunc:
+            break
+    assert seen_scan and seen_other and saturated

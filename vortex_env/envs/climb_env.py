@@ -64,16 +64,17 @@ class VortexClimbEnv(gym.Env):
 
     ## Observation Space
 
-    ``Box`` of 26 float32 in the robot's body frame (x forward, y left), built from noisy sensors;
+    ``Box`` of 28 float32 in the robot's body frame (x forward, y left), built from noisy sensors;
     see :mod:`vortex_env.envs.observation` for the index table (index, meaning, unit, range):
     p_ref and 3 look-ahead points, heading error, segment heading, cross-track error, speed, yaw
     rate, segment kind (scan/transit/pause), v_ref, measured F_VA, F_ref, throttle, cos(alpha),
-    down-slope direction, tether pull, progress.
+    down-slope direction, tether pull, progress, and the segment's direction as a unit vector
+    (continuous where the segment heading angle wraps at +-pi: when driving backwards).
 
     ## Rewards
 
     The weighted sum of the named terms of :mod:`vortex_env.envs.reward` (tracking, heading,
-    coverage, progress, effort, smoothness, energy, terminal, completion) with the weights of
+    cross_track, coverage, progress, effort, smoothness, energy, terminal, completion) with the weights of
     ``RewardConfig``; ``info["rewards"]`` holds the unweighted terms of the step.
 
     ## Starting State
@@ -105,7 +106,9 @@ class VortexClimbEnv(gym.Env):
 
     ## Version History
 
-    * v0: initial release.
+    * v0: initial release. Before the first tagged release (2026-12-14) the observation grew from
+      26 to 28 entries (segment direction) and the reward gained the ``cross_track`` term on scan
+      segments (what the paper's results measure); models trained before that do not load.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -222,7 +225,8 @@ class VortexClimbEnv(gym.Env):
         rx, ry = self.task.reference()
         err = math.hypot(state[0] - rx, state[1] - ry)
         info = self._info(None, {}, state, rx, ry, err,
-                          _heading_error(state[0], state[1], state[2], rx, ry, err))
+                          _heading_error(state[0], state[1], state[2], rx, ry, err),
+                          abs(self.task.cross_track((state[0], state[1]))))
         if sc.randomize:
             info["randomized"] = randomized
         return self._obs, info
@@ -272,13 +276,14 @@ class VortexClimbEnv(gym.Env):
         if reason is None:
             reason = self._termination(pos, yaw, err)
         heading_error = _heading_error(x, y, yaw, rx, ry, err)
+        ct = abs(task.cross_track(pos))
         reward, terms = step_reward(  # = (weighted_sum(terms), terms)
-            err, heading_error, task._scan[task.idx], cov_gain,
+            err, heading_error, ct, task._scan[task.idx], cov_gain,
             advanced / max(1, task.n - 1), act, self._prev_action, world.edf.throttle,
             self.cfg.edf.exponent, reason, self.reward_cfg)
         self._prev_action = array("f", act).tolist()  # rounded to float32 as prev_action is
         truncated = reason is None and self.steps >= self.max_steps
-        info = self._info(reason, terms, state, rx, ry, err, heading_error)
+        info = self._info(reason, terms, state, rx, ry, err, heading_error, ct)
         if self.render_mode == "human":
             self.render()
         return self._obs, float(reward), reason is not None, truncated, info
@@ -384,6 +389,7 @@ class VortexClimbEnv(gym.Env):
             -s * sa, -c * sa,  # DOWNSLOPE
             c * px + s * py, -s * px + c * py,  # TETHER
             idx / (last if last > 1 else 1),  # PROGRESS
+            c * ux + s * uy, -s * ux + c * uy,  # SEGMENT_DIR (continuous form of SEGMENT_HEADING)
         )
         return obs
 
@@ -429,7 +435,7 @@ class VortexClimbEnv(gym.Env):
         return None
 
     def _info(self, reason: str | None, terms: dict, state: tuple[float, ...], rx: float,
-              ry: float, err: float, heading_error: float) -> dict[str, Any]:
+              ry: float, err: float, heading_error: float, ct: float) -> dict[str, Any]:
         """The info dict; ``state`` is the robot's true (x, y, yaw, vx, vy, yaw rate)."""
         world, task = self.world, self.task
         robot = world.robot
@@ -440,7 +446,7 @@ class VortexClimbEnv(gym.Env):
             "yaw": yaw,
             "speed": vx * math.cos(yaw) + vy * math.sin(yaw),  # robot.forward_speed()
             "reference": np.array((rx, ry)),
-            "cross_track_error": abs(task.cross_track((x, y))),
+            "cross_track_error": ct,
             "tracking_error": err,
             "heading_error": heading_error,
             "segment": KIND_NAMES[task._kind[idx]],

@@ -24,6 +24,8 @@ idx   meaning                                     unit     range
 21-22 down-slope unit vector * sin(alpha), body   -        [-1, 1]
 23-24 tether pull on the robot, body x, y         N        [-100, 100]
 25    trajectory progress idx / (K - 1)           -        [0, 1]
+26-27 current segment's direction, body x, y      -        [-1, 1]
+      (= cos, sin of entry 9: continuous where 9 wraps at +-pi, i.e. driving backwards)
 ====  ==========================================  =======  ===================
 
 R is ``TaskConfig.obs_position_range`` (1 m by default). Look-ahead offsets are
@@ -53,7 +55,8 @@ COS_ALPHA = 20
 DOWNSLOPE = slice(21, 23)
 TETHER = slice(23, 25)
 PROGRESS = 25
-SIZE = 26
+SEGMENT_DIR = slice(26, 28)
+SIZE = 28
 
 N_LOOKAHEAD = 3
 
@@ -62,9 +65,9 @@ def bounds(position_range: float) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper bounds of the observation ``Box`` (float32)."""
     r = position_range
     lo = np.array([-r] * 8 + [-math.pi, -math.pi, -r, -1.0, -10.0, 0, 0, 0, 0.0, -50.0, 0.0, 0.0,
-                   -1.0, -1.0, -1.0, -100.0, -100.0, 0.0], dtype=np.float32)
+                   -1.0, -1.0, -1.0, -100.0, -100.0, 0.0, -1.0, -1.0], dtype=np.float32)
     hi = np.array([r] * 8 + [math.pi, math.pi, r, 1.0, 10.0, 1, 1, 1, 1.0, 150.0, 150.0, 1.0,
-                   1.0, 1.0, 1.0, 100.0, 100.0, 1.0], dtype=np.float32)
+                   1.0, 1.0, 1.0, 100.0, 100.0, 1.0, 1.0, 1.0], dtype=np.float32)
     assert lo.size == SIZE and hi.size == SIZE
     return lo, hi
 

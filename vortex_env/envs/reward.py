@@ -9,6 +9,7 @@ term          per step                                                    range
 ============  ==========================================================  ================
 tracking      ``1 - min(tracking_error / tracking_scale, 1)``             [0, 1]
 heading       ``-|e_delta| / (pi/2)`` on scan segments, else 0            [-1, 0]
+cross_track   ``-min(cross_track_error / cross_track_scale, 1)`` on scan   [-1, 0]
 coverage      coverage gained this step (sums to the final coverage)      [0, 1]
 progress      fraction of the trajectory p_ref advanced this step         [0, 1]
 effort        ``-mean(action^2)``                                         [-1, 0]
@@ -27,7 +28,7 @@ import numpy as np
 
 from vortex_env.config import RewardConfig
 
-TERMS = ("tracking", "heading", "coverage", "progress", "effort", "smoothness", "energy",
+TERMS = ("tracking", "heading", "cross_track", "coverage", "progress", "effort", "smoothness", "energy",
          "terminal", "completion")
 
 #: termination reasons that are failures
@@ -35,7 +36,8 @@ FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tethe
             "numerical")
 
 
-def step_reward(tracking_error: float, heading_error: float, scan: bool, coverage_gain: float,
+def step_reward(tracking_error: float, heading_error: float, cross_track_error: float,
+                scan: bool, coverage_gain: float,
                 progress_gain: float, action: np.ndarray | list[float],
                 prev_action: np.ndarray | list[float], throttle: float, exponent: float,
                 termination_reason: str | None, cfg: RewardConfig
@@ -47,16 +49,19 @@ def step_reward(tracking_error: float, heading_error: float, scan: bool, coverag
     n = len(a)
     tracking = 1.0 - min(tracking_error / cfg.tracking_scale, 1.0)
     heading = -abs(heading_error) / (0.5 * math.pi) if scan else 0.0
+    cross = -min(cross_track_error / cfg.cross_track_scale, 1.0) if scan else 0.0
     effort = -sum([x * x for x in a]) / n
     smoothness = -sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
     energy = -(throttle**exponent)
     terminal = -1.0 if termination_reason in FAILURES else 0.0
     completion = 1.0 if termination_reason == "completed" else 0.0
-    terms = {"tracking": tracking, "heading": heading, "coverage": coverage_gain,
+    terms = {"tracking": tracking, "heading": heading, "cross_track": cross,
+             "coverage": coverage_gain,
              "progress": progress_gain, "effort": effort, "smoothness": smoothness,
              "energy": energy, "terminal": terminal, "completion": completion}
     # = weighted_sum(terms, cfg): the same products, summed in the same order
-    reward = sum([cfg.tracking * tracking, cfg.heading * heading, cfg.coverage * coverage_gain,
+    reward = sum([cfg.tracking * tracking, cfg.heading * heading, cfg.cross_track * cross,
+                  cfg.coverage * coverage_gain,
                   cfg.progress * progress_gain, cfg.effort * effort,
                   cfg.smoothness * smoothness, cfg.energy * energy, cfg.terminal * terminal,
                   cfg.completion * completion])
