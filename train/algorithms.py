@@ -22,8 +22,10 @@ ALGOS = ("ppo", "sac", "residual")
 DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
-NON_ALGO_KEYS = ("n_envs", "policy", "net_arch", "log_std_init", "normalize_reward",
+NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "policy", "net_arch", "log_std_init", "normalize_reward",
                  "residual_scale")
+#: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
+VEC_ENVS = ("dummy", "subproc")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
             "clip_range", "ent_coef", "vf_coef", "max_grad_norm")
 SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "tau", "gamma",
@@ -47,11 +49,24 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
             from vortex_env.config import unknown_key_error
 
             raise unknown_key_error(f"{algo} hyperparameter in {path}", key, sorted(allowed))
-        if isinstance(value, str) and key != "policy":
+        if key == "train_env":
+            if not isinstance(value, dict):
+                raise ValueError(f"{path}: train_env must be a mapping of gymnasium.make kwargs")
+            continue
+        if isinstance(value, str) and key not in ("policy", "vec_env"):
             raise ValueError(f"{path}: {key}={value!r} must be a plain number, not a string")
     if int(hp.get("n_envs", 1)) < 1:
         raise ValueError(f"{path}: n_envs={hp['n_envs']!r} must be >= 1")
+    if hp.get("vec_env", "dummy") not in VEC_ENVS:
+        raise ValueError(f"{path}: vec_env={hp['vec_env']!r} must be one of {list(VEC_ENVS)}")
     return hp
+
+
+def vec_env_class(hp: dict[str, Any]):
+    """The SB3 vector-env class that ``hp["vec_env"]`` names (default ``dummy``)."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    return SubprocVecEnv if hp.get("vec_env", "dummy") == "subproc" else DummyVecEnv
 
 
 class ScenarioMix(gym.Wrapper):

@@ -26,6 +26,7 @@ from train.algorithms import (
     build_model,
     load_hyperparams,
     make_env_fn,
+    vec_env_class,
 )
 
 CHECKPOINT_NAME = "last"
@@ -140,7 +141,7 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     """Train; return the run folder. SIGINT stops cleanly after saving a checkpoint."""
     import torch
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
     args.validate()
     torch.set_num_threads(max(1, args.torch_threads))
@@ -158,15 +159,16 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
         run.mkdir(parents=True, exist_ok=True)
     hp = load_hyperparams(args.algo, "default", args.hyperparams)
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
+    # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), then --env
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                      residual_scale=float(hp.get("residual_scale", 0.3)),
-                     env_kwargs=args.env_kwargs)
+                     env_kwargs={**hp.get("train_env", {}), **args.env_kwargs})
     # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
     (run / "monitor").mkdir(exist_ok=True)
     session = len([p for p in (run / "monitor").iterdir() if p.is_dir()])
     monitor_dir = run / "monitor" / f"session{session}"
     venv = make_vec_env(fn, n_envs=n_envs, seed=args.seed, monitor_dir=str(monitor_dir),
-                        vec_env_cls=SubprocVecEnv if n_envs > 1 else None)
+                        vec_env_cls=vec_env_class(hp))
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
     ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
     if args.algo != "sac" or hp.get("normalize_reward"):

@@ -1,11 +1,12 @@
 # PPO hyperparameters (stable-baselines3 names). Plain values only; read with yaml.safe_load.
 # Keys: an env id, or "default". See docs/TRAINING.md for what was tried.
 default:
-  n_envs: 2            # parallel envs (SubprocVecEnv when > 1)
+  n_envs: 8            # envs per rollout: one batched policy call serves all 8
+  vec_env: dummy       # stepped in turn in this process (faster than subprocesses here)
   policy: MlpPolicy
   learning_rate: 0.0003
-  n_steps: 2048        # rollout length per env
-  batch_size: 256
+  n_steps: 512         # rollout length per env (8 x 512 = 4096 steps per update)
+  batch_size: 512
   n_epochs: 10
   gamma: 0.995         # long episodes (4,000-7,000 steps): a long horizon
   gae_lambda: 0.95
