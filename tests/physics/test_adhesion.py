@@ -94,3 +94,28 @@ def test_g2_recovers_adhesion_within_noise():
         assert abs(g2_calibration(f_s, m_edf, phi, theta) - f_va) < 3 * sigma
     # on the floor the EDF's own weight (0.4 kg * g = 3.92 N) adds to the reading
     assert load_cell_reading(10.0, m_edf, 0.0, 0.0) == pytest.approx(10.0 + 0.4 * G)
+
+
+def test_sensor_reading_is_the_composition_of_the_documented_functions():
+    """Sensors.read inlines imu_angles, load_cell_reading and g2_calibration: bit for bit."""
+    from vortex_env.config import SensorConfig
+    from vortex_env.physics.sensors import Sensors
+
+    robot = RobotConfig()
+    for enabled in (False, True):
+        sensors = Sensors(SensorConfig(), robot, np.random.default_rng(4), enabled=enabled)
+        twin = np.random.default_rng(4)
+        sigma = sensors.sigma.tolist()
+        for alpha in (0.0, 0.7, math.pi / 2, 2.0, math.pi):
+            for yaw in (-7.0, -1.2, 0.0, 0.4, 3.1, 12.5):
+                r = sensors.read(0.1, -0.2, yaw, 0.05, alpha, 36.5, G)
+                n = ([float(v) * s for v, s in zip(twin.standard_normal(7).tolist(), sigma)]
+                     if enabled else [0.0] * 7)
+                phi, theta = imu_angles(alpha, yaw)
+                phi, theta = phi + n[4], theta + n[5]
+                f_s = load_cell_reading(36.5, robot.edf_mass, phi - n[4], theta - n[5], n[6], G)
+                assert (r.phi, r.theta, r.load_cells) == (phi, theta, f_s)
+                assert r.f_va == g2_calibration(f_s, robot.edf_mass, phi, theta, G)
+                assert (r.cos_phi, r.cos_theta) == (math.cos(phi), math.cos(theta))
+                assert r.yaw == math.remainder(yaw + n[2], 2 * math.pi)
+                assert (r.x, r.y, r.yaw_rate) == (0.1 + n[0], -0.2 + n[1], 0.05 + n[3])

@@ -21,6 +21,10 @@ class AdhesionController:
     def __init__(self, cfg: AdhesionControlConfig, edf: EDFConfig, dt: float) -> None:
         self.cfg, self.edf = cfg, edf
         self.pi = PID(cfg.kp, cfg.ki, 0.0, dt=dt, u_min=-1.0, u_max=1.0)
+        # steady_throttle's constants for the per-step call (the configs are frozen)
+        self._feedforward = bool(cfg.feedforward)
+        self._f_max = edf.f_max  # [N]
+        self._inv_exponent = 1.0 / edf.exponent  # [-]
 
     def feedforward(self, f_ref: float) -> float:
         """Steady-state throttle [0-1] for ``f_ref`` [N]."""
@@ -40,7 +44,15 @@ class AdhesionController:
 
     def __call__(self, f_va_measured: float, f_ref: float) -> float:
         """Throttle command [0-1] from the measured adhesion force and the reference [N]."""
-        ff = self.feedforward(f_ref)
-        self.pi.u_min, self.pi.u_max = -ff, 1.0 - ff
+        if self._feedforward:
+            # = self.feedforward(f_ref) = steady_throttle(f_ref, edf), inlined: the same
+            # operations; min(1, max(0, x)) written out (the same result, NaN included)
+            x = f_ref / self._f_max
+            x = x if x > 0.0 else 0.0
+            ff = (x if x < 1.0 else 1.0) ** self._inv_exponent
+        else:
+            ff = 0.0
+        pi = self.pi
+        pi.u_min, pi.u_max = -ff, 1.0 - ff
         # e_F = F_VA - F_ref: too much force -> less throttle, hence the minus sign.
-        return ff + self.pi(-(f_va_measured - f_ref))
+        return ff + pi(-(f_va_measured - f_ref))

@@ -42,16 +42,31 @@ class PID:
     def __call__(self, error: float, d_error: float | None = None) -> float:
         """One sample: return the saturated output. ``d_error`` overrides the differenced rate."""
         if d_error is None:
-            d_error = 0.0 if self._e_prev is None else (error - self._e_prev) / self.dt
+            e_prev = self._e_prev
+            d_error = 0.0 if e_prev is None else (error - e_prev) / self.dt
         self._e_prev = error
-        self.d_term += self._d_alpha * (self.kd * d_error - self.d_term)
+        d_term = self.d_term
+        d_term += self._d_alpha * (self.kd * d_error - d_term)
+        self.d_term = d_term
+        ki = self.ki
+        u_max, u_min = self.u_max, self.u_min
         p = self.kp * error
-        u_unsat = p + self.i_term + self.d_term
-        pushing_up = error * self.ki > 0
-        saturated = ((u_unsat >= self.u_max and pushing_up)
-                     or (u_unsat <= self.u_min and not pushing_up))
+        i_term = self.i_term
+        u_unsat = p + i_term + d_term
+        pushing_up = error * ki > 0
+        saturated = ((u_unsat >= u_max and pushing_up)
+                     or (u_unsat <= u_min and not pushing_up))
         if not saturated:
-            self.i_term += self.ki * error * self.dt
-            self.i_term = max(-self.i_limit, min(self.i_limit, self.i_term))
-        u = p + self.i_term + self.d_term
-        return max(self.u_min, min(self.u_max, u))
+            i_term += ki * error * self.dt
+            # clamp to [-i_limit, i_limit]: = max(-lim, min(lim, i_term)), NaN included
+            lim = self.i_limit
+            if not i_term < lim:
+                i_term = lim
+            if not i_term > -lim:
+                i_term = -lim
+            self.i_term = i_term
+        u = p + i_term + d_term
+        # = max(u_min, min(u_max, u)) (the same result, NaN included), without the builtins
+        if not u < u_max:
+            u = u_max
+        return u if u > u_min else u_min

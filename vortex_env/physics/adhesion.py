@@ -20,7 +20,7 @@ def critical_force_imu(mass: float, mu: float, phi: float, theta: float, g: floa
     sp, cp = math.sin(phi), math.cos(phi)
     st, ct = math.sin(theta), math.cos(theta)
     fc = (mass * g / mu) * math.sqrt(sp * sp + cp * cp * st * st) - mass * g * cp * ct
-    return max(0.0, fc)
+    return fc if fc > 0.0 else 0.0  # = max(0.0, fc), NaN included
 
 
 def critical_force(mass: float, mu: float, alpha: float, g: float = G) -> float:
@@ -63,6 +63,8 @@ class EDF:
         self._n_delay = int(round(cfg.delay / dt))
         self._alpha = 1.0 - math.exp(-dt / cfg.tau) if cfg.tau > 0 else 1.0
         self._queue: deque[float] = deque(maxlen=self._n_delay + 1)
+        self._f_max = cfg.f_max  # [N] (the config is frozen: read once for step())
+        self._exponent = cfg.exponent  # [-]
         self.force = 0.0  # current adhesion force F_VA [N]
         self.throttle = 0.0  # last commanded throttle [0-1]
         self.reset(0.0)
@@ -86,9 +88,15 @@ class EDF:
 
     def step(self, throttle: float) -> float:
         """Advance one physics step with the commanded ``throttle``; return the new force [N]."""
-        t = min(1.0, max(0.0, throttle))
+        # = min(1.0, max(0.0, throttle)) (the same result, NaN included), without the builtins
+        t = throttle if throttle > 0.0 else 0.0
+        if not t < 1.0:
+            t = 1.0
         self.throttle = t
-        self._queue.append(t)  # maxlen drops the oldest: _queue[0] is the delayed command
-        target = self.cfg.f_max * self._queue[0] ** self.cfg.exponent
-        self.force += (target - self.force) * self._alpha
-        return self.force
+        queue = self._queue
+        queue.append(t)  # maxlen drops the oldest: queue[0] is the delayed command
+        target = self._f_max * queue[0] ** self._exponent
+        force = self.force
+        force += (target - force) * self._alpha
+        self.force = force
+        return force

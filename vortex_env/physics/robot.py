@@ -61,8 +61,14 @@ WHEEL_SIGNS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
 #: the attributes holding cffi pointers, rebuilt after unpickling
 _C_HANDLES = ("_cbody", "_cleft", "_cright", "_cjoints")
 
-#: ``pre_step``'s per-wheel data off the surface: no load on any wheel
-_OFF_SURFACE = ((0.0, 0.0, 0.0, 0.0, 0.0),) * 4
+# the Chipmunk calls of the per-physics-step code, bound once
+_get_angle = cp.cpBodyGetAngle
+_get_velocity = cp.cpBodyGetVelocity
+_get_angular_velocity = cp.cpBodyGetAngularVelocity
+_set_velocity = cp.cpBodySetVelocity
+_set_max_force = cp.cpConstraintSetMaxForce
+_get_impulse = cp.cpConstraintGetImpulse
+_cos, _sin = math.cos, math.sin
 
 
 class Robot:
@@ -101,9 +107,13 @@ class Robot:
                   *pins, *self.joints)
         self._bind()
         self._max_force = [0.0, 0.0, 0.0, 0.0]  # the friction joints' max_force, as last set [N]
-        self._four_a = 4.0 * a
-        self._four_b = 4.0 * b
-        self._stick2 = cfg.stick_speed * cfg.stick_speed
+        # constants of pre_step (the config is frozen)
+        self._a, self._b = a, b  # [m]
+        self._four_a = 4.0 * a  # [m]
+        self._four_b = 4.0 * b  # [m]
+        self._com_height = cfg.com_height  # [m]
+        self._mu_static, self._mu_kinetic = cfg.mu_static, cfg.mu_kinetic  # [-]
+        self._stick2 = cfg.stick_speed * cfg.stick_speed  # [m^2/s^2]
         self.wheel_loads = [0.0, 0.0, 0.0, 0.0]  # normal load N_i per wheel, FL FR RL RR [N]
         self.wheel_sliding = [False] * 4
         self.normal_force = 0.0  # total normal force N [N]
@@ -149,8 +159,11 @@ class Robot:
     def command(self, left: float, right: float) -> None:
         """Wheel-speed commands as fractions of the maximum wheel speed, clipped to [-1, 1]."""
         vmax = self.cfg.max_wheel_speed
-        self.cmd_left = max(-1.0, min(1.0, left)) * vmax
-        self.cmd_right = max(-1.0, min(1.0, right)) * vmax
+        # = max(-1.0, min(1.0, x)) (the same result, NaN included), without the builtins
+        left = left if left < 1.0 else 1.0
+        right = right if right < 1.0 else 1.0
+        self.cmd_left = (left if left > -1.0 else -1.0) * vmax
+        self.cmd_right = (right if right > -1.0 else -1.0) * vmax
 
     @property
     def lifted(self) -> list[bool]:
@@ -171,67 +184,95 @@ class Robot:
             inplane_force: in-plane external force acting at the CM height, world frame [N]
                 (gravity's in-plane part plus the tether's in-plane pull), for load transfer.
         """
-        cfg = self.cfg
-        v_left = self.v_left + (self.cmd_left - self.v_left) * self._servo_alpha
-        v_right = self.v_right + (self.cmd_right - self.v_right) * self._servo_alpha
-        self.v_left, self.v_right = v_left, v_right
+        # Speed: this runs 4 times per env step. The constants are the instance's (set in
+        # __init__), the cffi functions module globals, and the four wheels written out: the
+        # same float operations in the same order as a loop over (+-a, +-b), without its tuples.
+        alpha = self._servo_alpha
+        v_left = self.v_left
+        v_right = self.v_right
+        v_left = v_left + (self.cmd_left - v_left) * alpha
+        v_right = v_right + (self.cmd_right - v_right) * alpha
+        self.v_left = v_left
+        self.v_right = v_right
         cbody = self._cbody
-        angle = cp.cpBodyGetAngle(cbody)
-        c, s = math.cos(angle), math.sin(angle)
-        lc, ls, rc, rs = v_left * c, v_left * s, v_right * c, v_right * s
-        cp.cpBodySetVelocity(self._cleft, (lc, ls))
-        cp.cpBodySetVelocity(self._cright, (rc, rs))
-
+        angle = _get_angle(cbody)
+        c = _cos(angle)
+        s = _sin(angle)
+        lc = v_left * c
+        ls = v_left * s
+        rc = v_right * c
+        rs = v_right * s
+        _set_velocity(self._cleft, (lc, ls))
+        _set_velocity(self._cright, (rc, rs))
         self.normal_force = normal_force
+        loads = self.wheel_loads
+        max_force = self._max_force
+        cjoints = self._cjoints
+        if not normal_force > 0.0:  # off the surface: no load, no friction on any wheel
+            for i in range(4):
+                loads[i] = 0.0
+                if max_force[i] != 0.0:
+                    max_force[i] = 0.0
+                    _set_max_force(cjoints[i], 0.0)
+            return
         fx_w, fy_w = inplane_force
         fx = c * fx_w + s * fy_w  # body frame
         fy = -s * fx_w + c * fy_w
-        h = cfg.com_height
+        h = self._com_height
         dx = fx * h / self._four_a
         dy = fy * h / self._four_b
         base = normal_force / 4.0
-        vel = cp.cpBodyGetVelocity(cbody)
-        vx, vy = vel.x, vel.y
-        w = cp.cpBodyGetAngularVelocity(cbody)
-        if normal_force > 0.0:
-            # per wheel (FL FR RL RR, at (+-a, +-b)): load base +- dx +- dy, the contact point's
-            # offset R(psi) (+-a, +-b) from the centre, and its side's commanded ground velocity
-            a, b = cfg.wheel_a, cfg.wheel_b
-            ca, sa, cb, sb = c * a, s * a, c * b, s * b
-            wheels = ((base + dx + dy, ca - sb, sa + cb, lc, ls),
-                      (base + dx - dy, ca + sb, sa - cb, rc, rs),
-                      (base - dx + dy, -ca - sb, -sa + cb, lc, ls),
-                      (base - dx - dy, -ca + sb, -sa - cb, rc, rs))
-        else:
-            wheels = _OFF_SURFACE
-        loads = self.wheel_loads
-        max_force = self._max_force
+        vel = _get_velocity(cbody)
+        vx = vel.x
+        vy = vel.y
+        w = _get_angular_velocity(cbody)
+        # per wheel (FL FR RL RR, at (+-a, +-b)): load base +- dx +- dy; slip = the chassis'
+        # velocity at the contact point, offset R(psi) (+-a, +-b) from the centre, minus the
+        # side's commanded ground velocity
+        a = self._a
+        b = self._b
+        ca = c * a
+        sa = s * a
+        cb = c * b
+        sb = s * b
+        sx = vx - w * (sa + cb) - lc
+        sy = vy + w * (ca - sb) - ls
+        slip_fl = sx * sx + sy * sy
+        sx = vx - w * (sa - cb) - rc
+        sy = vy + w * (ca + sb) - rs
+        slip_fr = sx * sx + sy * sy
+        sx = vx - w * (-sa + cb) - lc
+        sy = vy + w * (-ca - sb) - ls
+        slip_rl = sx * sx + sy * sy
+        sx = vx - w * (-sa - cb) - rc
+        sy = vy + w * (-ca + sb) - rs
+        slip_rr = sx * sx + sy * sy
+        loads[0] = n_fl = base + dx + dy
+        loads[1] = n_fr = base + dx - dy
+        loads[2] = n_rl = base - dx + dy
+        loads[3] = n_rr = base - dx - dy
         sliding_flags = self.wheel_sliding
         stick2 = self._stick2
-        cjoints = self._cjoints
-        set_max_force = cp.cpConstraintSetMaxForce
+        mu_s = self._mu_static
+        mu_k = self._mu_kinetic
         i = -1
-        for n_i, rx, ry, vc, vs in wheels:
+        for n_i, slip2 in ((n_fl, slip_fl), (n_fr, slip_fr), (n_rl, slip_rl), (n_rr, slip_rr)):
             i += 1
-            loads[i] = n_i
             if n_i <= 0.0:  # lifted: no friction
                 if max_force[i] != 0.0:
                     max_force[i] = 0.0
-                    set_max_force(cjoints[i], 0.0)
+                    _set_max_force(cjoints[i], 0.0)
                 continue
-            # slip: contact-point velocity of the chassis minus the commanded ground velocity
-            slip_x = vx - w * ry - vc
-            slip_y = vy + w * rx - vs
-            slipping = slip_x * slip_x + slip_y * slip_y > stick2
+            slipping = slip2 > stick2
             if slipping and not sliding_flags[i]:
                 # break away only where static friction was used up in the last step
                 cap = max_force[i] * self.dt
-                slipping = cap <= 0.0 or cp.cpConstraintGetImpulse(cjoints[i]) >= SATURATION * cap
+                slipping = cap <= 0.0 or _get_impulse(cjoints[i]) >= SATURATION * cap
             sliding_flags[i] = slipping
-            f = (cfg.mu_kinetic if slipping else cfg.mu_static) * n_i
+            f = (mu_k if slipping else mu_s) * n_i
             if f != max_force[i]:
                 max_force[i] = f
-                set_max_force(cjoints[i], f)
+                _set_max_force(cjoints[i], f)
 
     # ------------------------------------------------------------------ readings
     @property

@@ -12,8 +12,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from vortex_env.config import RobotConfig, SensorConfig
-from vortex_env.physics.adhesion import g2_calibration, load_cell_reading
-from vortex_env.physics.surface import imu_angles
 
 
 @dataclass(slots=True)
@@ -28,6 +26,8 @@ class Reading:
     theta: float  # IMU pitch [rad]
     load_cells: float  # load-cell force F_S [N]
     f_va: float  # adhesion force after G2 calibration [N]
+    cos_phi: float  # cos(phi) of the measured roll [-]
+    cos_theta: float  # cos(theta) of the measured pitch [-]
 
 
 #: one sensor vector's noise-free draw
@@ -47,21 +47,41 @@ class Sensors:
                                s.imu_sigma, s.imu_sigma, s.load_cell_sigma])
         self._sigma = self.sigma.tolist()
         self.enabled = enabled
+        # per-call constants, recomputed when the inclination [rad] or gravity [m/s^2] changes
+        self._alpha = self._g = math.nan
+        self._neg_sin_alpha = self._cos_alpha = self._edf_weight = 0.0
 
     def read(self, x: float, y: float, yaw: float, yaw_rate: float, alpha: float,
              f_va: float, g: float) -> Reading:
         """Readings of the true pose [m, rad], yaw rate [rad/s] and adhesion force [N]."""
+        # Speed: this runs once per env step. imu_angles, load_cell_reading and g2_calibration
+        # are inlined with their constants computed once: the same float operations in the
+        # same order (``-sin(alpha) * sin(yaw)``, ``(m' g) cos(phi) cos(theta)``, ...).
         if self.enabled:
             # = (standard_normal(7) * sigma).tolist(), the multiplication in Python floats
             n0, n1, n2, n3, n4, n5, n6 = map(float.__mul__, self.rng.standard_normal(7).tolist(),
                                              self._sigma)
         else:
             n0, n1, n2, n3, n4, n5, n6 = _NO_NOISE
-        true_phi, true_theta = imu_angles(alpha, yaw)
+        if alpha != self._alpha or g != self._g:
+            self._alpha, self._g = alpha, g
+            self._neg_sin_alpha = -math.sin(alpha)
+            self._cos_alpha = math.cos(alpha)
+            self._edf_weight = self.edf_mass * g  # m' g [N]
+        # true IMU angles: = imu_angles(alpha, yaw)
+        neg_sa = self._neg_sin_alpha
+        t = -(neg_sa * math.sin(yaw))  # -down_x, clamped to [-1, 1] as max(-1, min(1, t))
+        if not t < 1.0:
+            t = 1.0
+        true_theta = math.asin(t if t > -1.0 else -1.0)
+        true_phi = math.atan2(neg_sa * math.cos(yaw), self._cos_alpha)
         phi = true_phi + n4
         theta = true_theta + n5
         # the load cells see the true angles; G2 corrects with the measured ones
         true_phi, true_theta = phi - n4, theta - n5
-        f_s = load_cell_reading(f_va, self.edf_mass, true_phi, true_theta, n6, g)
+        weight = self._edf_weight
+        f_s = f_va + weight * math.cos(true_phi) * math.cos(true_theta) + n6  # load_cell_reading
+        cos_phi, cos_theta = math.cos(phi), math.cos(theta)
         return Reading(x + n0, y + n1, math.remainder(yaw + n2, _TWO_PI), yaw_rate + n3, phi,
-                       theta, f_s, g2_calibration(f_s, self.edf_mass, phi, theta, g))
+                       theta, f_s, f_s - weight * cos_phi * cos_theta,  # g2_calibration
+                       cos_phi, cos_theta)

@@ -34,6 +34,10 @@ CATENARY_CACHE_DISTANCE = 1e-4
 
 _ZERO = (0.0, 0.0)
 
+# the Chipmunk calls of update(), bound once
+_local_to_world = cp.cpBodyLocalToWorld
+_velocity_at_world_point = cp.cpBodyGetVelocityAtWorldPoint
+
 #: fraction of the lying cable length whose Coulomb friction the moving robot feels [-]
 #: (power balance: the cable's points move on average at half the robot's speed, see LumpedTether)
 DRAG_LENGTH_FRACTION = 0.5
@@ -187,6 +191,7 @@ class LumpedTether(TetherBase):
         self._cache_point = (math.inf, math.inf)  # where the catenary force was solved [m]
         self._cache_force = (0.0, 0.0)  # its in-plane force on the robot [N]
         self._u = 0.0  # last catenary parameter (warm start) [-]
+        self._attach = (float(cfg.attach_x), 0.0)  # attachment point, body frame [m]
         self.weight_pull = (0.0, 0.0)  # catenary (weight) part of the pull [N]
         self.drag_pull = (0.0, 0.0)  # drag part of the pull [N]
         self.spring_pull = (0.0, 0.0)  # length-limit part of the pull [N]
@@ -210,10 +215,10 @@ class LumpedTether(TetherBase):
 
     def update(self, world, dt: float) -> None:  # noqa: ANN001
         """Compute ``pull``, ``point`` and ``extension`` for the robot's current state."""
-        cfg = self.cfg
         cbody = world.robot._cbody
-        p = cp.cpBodyLocalToWorld(cbody, (cfg.attach_x, 0.0))
-        px, py = p.x, p.y
+        p = _local_to_world(cbody, self._attach)
+        px = p.x
+        py = p.y
         self.point = (px, py)
         ax, ay = self.anchor
         dx = px - ax
@@ -230,22 +235,26 @@ class LumpedTether(TetherBase):
                 self._cache_point = (px, py)
                 self._cache_force = (wx, wy)
             fx, fy = self._cache_force
-        self.weight_pull = (fx, fy)
+            self.weight_pull = (fx, fy)
+        else:
+            self.weight_pull = _ZERO
         d = math.hypot(dx, dy)
         ext = d - self.length
         drag = self._drag
         if drag > 0.0 or ext > 0.0:  # the attachment point's velocity is needed
-            v = cp.cpBodyGetVelocityAtWorldPoint(cbody, (px, py))
+            v = _velocity_at_world_point(cbody, (px, py))
             vx, vy = v.x, v.y
             # 2. drag of the lying cable, opposing the attachment point's velocity
             if drag > 0.0:
+                cfg = self.cfg
                 k = drag / (math.hypot(vx, vy) + cfg.drag_speed)
                 self.drag_pull = (-k * vx, -k * vy)
                 fx -= k * vx
                 fy -= k * vy
         # 3. length limit: stiff damped spring, pulls only
         if ext > 0.0:
-            self.spring_pull = (0.0, 0.0)
+            cfg = self.cfg
+            self.spring_pull = _ZERO
             ux, uy = dx / d, dy / d
             tension = cfg.stiffness * ext + cfg.damping * (ux * vx + uy * vy)
             if tension > 0.0:

@@ -134,9 +134,9 @@ class World:
         energy = None  # EDF energy per physics step: the throttle is the same in each [J]
         isfinite = math.isfinite
         for _ in range(self._substeps):
-            edf_step(throttle)
+            f_va = edf_step(throttle)  # = edf.force
             tether_update(self, dt)
-            n = edf.force + mg_normal - tether.normal_pull
+            n = f_va + mg_normal - tether.normal_pull
             px, py = tether.pull
             if not isfinite(n + px + py):
                 # Chipmunk aborts the process on a non-finite force: stop before feeding it one
