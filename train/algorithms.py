@@ -22,8 +22,8 @@ ALGOS = ("ppo", "sac", "residual")
 DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
-NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "policy", "net_arch", "log_std_init", "normalize_reward",
-                 "residual_scale")
+NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
+                 "log_std_init", "normalize_reward", "residual_scale")
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
 VEC_ENVS = ("dummy", "subproc")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
@@ -71,14 +71,27 @@ def vec_env_class(hp: dict[str, Any]):
 
 class ScenarioMix(gym.Wrapper):
     """At each reset, switch the env to a scenario of ``scenarios``: drawn with a seeded
-    generator, or in turn with ``cycle=True`` (evaluation: each scenario once per round)."""
+    generator, or in turn with ``cycle=True`` (evaluation: each scenario once per round).
 
-    def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False) -> None:
+    ``area_scale=(lo, hi)`` also draws the scan lines' length as a uniform fraction of the
+    preset's (training only): short lines put a corner or a return every few seconds, where the
+    full-size areas give one per 10-35 s and an episode that fails there never sees the next.
+    """
+
+    def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False,
+                 area_scale: tuple[float, float] | None = None) -> None:
         super().__init__(env)
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
+        if area_scale is not None:
+            lo, hi = (float(v) for v in area_scale)
+            if not 0.0 < lo <= hi <= 1.0:
+                raise ValueError(f"area_scale={list(area_scale)!r} is out of range; "
+                                 "allowed 0 < lo <= hi <= 1")
+            area_scale = (lo, hi)
         self.scenarios = tuple(scenarios)
         self.cycle = cycle
+        self.area_scale = area_scale
         self._rng = np.random.default_rng(0)
         self._count = 0
 
@@ -91,6 +104,11 @@ class ScenarioMix(gym.Wrapper):
             name = self.scenarios[int(self._rng.integers(len(self.scenarios)))]
         self._count += 1
         options = {**(options or {}), "scenario": name}
+        if self.area_scale is not None:
+            from vortex_env.scenarios import resolve_scenario
+
+            full = resolve_scenario(name).area_length  # [m]
+            options["area_length"] = full * float(self._rng.uniform(*self.area_scale))
         return self.env.reset(seed=seed, options=options)
 
 
@@ -119,7 +137,8 @@ class ResidualWrapper(gym.Wrapper):
 
 
 def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: float,
-                env_kwargs: dict | None = None, cycle: bool = False):
+                env_kwargs: dict | None = None, cycle: bool = False,
+                area_scale: tuple[float, float] | None = None):
     """A picklable env factory for SB3's ``make_vec_env``."""
 
     def _make() -> gym.Env:
@@ -127,7 +146,7 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: f
 
         env = gym.make("vortex_env:VortexSawtooth-v0", scenario=scenarios[0],
                        **(env_kwargs or {}))
-        env = ScenarioMix(env, scenarios, cycle)
+        env = ScenarioMix(env, scenarios, cycle, area_scale)
         if residual:
             env = ResidualWrapper(env, residual_scale)
         return env

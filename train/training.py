@@ -162,7 +162,8 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), then --env
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                      residual_scale=float(hp.get("residual_scale", 0.3)),
-                     env_kwargs={**hp.get("train_env", {}), **args.env_kwargs})
+                     env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},
+                     area_scale=hp.get("area_scale"))
     # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
     (run / "monitor").mkdir(exist_ok=True)
     session = len([p for p in (run / "monitor").iterdir() if p.is_dir()])

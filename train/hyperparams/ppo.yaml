@@ -17,3 +17,4 @@ default:
   log_std_init: -1.0   # initial exploration noise (std ~0.37 of the action range)
   net_arch: [64, 64]
   normalize_reward: true
+  area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's (corners more often)
