@@ -1,0 +1,45 @@
+"""The training envs: scenario mix, area curriculum, hyperparameter validation."""
+
+import pytest
+
+from train.algorithms import DEFAULT_MIX, ScenarioMix, load_hyperparams, make_env_fn, vec_env_class
+from vortex_env.scenarios import resolve_scenario
+
+
+def test_area_scale_draws_line_lengths_within_the_range():
+    env = make_env_fn(DEFAULT_MIX, residual=False, residual_scale=0.3, area_scale=(0.2, 0.5))()
+    env.reset(seed=1)
+    seen = set()
+    for _ in range(12):
+        env.reset()
+        sc = env.unwrapped.scenario
+        presets = [resolve_scenario(n).area_length for n in DEFAULT_MIX]
+        seen.add(round(sc.area_length, 6))
+        # every preset of the mix is 0.6-2.0 m long: 20-50 % of that is 0.12-1.0 m
+        assert 0.12 - 1e-9 <= sc.area_length <= 1.0 + 1e-9, sc.area_length
+        assert any(0.2 * f - 1e-9 <= sc.area_length <= 0.5 * f + 1e-9 for f in presets)
+    assert len(seen) == 12  # drawn anew at each reset
+
+
+def test_area_scale_out_of_range_is_an_error():
+    env = make_env_fn(("paper-pulse-floor",), residual=False, residual_scale=0.3)()
+    with pytest.raises(ValueError, match="area_scale"):
+        ScenarioMix(env.env, ("paper-pulse-floor",), area_scale=(0.0, 1.0))
+    with pytest.raises(ValueError, match="area_scale"):
+        ScenarioMix(env.env, ("paper-pulse-floor",), area_scale=(0.8, 0.5))
+
+
+def test_hyperparams_vec_env_and_train_env(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("default:\n  vec_env: threads\n")
+    with pytest.raises(ValueError, match="vec_env"):
+        load_hyperparams("ppo", path=bad)
+    bad.write_text("default:\n  train_env: 3\n")
+    with pytest.raises(ValueError, match="train_env"):
+        load_hyperparams("ppo", path=bad)
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    assert vec_env_class({}) is DummyVecEnv
+    assert vec_env_class({"vec_env": "subproc"}) is SubprocVecEnv
+    hp = load_hyperparams("residual")
+    assert hp["train_env"]["reward"]["cross_track_scale"] > 0
