@@ -167,16 +167,17 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
     ``torch.set_num_threads(1)`` (as training runs), then with torch's default threads."""
     import torch
     from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.algorithms import DEFAULT_MIX, build_model, load_hyperparams, make_env_fn
+    from train.algorithms import (DEFAULT_MIX, build_model, load_hyperparams, make_env_fn,
+                                  vec_env_class)
 
     hp = load_hyperparams("ppo", "default")
     n_envs = int(hp.get("n_envs", 1))
     fn = make_env_fn(DEFAULT_MIX, residual=False,
-                     residual_scale=float(hp.get("residual_scale", 0.3)))
-    venv = make_vec_env(fn, n_envs=n_envs, seed=0,
-                        vec_env_cls=SubprocVecEnv if n_envs > 1 else None)
+                     residual_scale=float(hp.get("residual_scale", 0.3)),
+                     env_kwargs=hp.get("train_env"), area_scale=hp.get("area_scale"))
+    venv = make_vec_env(fn, n_envs=n_envs, seed=0, vec_env_cls=vec_env_class(hp))
     venv = VecNormalize(venv, norm_obs=True, norm_reward=bool(hp.get("normalize_reward", True)),
                         gamma=float(hp.get("gamma", 0.99)))
     model = build_model("ppo", venv, hp, 0)
@@ -201,7 +202,8 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
     finally:
         torch.set_num_threads(threads)
         venv.close()
-    return one, default, {"n_envs": n_envs, "n_steps": int(hp["n_steps"]),
+    return one, default, {"n_envs": n_envs, "vec_env": hp.get("vec_env", "dummy"),
+                          "n_steps": int(hp["n_steps"]),
                           "steps_per_learn": per_learn, "torch_threads": threads,
                           "scenarios": list(DEFAULT_MIX)}
 
