@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import warnings
 from array import array
 from collections.abc import Mapping
 from typing import Any
@@ -13,33 +12,33 @@ import numpy as np
 from gymnasium import spaces
 
 from vortex_env import paths
-from vortex_env.config import (
-    PhysicsConfig,
-    RewardConfig,
-    TaskConfig,
-    TetherConfig,
-    from_dict,
-    unknown_key_error,
-)
+from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
+from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable from here too)
+    ABSURD_SPEED_FACTOR,
+    PENETRATION_LIMIT,
+    RESET_OPTIONS,
+    as_config,
+    body_state,
+    heading_error,
+    numerical_fault,
+    resolve_options,
+    step_info,
+    termination,
+)
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import step_reward
-from vortex_env.envs.task import KIND_NAMES, PAUSE, SCAN, TRANSIT, CoverageTask
+from vortex_env.envs.task import CoverageTask
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
-from vortex_env.physics.robot import cp
 from vortex_env.physics.sensors import Sensors
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import make_tether
 from vortex_env.physics.world import World
 from vortex_env.scenarios import RandomizationConfig, ScenarioConfig, resolve_scenario
 
-#: reset options besides the scenario fields
-RESET_OPTIONS = ("scenario",)
-#: speed beyond which the state counts as numerically broken, times the max wheel speed [-]
-ABSURD_SPEED_FACTOR = 10.0
-#: overlap of the robot with an obstacle that counts as a solver failure [m]
-PENETRATION_LIMIT = 0.01
+_isfinite = math.isfinite
+_cos, _sin, _hypot = math.cos, math.sin, math.hypot
 
 
 class VortexClimbEnv(gym.Env):
@@ -126,15 +125,16 @@ class VortexClimbEnv(gym.Env):
             raise ValueError(f"render_mode={render_mode!r}; choose None or one of "
                              f"{self.metadata['render_modes']}")
         self.render_mode = render_mode
-        self.physics_cfg = _as(PhysicsConfig, physics)
-        self.task_cfg = _as(TaskConfig, task)
-        self.reward_cfg = _as(RewardConfig, reward)
-        self.randomization_cfg = _as(RandomizationConfig, randomization)
+        self.physics_cfg = as_config(PhysicsConfig, physics)
+        self.task_cfg = as_config(TaskConfig, task)
+        self.reward_cfg = as_config(RewardConfig, reward)
+        self.randomization_cfg = as_config(RandomizationConfig, randomization)
         name = scenario if scenario is not None else DEFAULT_SCENARIO[path_kind]
         self.scenario = resolve_scenario(name, overrides)
         self._configure(self.scenario)
         n_act = 3 if self.scenario.adhesion == "agent" else 2
         self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
+        self._action_shape = (n_act,)
         lo, hi = O.bounds(self.task_cfg.obs_position_range)
         self.observation_space = spaces.Box(lo, hi, dtype=np.float32)
         self._lookahead = tuple(int(k) for k in self.task_cfg.lookahead_steps[: O.N_LOOKAHEAD])
@@ -213,20 +213,27 @@ class VortexClimbEnv(gym.Env):
         self.steps = 0
         self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
         # per-episode constants of the step
+        self._agent_throttle = sc.adhesion == "agent"
         self._alpha = sc.alpha
         self._gravity = cfg.sim.gravity
         self._control_dt = cfg.sim.control_dt
+        self._f_ref_model = (nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
+                             sc.k_comp)  # [kg], [-], [m/s^2], [-]
+        self._max_wheel_speed = cfg.robot.max_wheel_speed  # [m/s]
+        self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
         self._speed_meas = 0.0
         self.f_ref = self._measured_f_ref()
-        self._obs_list = self._observation_list()
-        state = _body_state(self.world.robot._cbody)
+        self._obs_list = O.observation_list(self._reading, self.task, self._lookahead, 0.0,
+                                            self.f_ref, self.throttle, self.world.tether.pull)
+        state = body_state(self.world.robot._cbody)
         rx, ry = self.task.reference()
         err = math.hypot(state[0] - rx, state[1] - ry)
-        info = self._info(None, {}, state, rx, ry, err,
-                          _heading_error(state[0], state[1], state[2], rx, ry, err),
-                          abs(self.task.cross_track((state[0], state[1]))))
+        info = step_info(self.world, self.task, state, rx, ry, err,
+                         heading_error(state[0], state[1], state[2], rx, ry, err),
+                         abs(self.task.cross_track((state[0], state[1]))), self._reading.f_va,
+                         self.f_ref, state[2] - yaw0, 0, {}, None)
         if sc.randomize:
             info["randomized"] = randomized
         return self._obs, info
@@ -234,56 +241,65 @@ class VortexClimbEnv(gym.Env):
     def step(self, action):
         # Speed (the benchmarks issue): the per-step work is plain Python on floats, the robot's
         # state is read from Chipmunk once, and numpy is used only where an array is handed out;
-        # a Python call costs ~1k instructions, a numpy call ~3-8k, a float operation ~50.
+        # no min/max builtins or comprehensions on scalars (a call each), constants per episode.
         if type(action) is np.ndarray and action.dtype.kind == "f":
             a = action  # its tolist() gives the same doubles as a float64 copy's
         else:
             a = np.asarray(action, dtype=np.float64)
-        if a.shape != self.action_space.shape:
+        if a.shape != self._action_shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
         act = a.tolist()
-        if not all(map(math.isfinite, act)):
+        if not all(map(_isfinite, act)):
             raise ValueError(f"action {act} has a non-finite value")
-        act = [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
-        if self.world is None:
+        for x in act:
+            if not -1.0 <= x <= 1.0:
+                act = [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
+                break
+        world = self.world
+        if world is None:
             raise RuntimeError("call reset() before step()")
-        world, task = self.world, self.task
-        if self.scenario.adhesion == "agent":
+        task = self.task
+        if self._agent_throttle:
             self.throttle = 0.5 * (act[2] + 1.0)
         else:
             self.throttle = self.adhesion(self._reading.f_va, self.f_ref)
         world.step(act[0], act[1], self.throttle)
         self.steps += 1
-        x, y, yaw, vx, vy, w = state = _body_state(world.robot._cbody)
-        reason = self._numerical_fault(state)
+        x, y, yaw, vx, vy, w = state = body_state(world.robot._cbody)
+        reason = numerical_fault(world, state, self._max_wheel_speed)
         pos = (x, y)
+        f_va = world.edf.force
         if reason is None:
             advanced = task.advance(pos)
             cov_gain = task.update_coverage(pos)
-            self._reading = r = self.sensors.read(x, y, yaw, w, self._alpha, world.edf.force,
+            self._reading = r = self.sensors.read(x, y, yaw, w, self._alpha, f_va,
                                                   self._gravity)
             px, py = self._prev_xy
-            self._speed_meas = ((r.x - px) * math.cos(r.yaw)
-                                + (r.y - py) * math.sin(r.yaw)) / self._control_dt
+            self._speed_meas = ((r.x - px) * _cos(r.yaw)
+                                + (r.y - py) * _sin(r.yaw)) / self._control_dt
             self._prev_xy = (r.x, r.y)
-            self.f_ref = self._measured_f_ref()
-            self._obs_list = self._observation_list()
+            self.f_ref = f_ref = self._measured_f_ref()
+            self._obs_list = O.observation_list(r, task, self._lookahead, self._speed_meas,
+                                                f_ref, self.throttle, world.tether.pull)
         else:
             advanced, cov_gain = 0, 0.0
         idx = task.idx
         rx, ry = task._px[idx], task._py[idx]  # p_ref
-        err = math.hypot(x - rx, y - ry)  # tracking error
+        err = _hypot(x - rx, y - ry)  # tracking error
+        twist = yaw - self.yaw0
         if reason is None:
-            reason = self._termination(pos, yaw, err)
-        heading_error = _heading_error(x, y, yaw, rx, ry, err)
+            reason = termination(world, task, self.panel, self.cfg.tether, self.task_cfg, x, y,
+                                 twist, err)
+        e_delta = heading_error(x, y, yaw, rx, ry, err)
         ct = abs(task.cross_track(pos))
+        edf_throttle = world.edf.throttle
         reward, terms = step_reward(  # = (weighted_sum(terms), terms)
-            err, heading_error, ct, task._scan[task.idx], cov_gain,
-            advanced / max(1, task.n - 1), act, self._prev_action, world.edf.throttle,
-            self.cfg.edf.exponent, reason, self.reward_cfg)
+            err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
+            self._prev_action, edf_throttle, self.cfg.edf.exponent, reason, self.reward_cfg)
         self._prev_action = array("f", act).tolist()  # rounded to float32 as prev_action is
         truncated = reason is None and self.steps >= self.max_steps
-        info = self._info(reason, terms, state, rx, ry, err, heading_error, ct)
+        info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
+                         self.f_ref, twist, self.steps, terms, reason)
         if self.render_mode == "human":
             self.render()
         return self._obs, float(reward), reason is not None, truncated, info
@@ -301,10 +317,7 @@ class VortexClimbEnv(gym.Env):
         and rounding is monotonic, so clipping after the cast gives the same values (NaN kept).
         """
         space = self.observation_space
-        out = np.fromiter(self._obs_list, np.float32, len(self._obs_list))
-        np.maximum(out, space.low, out=out)
-        np.minimum(out, space.high, out=out)
-        return out
+        return O.as_array(self._obs_list, space.low, space.high)
 
     def render(self):
         if self.render_mode is None:
@@ -323,180 +336,15 @@ class VortexClimbEnv(gym.Env):
 
     # ------------------------------------------------------------------ internals
     def _apply_options(self, options: Mapping[str, Any]) -> None:
-        options = dict(options)
-        name = options.pop("scenario", self.scenario)
-        valid = list(RESET_OPTIONS) + list(ScenarioConfig.__dataclass_fields__)
-        for key in options:
-            if key not in valid:
-                raise unknown_key_error("reset option", key, valid)
-        new = resolve_scenario(name, options)
-        if new.adhesion != self.scenario.adhesion:
-            raise ValueError(f"reset option adhesion={new.adhesion!r} would change the action "
-                             f"space; make a new env instead (now {self.scenario.adhesion!r})")
-        self.scenario = new
-        self._configure(new)
+        self.scenario = resolve_options(self.scenario, options)
+        self._configure(self.scenario)
 
     def _read(self):
-        x, y, yaw, _, _, w = _body_state(self.world.robot._cbody)
+        x, y, yaw, _, _, w = body_state(self.world.robot._cbody)
         return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity)
 
     def _measured_f_ref(self) -> float:
         """F_ref from the IMU angles with the nominal mass and friction (the robot's own model)."""
-        nom = self.physics_cfg
-        fc = critical_force_imu(nom.robot.mass, nom.robot.mu_static, self._reading.phi,
-                                self._reading.theta, nom.sim.gravity)
-        return reference_force(fc, self.scenario.k_comp)
-
-    def _observation_list(self) -> list[float]:
-        """The observation as a list of floats (not yet clipped: see ``_obs``)."""
-        r, task, world = self._reading, self.task, self.world
-        x, y, yaw = r.x, r.y, r.yaw
-        c, s = math.cos(yaw), math.sin(yaw)
-        # task.reference(k), .segment_heading(), .line_offset() and O.to_body, O.wrap inlined
-        px_, py_, idx, last = task._px, task._py, task.idx, task.n - 1
-        rx, ry = px_[idx], py_[idx]
-        dx, dy = rx - x, ry - y
-        bx, by = c * dx + s * dy, -s * dx + c * dy
-        obs = [bx, by]  # in the order of the index table of vortex_env.envs.observation
-        for off in self._lookahead:
-            k = idx + off
-            if k > last:
-                k = last
-            lx, ly = px_[k], py_[k]
-            dx, dy = lx - x, ly - y
-            obs.append(c * dx + s * dy)
-            obs.append(-s * dx + c * dy)
-        if len(obs) < O.HEADING_ERROR:  # fewer than N_LOOKAHEAD look-ahead steps configured
-            obs += [0.0] * (O.HEADING_ERROR - len(obs))
-        j = task._seg[idx]
-        ux, uy = task._seg_u[j]
-        ax, ay = task._seg_a[j]
-        kind = task._kind[idx]
-        ca = math.cos(r.phi) * math.cos(r.theta)
-        # down-slope is -y in the surface frame; in the body frame (-sin yaw, -cos yaw) * sin(alpha)
-        sa = math.sqrt(max(0.0, 1.0 - ca * ca))
-        px, py = world.tether.pull
-        obs += (
-            math.atan2(by, bx) if (bx or by) else 0.0,  # HEADING_ERROR
-            (math.atan2(uy, ux) - yaw + math.pi) % _TWO_PI - math.pi,  # SEGMENT_HEADING
-            ux * (y - ay) - uy * (x - ax),  # CROSS_TRACK (offset from the segment's line)
-            self._speed_meas,  # SPEED
-            r.yaw_rate,  # YAW_RATE
-            float(kind == SCAN), float(kind == TRANSIT), float(kind == PAUSE),  # IS_*
-            task._v_ref[idx],  # V_REF
-            r.f_va, self.f_ref, self.throttle,  # FORCE, FORCE_REF, THROTTLE
-            ca,  # COS_ALPHA
-            -s * sa, -c * sa,  # DOWNSLOPE
-            c * px + s * py, -s * px + c * py,  # TETHER
-            idx / (last if last > 1 else 1),  # PROGRESS
-            c * ux + s * uy, -s * ux + c * uy,  # SEGMENT_DIR (continuous form of SEGMENT_HEADING)
-        )
-        return obs
-
-    def _numerical_fault(self, state: tuple[float, ...]) -> str | None:
-        """``"numerical"`` (with a warning) for a non-finite or absurd robot state, else None."""
-        x, y, yaw, vx, vy, w = state
-        isfinite = math.isfinite
-        what = self.world.fault
-        if what is not None:
-            pass
-        elif not (isfinite(x) and isfinite(y) and isfinite(yaw) and isfinite(vx)
-                and isfinite(vy) and isfinite(w)):
-            what = "non-finite robot state"
-        elif math.hypot(vx, vy) > ABSURD_SPEED_FACTOR * self.cfg.robot.max_wheel_speed:
-            what = f"robot speed {math.hypot(vx, vy):.3g} m/s is absurd"
-        elif self.world.obstacle_shapes:
-            depth = self.world.penetration()
-            if depth > PENETRATION_LIMIT:
-                what = f"robot penetrates an obstacle by {1000 * depth:.1f} mm"
-        if what is None:
-            return None
-        warnings.warn(f"VortexClimbEnv: {what}; episode ended as 'numerical'", RuntimeWarning,
-                      stacklevel=3)
-        return "numerical"
-
-    def _termination(self, pos: tuple[float, float], yaw: float, err: float) -> str | None:
-        """The termination reason at robot position ``pos``, yaw and tracking error, or None."""
-        x0, y0, x1, y1 = self.panel
-        tc: TetherConfig = self.cfg.tether
-        world = self.world
-        if world.robot.normal_force <= 0.0:
-            return "detached"
-        if not (x0 <= pos[0] <= x1 and y0 <= pos[1] <= y1):
-            return "off_surface"
-        if world.tether.extension > tc.overstretch:
-            return "tether_overstretch"
-        if abs(yaw - self.yaw0) > tc.twist_limit:
-            return "tether_twist"
-        if err > self.task_cfg.lost_distance:
-            return "lost_path"
-        if self.task.idx >= self.task.n - 1 and err < self.task_cfg.finish_radius:
-            return "completed"
-        return None
-
-    def _info(self, reason: str | None, terms: dict, state: tuple[float, ...], rx: float,
-              ry: float, err: float, heading_error: float, ct: float) -> dict[str, Any]:
-        """The info dict; ``state`` is the robot's true (x, y, yaw, vx, vy, yaw rate)."""
-        world, task = self.world, self.task
-        robot = world.robot
-        x, y, yaw, vx, vy, _ = state
-        idx = task.idx
-        return {
-            "position": np.array((x, y)),
-            "yaw": yaw,
-            "speed": vx * math.cos(yaw) + vy * math.sin(yaw),  # robot.forward_speed()
-            "reference": np.array((rx, ry)),
-            "cross_track_error": ct,
-            "tracking_error": err,
-            "heading_error": heading_error,
-            "segment": KIND_NAMES[task._kind[idx]],
-            "label": str(task.labels[idx]),
-            "scan": task._scan[idx],
-            "v_ref": task._v_ref[idx],
-            "adhesion_force": world.edf.force,
-            "adhesion_force_measured": self._reading.f_va,
-            "adhesion_ref": self.f_ref,
-            "throttle": world.edf.throttle,
-            "normal_force": robot.normal_force,
-            "wheels_lifted": robot.n_lifted,
-            "coverage": task.coverage,
-            "tether_force": world.tether.magnitude,
-            "tether_twist": yaw - self.yaw0,
-            "energy": world.throttle_energy,
-            "time": world.time,
-            "step": self.steps,
-            "rewards": terms,
-            "termination_reason": reason,
-        }
-
-
-_TWO_PI = 2.0 * math.pi
-
-
-def _body_state(cbody) -> tuple[float, float, float, float, float, float]:
-    """The chassis' true ``(x, y, yaw, vx, vy, yaw_rate)``, read from Chipmunk (SI units)."""
-    p = cp.cpBodyGetPosition(cbody)
-    v = cp.cpBodyGetVelocity(cbody)
-    return (p.x, p.y, cp.cpBodyGetAngle(cbody), v.x, v.y, cp.cpBodyGetAngularVelocity(cbody))
-
-
-def _heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
-    """True e_delta of a robot at ``(x, y)``, ``yaw`` towards p_ref ``(rx, ry)`` at ``dist``,
-    after the direction filter, in [-pi/2, pi/2] [rad]."""
-    if dist < 1e-9:
-        return 0.0
-    e = (math.atan2(ry - y, rx - x) - yaw + math.pi) % _TWO_PI - math.pi  # O.wrap
-    if abs(e) > 0.5 * math.pi:
-        e -= math.copysign(math.pi, e)
-    return e
-
-
-def _as(cls, value):
-    """A config object from ``None`` (defaults), an instance, or a nested mapping."""
-    if value is None:
-        return cls()
-    if isinstance(value, cls):
-        return value
-    if isinstance(value, Mapping):
-        return from_dict(cls, value)
-    raise ValueError(f"{cls.__name__} expected (or a dict), got {type(value).__name__}")
+        mass, mu, g, k_comp = self._f_ref_model
+        r = self._reading
+        return reference_force(critical_force_imu(mass, mu, r.phi, r.theta, g), k_comp)

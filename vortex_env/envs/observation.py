@@ -38,6 +38,8 @@ import math
 
 import numpy as np
 
+from vortex_env.envs.task import PAUSE, SCAN, TRANSIT
+
 #: index of each named entry
 P_REF = slice(0, 2)
 LOOKAHEAD = slice(2, 8)
@@ -80,3 +82,89 @@ def wrap(angle: float) -> float:
 def to_body(dx: float, dy: float, c: float, s: float) -> tuple[float, float]:
     """World-frame vector to the body frame of a robot with heading (cos, sin) = (c, s)."""
     return (c * dx + s * dy, -s * dx + c * dy)
+
+
+_TWO_PI = 2.0 * math.pi
+
+
+def _clip_ufunc() -> np.ufunc | None:
+    """numpy's ``clip`` ufunc, which ``np.clip`` reaches after its Python-level dispatch (not a
+    public name: ``numpy._core.umath`` in numpy 2, ``numpy.core.umath`` in 1.x), or None."""
+    for name in ("_core", "core"):
+        module = np.__dict__.get(name)  # no attribute access: numpy 2 warns on ``np.core``
+        clip = getattr(getattr(module, "umath", None), "clip", None)
+        if isinstance(clip, np.ufunc):
+            return clip
+    return None
+
+
+_CLIP = _clip_ufunc()
+
+
+def as_array(values: list[float], low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """``values`` as a new float32 array clipped to ``[low, high]`` (float32 bounds).
+
+    = ``np.clip(float64 values, low, high).astype(float32)``: the bounds are float32 numbers and
+    rounding is monotonic, so clipping after the cast gives the same values (NaN kept); one ufunc
+    call instead of ``np.clip``'s Python layers or a maximum and a minimum.
+    """
+    out = np.array(values, dtype=np.float32)
+    if _CLIP is not None:
+        _CLIP(out, low, high, out=out)
+    else:
+        np.maximum(out, low, out=out)
+        np.minimum(out, high, out=out)
+    return out
+_SCAN_FLAGS = {SCAN: (1.0, 0.0, 0.0), TRANSIT: (0.0, 1.0, 0.0), PAUSE: (0.0, 0.0, 1.0)}
+
+
+def observation_list(r, task, lookahead: tuple[int, ...], speed: float, f_ref: float,
+                     throttle: float, tether_pull: tuple[float, float]) -> list[float]:
+    """The observation as a list of floats in the order of the table above, not yet clipped.
+
+    From the sensor reading ``r`` (a :class:`~vortex_env.physics.sensors.Reading`), the
+    ``CoverageTask`` ``task`` at its current p_ref, the look-ahead offsets [control steps], the
+    speed from differenced positions [m/s], F_ref [N], the throttle [0-1] and the tether's pull
+    in the surface frame [N]. ``task.reference(k)``, ``.segment_heading()``, ``.line_offset()``,
+    :func:`to_body` and :func:`wrap` are inlined (the same operations).
+    """
+    x, y, yaw = r.x, r.y, r.yaw
+    c, s = math.cos(yaw), math.sin(yaw)
+    px_, py_, idx, last = task._px, task._py, task.idx, task.n - 1
+    dx, dy = px_[idx] - x, py_[idx] - y
+    bx, by = c * dx + s * dy, -s * dx + c * dy
+    obs = [bx, by]
+    for off in lookahead:
+        k = idx + off
+        if k > last:
+            k = last
+        dx, dy = px_[k] - x, py_[k] - y
+        obs += (c * dx + s * dy, -s * dx + c * dy)
+    if len(obs) < HEADING_ERROR:  # fewer than N_LOOKAHEAD look-ahead steps configured
+        obs += [0.0] * (HEADING_ERROR - len(obs))
+    j = task._seg[idx]
+    ux, uy = task._seg_u[j]
+    ax, ay = task._seg_a[j]
+    ca = r.cos_phi * r.cos_theta  # = cos(phi) cos(theta)
+    # down-slope is -y in the surface frame; in the body frame (-sin yaw, -cos yaw) * sin(alpha)
+    sa = 1.0 - ca * ca
+    sa = math.sqrt(sa if sa > 0.0 else 0.0)  # = sqrt(max(0, 1 - ca^2))
+    tx, ty = tether_pull
+    obs += (
+        math.atan2(by, bx) if (bx or by) else 0.0,  # HEADING_ERROR
+        (task._seg_heading[j] - yaw + math.pi) % _TWO_PI - math.pi,  # SEGMENT_HEADING
+        ux * (y - ay) - uy * (x - ax),  # CROSS_TRACK (offset from the segment's line)
+        speed,  # SPEED
+        r.yaw_rate,  # YAW_RATE
+    )
+    obs += _SCAN_FLAGS[task._kind[idx]]  # IS_SCAN, IS_TRANSIT, IS_PAUSE
+    obs += (
+        task._v_ref[idx],  # V_REF
+        r.f_va, f_ref, throttle,  # FORCE, FORCE_REF, THROTTLE
+        ca,  # COS_ALPHA
+        -s * sa, -c * sa,  # DOWNSLOPE
+        c * tx + s * ty, -s * tx + c * ty,  # TETHER
+        idx / (last if last > 1 else 1),  # PROGRESS
+        c * ux + s * uy, -s * ux + c * uy,  # SEGMENT_DIR (continuous form of SEGMENT_HEADING)
+    )
+    return obs

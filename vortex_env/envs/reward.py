@@ -47,14 +47,29 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
     a = action.tolist() if isinstance(action, np.ndarray) else action
     pa = prev_action.tolist() if isinstance(prev_action, np.ndarray) else prev_action
     n = len(a)
-    tracking = 1.0 - min(tracking_error / cfg.tracking_scale, 1.0)
-    heading = -abs(heading_error) / (0.5 * math.pi) if scan else 0.0
-    cross = -min(cross_track_error / cfg.cross_track_scale, 1.0) if scan else 0.0
-    effort = -sum([x * x for x in a]) / n
-    smoothness = -sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
+    # min(x, 1.0) written out below: the same result, NaN included, without the builtin
+    e = tracking_error / cfg.tracking_scale
+    tracking = 1.0 - (1.0 if e > 1.0 else e)
+    if scan:
+        heading = -abs(heading_error) / (0.5 * math.pi)
+        e = cross_track_error / cfg.cross_track_scale
+        cross = -(1.0 if e > 1.0 else e)
+    else:
+        heading = cross = 0.0
+    if n == 2:  # the sums of lists as below, without building them in comprehensions
+        a0, a1 = a
+        d0, d1 = a0 - pa[0], a1 - pa[1]
+        effort = -sum([a0 * a0, a1 * a1]) / n
+        smoothness = -sum([d0**2, d1**2]) / n
+    else:
+        effort = -sum([x * x for x in a]) / n
+        smoothness = -sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
     energy = -(throttle**exponent)
-    terminal = -1.0 if termination_reason in FAILURES else 0.0
-    completion = 1.0 if termination_reason == "completed" else 0.0
+    if termination_reason is None:
+        terminal = completion = 0.0
+    else:
+        terminal = -1.0 if termination_reason in FAILURES else 0.0
+        completion = 1.0 if termination_reason == "completed" else 0.0
     terms = {"tracking": tracking, "heading": heading, "cross_track": cross,
              "coverage": coverage_gain,
              "progress": progress_gain, "effort": effort, "smoothness": smoothness,

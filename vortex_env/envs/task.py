@@ -68,11 +68,13 @@ class CoverageTask:
         xy = pts.reshape(-1, 2)
         self._px, self._py = xy[:, 0].tolist(), xy[:, 1].tolist()  # trajectory points [m]
         self._kind = kind.tolist()
+        self._labels = labels.tolist()  # str
         self._scan = self.scan.tolist()
         self._v_ref = self.v_ref.tolist()
         self._seg = seg.tolist()
         self._seg_a = [tuple(r) for r in self.seg_a.tolist()]
         self._seg_u = [tuple(r) for r in self.seg_u.tolist()]
+        self._seg_heading = [math.atan2(uy, ux) for ux, uy in self._seg_u]  # [rad]
         self._seg_len = self.seg_len.tolist()
         self._latest_scan_l = latest.tolist()
         self.reset()
@@ -100,7 +102,7 @@ class CoverageTask:
         old = self.idx
         last = self.n - 1
         if self.mode == "time":
-            self.idx = min(self.idx + 1, last)
+            self.idx = old + 1 if old < last else last  # = min(idx + 1, last) for int idx
         else:
             # a pause keeps its duration; elsewhere advance while the robot is close to p_ref
             kind, reach = self._kind, self.cfg.reach_radius

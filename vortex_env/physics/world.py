@@ -82,6 +82,13 @@ class World:
         self.tether = tether if tether is not None else NoTether()
         self._substeps = cfg.sim.substeps
         self._cspace = self.space._space
+        # constants of step() (the configs and the surface are frozen)
+        m = cfg.robot.mass
+        gx, gy = surface.gravity_vector
+        self._mg = (m * gx, m * gy)  # in-plane weight [N]
+        self._mg_normal = m * surface.g_normal  # weight pressing the robot on [N]
+        # a tether whose pull acts through pymunk joints (the chain) must not be applied again
+        self._apply_pull = getattr(self.tether, "applies_force", True)
         self.time = 0.0  # simulated time since reset [s]
         self.fault: str | None = None  # why stepping stopped (a non-finite input), if it did
         self.throttle_energy = 0.0  # EDF electrical energy since reset [J]
@@ -115,23 +122,19 @@ class World:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
         robot, edf, tether = self.robot, self.edf, self.tether
         robot.command(left, right)
-        cfg = self.cfg
-        dt = cfg.sim.physics_dt
-        m = cfg.robot.mass
-        gx, gy = self.surface.gravity_vector
-        mgx, mgy = m * gx, m * gy
-        mg_normal = m * self.surface.g_normal
-        p_max = cfg.edf.power_max
-        exponent = cfg.edf.exponent
+        sim = self.cfg.sim
+        dt = sim.physics_dt
+        mgx, mgy = self._mg
+        mg_normal = self._mg_normal
         cbody = robot._cbody
         space, cspace = self.space, self._cspace
         edf_step, tether_update, pre_step = edf.step, tether.update, robot.pre_step
         apply_force = cp.cpBodyApplyForceAtWorldPoint
         space_step = cp.cpSpaceStep
-        # a tether whose pull acts through pymunk joints (the chain) must not be applied again
-        apply_pull = getattr(tether, "applies_force", True)
+        apply_pull = self._apply_pull
         fast = not _needs_wrapper(space)
         energy = None  # EDF energy per physics step: the throttle is the same in each [J]
+        total_energy = self.throttle_energy  # [J]
         isfinite = math.isfinite
         for _ in range(self._substeps):
             f_va = edf_step(throttle)  # = edf.force
@@ -151,9 +154,11 @@ class World:
                 space.step(dt)
                 fast = not _needs_wrapper(space)
             if energy is None:
-                energy = p_max * edf.throttle ** exponent * dt
-            self.throttle_energy += energy
-        self.time += cfg.sim.control_dt
+                edf_cfg = self.cfg.edf
+                energy = edf_cfg.power_max * edf.throttle ** edf_cfg.exponent * dt
+            total_energy += energy
+        self.throttle_energy = total_energy
+        self.time += sim.control_dt
 
     # ------------------------------------------------------------------ readings
     @property

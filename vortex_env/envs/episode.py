@@ -1,0 +1,166 @@
+"""The env's per-step bookkeeping besides observation and reward: the robot's true state, the
+numerical guard, the termination checks, the ``info`` dict (its keys: ``/work/shared/API.md``),
+and the parsing of reset options and config arguments.
+
+Plain functions of the env's parts, called by :class:`~vortex_env.envs.climb_env.VortexClimbEnv`
+once per step; SI units throughout.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from vortex_env.config import TaskConfig, TetherConfig, from_dict, unknown_key_error
+from vortex_env.envs.task import KIND_NAMES, CoverageTask
+from vortex_env.physics.robot import cp
+from vortex_env.physics.world import World
+from vortex_env.scenarios import ScenarioConfig, resolve_scenario
+
+#: reset options besides the scenario fields
+RESET_OPTIONS = ("scenario",)
+#: speed beyond which the state counts as numerically broken, times the max wheel speed [-]
+ABSURD_SPEED_FACTOR = 10.0
+#: overlap of the robot with an obstacle that counts as a solver failure [m]
+PENETRATION_LIMIT = 0.01
+
+_TWO_PI = 2.0 * math.pi
+_isfinite = math.isfinite
+_hypot = math.hypot
+_get_position = cp.cpBodyGetPosition
+_get_velocity = cp.cpBodyGetVelocity
+_get_angle = cp.cpBodyGetAngle
+_get_angular_velocity = cp.cpBodyGetAngularVelocity
+
+
+def body_state(cbody) -> tuple[float, float, float, float, float, float]:
+    """The chassis' true ``(x, y, yaw, vx, vy, yaw_rate)``, read from Chipmunk (SI units)."""
+    p = _get_position(cbody)
+    v = _get_velocity(cbody)
+    return (p.x, p.y, _get_angle(cbody), v.x, v.y, _get_angular_velocity(cbody))
+
+
+def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
+    """True e_delta of a robot at ``(x, y)``, ``yaw`` towards p_ref ``(rx, ry)`` at ``dist``,
+    after the direction filter, in [-pi/2, pi/2] [rad]."""
+    if dist < 1e-9:
+        return 0.0
+    e = (math.atan2(ry - y, rx - x) - yaw + math.pi) % _TWO_PI - math.pi  # observation.wrap
+    if abs(e) > 0.5 * math.pi:
+        e -= math.copysign(math.pi, e)
+    return e
+
+
+def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) -> str | None:
+    """``"numerical"`` (with a warning) for a non-finite or absurd robot ``state`` (see
+    :func:`body_state`), else None; ``max_speed`` is the robot's maximum wheel speed [m/s]."""
+    x, y, yaw, vx, vy, w = state
+    what = world.fault
+    if what is not None:
+        pass
+    # a finite sum means every term is finite; a non-finite one is looked at term by term
+    elif not (_isfinite(x + y + yaw + vx + vy + w) or (
+            _isfinite(x) and _isfinite(y) and _isfinite(yaw) and _isfinite(vx)
+            and _isfinite(vy) and _isfinite(w))):
+        what = "non-finite robot state"
+    elif _hypot(vx, vy) > ABSURD_SPEED_FACTOR * max_speed:
+        what = f"robot speed {_hypot(vx, vy):.3g} m/s is absurd"
+    elif world.obstacle_shapes:
+        depth = world.penetration()
+        if depth > PENETRATION_LIMIT:
+            what = f"robot penetrates an obstacle by {1000 * depth:.1f} mm"
+    if what is None:
+        return None
+    warnings.warn(f"VortexClimbEnv: {what}; episode ended as 'numerical'", RuntimeWarning,
+                  stacklevel=3)
+    return "numerical"
+
+
+def termination(world: World, task: CoverageTask, panel: tuple[float, float, float, float],
+                tether_cfg: TetherConfig, task_cfg: TaskConfig, x: float, y: float,
+                twist: float, err: float) -> str | None:
+    """The termination reason of a robot at ``(x, y)`` [m] in ``panel`` ``(x0, y0, x1, y1)``
+    [m], with net yaw ``twist`` [rad] since the reset and tracking error ``err`` [m], or None."""
+    x0, y0, x1, y1 = panel
+    if world.robot.normal_force <= 0.0:
+        return "detached"
+    if not (x0 <= x <= x1 and y0 <= y <= y1):
+        return "off_surface"
+    if world.tether.extension > tether_cfg.overstretch:
+        return "tether_overstretch"
+    if abs(twist) > tether_cfg.twist_limit:
+        return "tether_twist"
+    if err > task_cfg.lost_distance:
+        return "lost_path"
+    if task.idx >= task.n - 1 and err < task_cfg.finish_radius:
+        return "completed"
+    return None
+
+
+def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: float, ry: float,
+              err: float, heading_error: float, ct: float, f_va_measured: float, f_ref: float,
+              twist: float, steps: int, terms: dict, reason: str | None) -> dict[str, Any]:
+    """The info dict of a step or reset (keys: ``/work/shared/API.md``); ``state`` is the
+    robot's true ``(x, y, yaw, vx, vy, yaw rate)``, ``(rx, ry)`` p_ref [m], ``err`` the
+    tracking error [m], ``ct`` the cross-track error [m], ``twist`` the net yaw [rad]."""
+    robot, edf, tether = world.robot, world.edf, world.tether
+    x, y, yaw, vx, vy, _ = state
+    idx = task.idx
+    return {
+        "position": np.array((x, y)),
+        "yaw": yaw,
+        "speed": vx * math.cos(yaw) + vy * math.sin(yaw),  # robot.forward_speed()
+        "reference": np.array((rx, ry)),
+        "cross_track_error": ct,
+        "tracking_error": err,
+        "heading_error": heading_error,
+        "segment": KIND_NAMES[task._kind[idx]],
+        "label": task._labels[idx],
+        "scan": task._scan[idx],
+        "v_ref": task._v_ref[idx],
+        "adhesion_force": edf.force,
+        "adhesion_force_measured": f_va_measured,
+        "adhesion_ref": f_ref,
+        "throttle": edf.throttle,
+        "normal_force": robot.normal_force,
+        "wheels_lifted": robot.n_lifted,
+        "coverage": task.coverage,
+        "tether_force": tether.magnitude,
+        "tether_twist": twist,
+        "energy": world.throttle_energy,
+        "time": world.time,
+        "step": steps,
+        "rewards": terms,
+        "termination_reason": reason,
+    }
+
+
+def resolve_options(current: ScenarioConfig, options: Mapping[str, Any]) -> ScenarioConfig:
+    """The scenario of ``reset(options=...)``: ``{"scenario": name, <field>: value, ...}`` over
+    ``current``; an unknown key or a change of the action space is a ``ValueError``."""
+    options = dict(options)
+    name = options.pop("scenario", current)
+    valid = list(RESET_OPTIONS) + list(ScenarioConfig.__dataclass_fields__)
+    for key in options:
+        if key not in valid:
+            raise unknown_key_error("reset option", key, valid)
+    new = resolve_scenario(name, options)
+    if new.adhesion != current.adhesion:
+        raise ValueError(f"reset option adhesion={new.adhesion!r} would change the action "
+                         f"space; make a new env instead (now {current.adhesion!r})")
+    return new
+
+
+def as_config(cls, value):
+    """A config object from ``None`` (defaults), an instance, or a nested mapping."""
+    if value is None:
+        return cls()
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, Mapping):
+        return from_dict(cls, value)
+    raise ValueError(f"{cls.__name__} expected (or a dict), got {type(value).__name__}")
