@@ -38,6 +38,7 @@ from vortex_env.physics.world import World
 from vortex_env.scenarios import RandomizationConfig, ScenarioConfig, resolve_scenario
 
 _isfinite = math.isfinite
+_FLOAT32 = np.dtype(np.float32)
 _cos, _sin, _hypot = math.cos, math.sin, math.hypot
 
 
@@ -249,7 +250,8 @@ class VortexClimbEnv(gym.Env):
         if a.shape != self._action_shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
         act = a.tolist()
-        if not all(map(_isfinite, act)):
+        # a finite sum means finite terms; otherwise each is looked at (a sum can overflow)
+        if not (_isfinite(sum(act)) or all(map(_isfinite, act))):
             raise ValueError(f"action {act} has a non-finite value")
         for x in act:
             if not -1.0 <= x <= 1.0:
@@ -296,7 +298,8 @@ class VortexClimbEnv(gym.Env):
         reward, terms = step_reward(  # = (weighted_sum(terms), terms)
             err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
             self._prev_action, edf_throttle, self.cfg.edf.exponent, reason, self.reward_cfg)
-        self._prev_action = array("f", act).tolist()  # rounded to float32 as prev_action is
+        # rounded to float32 as prev_action is (float32 actions, clipped or not, already are)
+        self._prev_action = act if a.dtype is _FLOAT32 else array("f", act).tolist()
         truncated = reason is None and self.steps >= self.max_steps
         info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
                          self.f_ref, twist, self.steps, terms, reason)

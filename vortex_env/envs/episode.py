@@ -30,6 +30,8 @@ PENETRATION_LIMIT = 0.01
 
 _TWO_PI = 2.0 * math.pi
 _isfinite = math.isfinite
+_cos, _sin = math.cos, math.sin
+_empty = np.empty
 _hypot = math.hypot
 _get_position = cp.cpBodyGetPosition
 _get_velocity = cp.cpBodyGetVelocity
@@ -110,11 +112,15 @@ def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: fl
     robot, edf, tether = world.robot, world.edf, world.tether
     x, y, yaw, vx, vy, _ = state
     idx = task.idx
+    position = _empty(2)  # = np.array((x, y)), filled item by item: no sequence to inspect
+    position[0], position[1] = x, y
+    reference = _empty(2)
+    reference[0], reference[1] = rx, ry
     return {
-        "position": np.array((x, y)),
+        "position": position,
         "yaw": yaw,
-        "speed": vx * math.cos(yaw) + vy * math.sin(yaw),  # robot.forward_speed()
-        "reference": np.array((rx, ry)),
+        "speed": vx * _cos(yaw) + vy * _sin(yaw),  # robot.forward_speed()
+        "reference": reference,
         "cross_track_error": ct,
         "tracking_error": err,
         "heading_error": heading_error,

@@ -46,6 +46,7 @@ class Sensors:
         self.sigma = np.array([s.position_sigma, s.position_sigma, s.yaw_sigma, s.gyro_sigma,
                                s.imu_sigma, s.imu_sigma, s.load_cell_sigma])
         self._sigma = self.sigma.tolist()
+        self._draw = np.empty(7)  # buffer of the standard-normal draws
         self.enabled = enabled
         # per-call constants, recomputed when the inclination [rad] or gravity [m/s^2] changes
         self._alpha = self._g = math.nan
@@ -59,8 +60,9 @@ class Sensors:
         # same order (``-sin(alpha) * sin(yaw)``, ``(m' g) cos(phi) cos(theta)``, ...).
         if self.enabled:
             # = (standard_normal(7) * sigma).tolist(), the multiplication in Python floats
-            n0, n1, n2, n3, n4, n5, n6 = map(float.__mul__, self.rng.standard_normal(7).tolist(),
-                                             self._sigma)
+            # (drawn into a buffer: the same draws as standard_normal(7), without an allocation)
+            draw = self.rng.standard_normal(out=self._draw).tolist()
+            n0, n1, n2, n3, n4, n5, n6 = map(float.__mul__, draw, self._sigma)
         else:
             n0, n1, n2, n3, n4, n5, n6 = _NO_NOISE
         if alpha != self._alpha or g != self._g:
