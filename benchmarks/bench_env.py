@@ -138,28 +138,40 @@ def physics_share(steps: int = 2000) -> dict[str, float]:
 
 
 # ---------------------------------------------------------------------- vector env and PPO
-def async_speedup(reps: int, steps: int) -> tuple[float, float, float]:
-    """Median (speedup, async steps/s, single steps/s) of a 2-env AsyncVectorEnv."""
-    vec = gym.make_vec(SAWTOOTH, num_envs=2, vectorization_mode="async")
+def async_speedup(reps: int, steps: int, env_id: str = SAWTOOTH) -> dict[str, float]:
+    """A 2-env AsyncVectorEnv of ``env_id`` against one env of it, medians over ``reps``.
+
+    ``speedup``: env steps/s of the vector env (2 per vector step; startup and the workers' first
+    steps excluded) over one env's, measured alternately in this process; ``us_per_vector_step``
+    the wall time of a vector step, ``main_cpu_us_per_vector_step`` the CPU this process spends
+    on it (pipes, shared memory, merging the info dicts). CartPole's figures are the floor the
+    IPC itself sets: its env step is ~5 us."""
+    vec = gym.make_vec(env_id, num_envs=2, vectorization_mode="async")
     vec.reset(seed=0)
     vec.action_space.seed(0)
     vactions = [vec.action_space.sample() for _ in range(steps)]
-    single = Stepper(gym.make(SAWTOOTH), steps)
+    single = Stepper(gym.make(env_id), steps)
     for a in vactions[:50]:  # warm-up (workers' first steps)
         vec.step(a)
-    ratios, vec_sps, one_sps = [], [], []
+    ratios, vec_sps, one_sps, wall_us, cpu_us = [], [], [], [], []
     for _ in range(reps):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for a in vactions:
             vec.step(a)
-        v = 2 * steps / (time.perf_counter() - t0)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        v = 2 * steps / wall
         s = 1.0 / single.run()
         ratios.append(v / s)
         vec_sps.append(v)
         one_sps.append(s)
+        wall_us.append(wall / steps * 1e6)
+        cpu_us.append(cpu / steps * 1e6)
     vec.close()
     single.env.close()
-    return statistics.median(ratios), statistics.median(vec_sps), statistics.median(one_sps)
+    med = statistics.median
+    return {"speedup": med(ratios), "steps_per_s": med(vec_sps),
+            "single_steps_per_s": med(one_sps), "us_per_vector_step": med(wall_us),
+            "main_cpu_us_per_vector_step": med(cpu_us)}
 
 
 def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
@@ -309,8 +321,10 @@ def main(argv: list[str] | None = None) -> dict:
     res.update(physics_share(n(2000)))
 
     # 2-env AsyncVectorEnv
-    res["async2_speedup"], res["async2_steps_per_s"], res["async2_single_steps_per_s"] = (
-        async_speedup(args.reps, n(2000)))
+    for prefix, env_id, steps in (("async2", SAWTOOTH, n(2000)),
+                                  ("async2_cartpole", "CartPole-v1", n(5000))):
+        for key, value in async_speedup(args.reps, steps, env_id).items():
+            res[f"{prefix}_{key}"] = value
 
     if not args.quick:
         res["ppo_fps"], res["ppo_fps_torch_default_threads"], res["ppo_setup"] = ppo_fps(5)
@@ -346,12 +360,17 @@ def print_table(res: dict) -> None:
         ("rest_us_per_step", "{:.1f}", None),
         ("async2_steps_per_s", "{:,.0f}", None),
         ("async2_single_steps_per_s", "{:,.0f}", None),
+        ("async2_us_per_vector_step", "{:.0f}", None),
+        ("async2_main_cpu_us_per_vector_step", "{:.0f}", None),
         ("async2_speedup", "{:.2f}", "async2_speedup"),
+        ("async2_cartpole_speedup", "{:.2f}", None),
+        ("async2_cartpole_us_per_vector_step", "{:.0f}", None),
+        ("async2_cartpole_main_cpu_us_per_vector_step", "{:.0f}", None),
         ("ppo_fps", "{:,.0f}", "ppo_fps"),
         ("ppo_fps_torch_default_threads", "{:,.0f}", "ppo_fps"),
     ]
-    print(f"{'figure':<28} {'value':>12}  {'target':<16} met")
-    print("-" * 64)
+    print(f"{'figure':<44} {'value':>12}  {'target':<16} met")
+    print("-" * 80)
     for key, fmt, tkey in rows:
         if key not in res:
             continue
@@ -360,7 +379,7 @@ def print_table(res: dict) -> None:
             op, t, stretch, _ = TARGETS[tkey]
             target = f"{op} {t:g}" + (f" ({stretch:g})" if stretch else "")
             ok = met(tkey, res[key])
-        print(f"{key:<28} {fmt.format(res[key]):>12}  {target:<16} {ok}")
+        print(f"{key:<44} {fmt.format(res[key]):>12}  {target:<16} {ok}")
     m = res["machine"]
     print(f"\n{res['reps']} repetitions, {res['wall_time_s']:.0f} s; {m['cpu']}, {m['cores']} "
           f"cores, load average {m['load_average']}")
