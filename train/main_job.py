@@ -20,7 +20,7 @@ from train.report import compare_table, write_csv
 from train.training import TrainArgs, train
 
 #: default budget: about 15 minutes on 2 cores
-FULL_TIMESTEPS = 1_000_000
+FULL_TIMESTEPS = 2_500_000  # ~12 min of training at ~3,400 fps (8 envs, one core)
 QUICK_TIMESTEPS = 4_096
 #: seeds of the fixed evaluation set (disjoint from training seeds)
 EVAL_SEED = 1000

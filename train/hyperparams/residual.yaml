@@ -13,11 +13,13 @@ default:
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  log_std_init: -2.5   # start close to the PID: correction noise std ~0.08 * residual_scale
+  log_std_init: -3.0   # start close to the PID: correction noise std ~0.05 * residual_scale
   net_arch: [64, 64]
   normalize_reward: true
-  residual_scale: 0.3  # bound of the correction, fraction of the action range
+  residual_scale: 0.1  # bound of the correction, fraction of the action range
+  area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's
   train_env:           # gymnasium.make kwargs of the training envs only (evaluation: defaults)
-    reward:            # a sharper cross-track term: the PID is already at ~0.2 mm
-      cross_track: 1.0
-      cross_track_scale: 0.002
+    reward:            # a sharper cross-track term: the PID is already at ~0.1-0.3 mm (with
+      cross_track: 2.0       # a 0.2 mm bias on walls); a weaker pull towards p_ref, which
+      cross_track_scale: 0.0005  # the PID lags on purpose (2-5 cm)
+      tracking: 0.2
