@@ -185,8 +185,8 @@ class Robot:
                 (gravity's in-plane part plus the tether's in-plane pull), for load transfer.
         """
         # Speed: this runs 4 times per env step. The constants are the instance's (set in
-        # __init__), the cffi functions module globals, and the four wheels written out: the
-        # same float operations in the same order as a loop over (+-a, +-b), without its tuples.
+        # __init__), the cffi functions module globals, and the four wheels' loads and slips
+        # written out: the same float operations in the same order as a loop over (+-a, +-b).
         alpha = self._servo_alpha
         v_left = self.v_left
         v_right = self.v_right
