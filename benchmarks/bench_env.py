@@ -181,8 +181,13 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.algorithms import (DEFAULT_MIX, build_model, load_hyperparams, make_env_fn,
-                                  vec_env_class)
+    from train.algorithms import (
+        DEFAULT_MIX,
+        build_model,
+        load_hyperparams,
+        make_env_fn,
+        vec_env_class,
+    )
 
     hp = load_hyperparams("ppo", "default")
     n_envs = int(hp.get("n_envs", 1))

@@ -70,7 +70,7 @@ def test_cross_track_term_and_segment_direction():
     env = gym.make("vortex_env:VortexSawtooth-v0", reward={"cross_track_scale": 0.002})
     obs, _ = env.reset(seed=3)
     seen_scan = seen_other = saturated = False
-    for k in range(2500):
+    for _ in range(2500):
         # veer left of the line: the cross-track error grows past the 2 mm scale
         obs, _, term, trunc, info = env.step(np.array([0.30, 0.34], dtype=np.float32))
         term_ct = info["rewards"]["cross_track"]

@@ -74,8 +74,8 @@ class VortexClimbEnv(gym.Env):
     ## Rewards
 
     The weighted sum of the named terms of :mod:`vortex_env.envs.reward` (tracking, heading,
-    cross_track, coverage, progress, effort, smoothness, energy, terminal, completion) with the weights of
-    ``RewardConfig``; ``info["rewards"]`` holds the unweighted terms of the step.
+    cross_track, coverage, progress, effort, smoothness, energy, terminal, completion) with the
+    weights of ``RewardConfig``; ``info["rewards"]`` holds the unweighted terms of the step.
 
     ## Starting State
 

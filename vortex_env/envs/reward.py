@@ -28,8 +28,8 @@ import numpy as np
 
 from vortex_env.config import RewardConfig
 
-TERMS = ("tracking", "heading", "cross_track", "coverage", "progress", "effort", "smoothness", "energy",
-         "terminal", "completion")
+TERMS = ("tracking", "heading", "cross_track", "coverage", "progress", "effort", "smoothness",
+         "energy", "terminal", "completion")
 
 #: termination reasons that are failures
 FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tether_twist",
