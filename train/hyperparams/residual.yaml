@@ -19,7 +19,7 @@ default:
   residual_scale: 0.1  # bound of the correction, fraction of the action range
   area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's
   train_env:           # gymnasium.make kwargs of the training envs only (evaluation: defaults)
-    reward:            # a sharper cross-track term: the PID is already at ~0.1-0.3 mm (with
-      cross_track: 2.0       # a 0.2 mm bias on walls); a weaker pull towards p_ref, which
-      cross_track_scale: 0.0005  # the PID lags on purpose (2-5 cm)
+    reward:            # a sharper cross-track term (the PID is at ~0.1-0.3 mm) and a weaker
+      cross_track: 1.0       # pull towards p_ref, which the PID lags on purpose (2-5 cm);
+      cross_track_scale: 0.002  # 2.0 and 0.5 mm did worse (docs/TRAINING.md)
       tracking: 0.2
