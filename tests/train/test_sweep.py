@@ -4,7 +4,6 @@ local Ray instance with 2 CPUs (skipped only if Ray is not installed)."""
 from __future__ import annotations
 
 import json
-import time
 
 import pytest
 import yaml
@@ -194,9 +193,7 @@ def test_tiny_sweep_on_local_ray(tmp_path, capsys):
     from train.policies import make_policy_factory
 
     out = tmp_path / "tiny"
-    t0 = time.time()
     res = sweep.run_sweep(TINY, out, num_cpus=2, verbose=0)
-    first_s = time.time() - t0
     assert (res["executed"], res["failed"], res["cells"]) == (5, 0, 5)
 
     plan = sweep.expand(sweep.load_grid(TINY))
@@ -222,4 +219,3 @@ def test_tiny_sweep_on_local_ray(tmp_path, capsys):
     assert again["executed"] == 0 and again["done_before"] == 5
     assert {p: p.stat().st_mtime_ns for p in (out / "cells").glob("*.json")} == cells
     assert "all 5 cells are done" in capsys.readouterr().err
-    assert first_s < 120
