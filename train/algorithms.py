@@ -16,6 +16,7 @@ import yaml
 
 from baselines import PIDPolicy
 from train.policies import RESIDUAL_SCALE, ResidualComposer
+from vortex_env.scenarios import resolve_scenario
 
 ALGOS = ("ppo", "sac", "residual")
 #: the default training mix: both paper scenarios and the wall presets
@@ -90,6 +91,8 @@ class ScenarioMix(gym.Wrapper):
                                  "allowed 0 < lo <= hi <= 1")
             area_scale = (lo, hi)
         self.scenarios = tuple(scenarios)
+        #: each preset's own scan-line length [m], which area_scale scales
+        self._full_length = {n: resolve_scenario(n).area_length for n in self.scenarios}
         self.cycle = cycle
         self.area_scale = area_scale
         self._rng = np.random.default_rng(0)
@@ -105,10 +108,8 @@ class ScenarioMix(gym.Wrapper):
         self._count += 1
         options = {**(options or {}), "scenario": name}
         if self.area_scale is not None:
-            from vortex_env.scenarios import resolve_scenario
-
-            full = resolve_scenario(name).area_length  # [m]
-            options["area_length"] = full * float(self._rng.uniform(*self.area_scale))
+            options["area_length"] = (self._full_length[name]
+                                      * float(self._rng.uniform(*self.area_scale)))
         return self.env.reset(seed=seed, options=options)
 
 
