@@ -85,6 +85,9 @@ class ScenarioMix(gym.Wrapper):
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
         if area_scale is not None:
+            if not isinstance(area_scale, (list, tuple)) or len(area_scale) != 2:
+                raise ValueError(f"area_scale={area_scale!r} must be a pair [lo, hi]; "
+                                 "allowed 0 < lo <= hi <= 1")
             lo, hi = (float(v) for v in area_scale)
             if not 0.0 < lo <= hi <= 1.0:
                 raise ValueError(f"area_scale={list(area_scale)!r} is out of range; "

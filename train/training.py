@@ -159,7 +159,8 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
         run.mkdir(parents=True, exist_ok=True)
     hp = load_hyperparams(args.algo, "default", args.hyperparams)
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
-    # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), then --env
+    # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), overridden
+    # by TrainArgs.env_kwargs; evaluation envs get env_kwargs only
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                      residual_scale=float(hp.get("residual_scale", 0.3)),
                      env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},

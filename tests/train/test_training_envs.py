@@ -9,11 +9,11 @@ from vortex_env.scenarios import resolve_scenario
 def test_area_scale_draws_line_lengths_within_the_range():
     env = make_env_fn(DEFAULT_MIX, residual=False, residual_scale=0.3, area_scale=(0.2, 0.5))()
     env.reset(seed=1)
+    presets = [resolve_scenario(n).area_length for n in DEFAULT_MIX]
     seen = set()
     for _ in range(12):
         env.reset()
         sc = env.unwrapped.scenario
-        presets = [resolve_scenario(n).area_length for n in DEFAULT_MIX]
         seen.add(round(sc.area_length, 6))
         # every preset of the mix is 0.6-2.0 m long: 20-50 % of that is 0.12-1.0 m
         assert 0.12 - 1e-9 <= sc.area_length <= 1.0 + 1e-9, sc.area_length
@@ -27,6 +27,8 @@ def test_area_scale_out_of_range_is_an_error():
         ScenarioMix(env.env, ("paper-pulse-floor",), area_scale=(0.0, 1.0))
     with pytest.raises(ValueError, match="area_scale"):
         ScenarioMix(env.env, ("paper-pulse-floor",), area_scale=(0.8, 0.5))
+    with pytest.raises(ValueError, match="pair"):
+        ScenarioMix(env.env, ("paper-pulse-floor",), area_scale=0.5)
 
 
 def test_hyperparams_vec_env_and_train_env(tmp_path):
