@@ -88,6 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--hyperparams", metavar="FILE", help="YAML hyperparameters")
     t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
+    t.add_argument("--init-from", metavar="MODEL",
+                   help="start from a trained model's weights and VecNormalize statistics "
+                        "(fine-tuning, e.g. on another mix); a new run, timesteps from 0")
     t.add_argument("--out", default="runs", help="parent folder of run folders")
     t.add_argument("--name", help="run folder name")
     t.add_argument("--eval-freq", type=int, default=20_000)
@@ -177,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
                          n_envs=a.n_envs, seed=a.seed, hyperparams=a.hyperparams, out=a.out,
                          name=a.name, eval_freq=a.eval_freq, checkpoint_freq=a.checkpoint_freq,
                          tensorboard=a.tensorboard, progress_bar=not a.no_progress,
-                         resume=a.resume)
+                         resume=a.resume, init_from=a.init_from)
         try:
             run = train(args, ["train", *argv[argv.index("train") + 1:]])
         except ValueError as exc:

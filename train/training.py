@@ -28,6 +28,7 @@ from train.algorithms import (
     make_env_fn,
     vec_env_class,
 )
+from train.policies import sidecars
 
 CHECKPOINT_NAME = "last"
 
@@ -50,6 +51,7 @@ class TrainArgs:
     tensorboard: bool = False  # also write TensorBoard logs
     progress_bar: bool = True  # SB3's progress bar
     resume: str | None = None  # run folder to continue from its last checkpoint
+    init_from: str | None = None  # model .zip whose weights + VecNormalize stats start a new run
     torch_threads: int = 1  # torch intra-op threads (1 is ~8x faster for 64x64 MLPs on 2 cores)
     env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
 
@@ -63,6 +65,14 @@ class TrainArgs:
             raise ValueError(f"--timesteps={self.timesteps} must be >= 1")
         if self.n_envs is not None and not 1 <= self.n_envs <= 64:
             raise ValueError(f"--n-envs={self.n_envs} is out of range; allowed [1, 64]")
+        if self.init_from is not None:
+            if self.resume is not None:
+                raise ValueError("--init-from and --resume exclude each other: --resume continues "
+                                 "a run, --init-from starts a new one from a model's weights")
+            if self.algo == "sac":
+                raise ValueError("--init-from is for --algo ppo or residual (PPO weights)")
+            if not Path(self.init_from).is_file():
+                raise ValueError(f"--init-from {self.init_from!r}: no such model file")
         for s in self.scenarios:
             if s not in SCENARIOS:
                 from vortex_env.config import unknown_key_error
@@ -173,9 +183,13 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
                         vec_env_cls=vec_env_class(hp))
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
     ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
+    init_norm = sidecars(Path(args.init_from))[0] if args.init_from and resume is None else None
     if args.algo != "sac" or hp.get("normalize_reward"):
         if resume is not None and ckpt_norm.is_file():
             venv = VecNormalize.load(str(ckpt_norm), venv)
+        elif init_norm is not None and init_norm.is_file():  # the model's statistics, updated on
+            venv = VecNormalize.load(str(init_norm), venv)  # the new run's envs from there on
+            venv.training = True
         else:
             venv = VecNormalize(venv, norm_obs=True,
                                 norm_reward=bool(hp.get("normalize_reward", True)),
@@ -189,6 +203,12 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
         model = (SAC if args.algo == "sac" else PPO).load(str(ckpt_model), env=venv, device="cpu")
     else:
         model = build_model(args.algo, venv, hp, args.seed, tb)
+        if args.init_from and resume is None:  # weights + optimiser state; hyperparameters: ours
+            try:
+                model.set_parameters(args.init_from, exact_match=True, device="cpu")
+            except (ValueError, RuntimeError, KeyError) as exc:
+                raise ValueError(f"--init-from {args.init_from!r} does not fit this run's "
+                                 f"observation/action spaces or network: {exc}") from exc
     cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
     (run / "command.txt").write_text(cmd + "\n")
     record = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,

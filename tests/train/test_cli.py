@@ -94,3 +94,30 @@ def test_mismatched_model_is_a_clear_error(tmp_path, tiny_hp):
     bad.write_bytes(b"not a zip")
     with pytest.raises(ValueError, match="cannot load model"):
         load_model(bad, make_env("paper-sawtooth-ceiling"))
+
+
+def test_init_from_starts_a_new_run_from_the_models_weights(tmp_path, tiny_hp):
+    from stable_baselines3 import PPO
+
+    base = ["--algo", "ppo", "--hyperparams", tiny_hp("ppo"), "--out", str(tmp_path),
+            "--eval-freq", "0", "--checkpoint-freq", "0", "--no-progress"]
+    main(["train", *base, "--name", "a", "--timesteps", "128", "--scenario", "paper-pulse-floor"])
+    src = tmp_path / "a" / "model.zip"
+    # 64 steps (one rollout, one update) on another scenario with another seed: from a's
+    # weights (b), and from a fresh initialisation (c)
+    other = ["--timesteps", "64", "--scenario", "wall-sawtooth", "--seed", "1"]
+    main(["train", *base, *other, "--name", "b", "--init-from", str(src)])
+    main(["train", *base, *other, "--name", "c"])
+    record = json.loads((tmp_path / "b" / "model.json").read_text())
+    assert record["timesteps"] == 64 and record["args"]["init_from"] == str(src)
+    weights = {n: PPO.load(tmp_path / n / "model.zip", device="cpu").policy.state_dict()
+               for n in "abc"}
+
+    def distance(x: str, y: str) -> float:
+        return max(float((weights[x][k] - weights[y][k]).abs().max()) for k in weights[x])
+
+    assert 0.0 < distance("a", "b") < 0.05 < distance("a", "c")
+    with pytest.raises(SystemExit):
+        main(["train", *base, "--name", "d", "--init-from", str(tmp_path / "none.zip")])
+    with pytest.raises(SystemExit):
+        main(["train", "--resume", str(tmp_path / "a"), "--init-from", str(src)])
