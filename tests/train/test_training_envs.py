@@ -45,3 +45,21 @@ def test_hyperparams_vec_env_and_train_env(tmp_path):
     assert vec_env_class({"vec_env": "subproc"}) is SubprocVecEnv
     hp = load_hyperparams("residual")
     assert hp["train_env"]["reward"]["cross_track_scale"] > 0
+
+
+def test_every_shipped_hyperparameter_file_is_valid_and_its_train_env_builds():
+    import gymnasium as gym
+
+    from train.algorithms import ALGOS, HYPERPARAMS_DIR
+
+    files = sorted(HYPERPARAMS_DIR.glob("*.yaml"))
+    assert {f.stem for f in files} >= set(ALGOS) | {"ppo_precise"}
+    for f in files:
+        algo = f.stem.split("_")[0]  # ppo_precise.yaml: PPO hyperparameters
+        hp = load_hyperparams(algo, "default", f)
+        env = gym.make("vortex_env:VortexSawtooth-v0", **hp.get("train_env", {}))
+        reward = env.unwrapped.reward_cfg
+        for key, value in hp.get("train_env", {}).get("reward", {}).items():
+            assert getattr(reward, key) == value, (f.name, key)
+    precise = load_hyperparams("ppo", "default", HYPERPARAMS_DIR / "ppo_precise.yaml")
+    assert precise["train_env"]["reward"]["cross_track_scale"] < 0.01  # sharper than the env's
