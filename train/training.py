@@ -2,8 +2,12 @@
 
 A run folder holds ``config.json`` (resolved arguments and hyperparameters), ``command.txt``,
 ``versions.json`` (packages, hardware), ``monitor/`` (episode logs), ``checkpoints/``,
-``evaluations.npz`` (SB3's ``EvalCallback`` log), and at the end ``model.zip`` with
-``model.vecnormalize.pkl`` and ``model.json`` (the run record) beside it.
+``evaluations.npz`` (SB3's ``EvalCallback`` log), ``best_model.zip`` with
+``best_model.vecnormalize.pkl`` and ``best_model.json`` (the model at the periodic evaluation
+with the highest mean return: one episode per preset on the eval env's own seeds, 10,000 +
+seed, never those of ``python -m train evaluate``'s default set), and at the end ``model.zip``
+with ``model.vecnormalize.pkl`` and ``model.json`` (the run record) beside it. Each of the two is
+a loadable model (``--policy runs/<name>/best_model.zip``).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from train.algorithms import (
 from train.policies import sidecars
 
 CHECKPOINT_NAME = "last"
+BEST_NAME = "best_model"  # SB3 EvalCallback's file name
 
 
 @dataclass
@@ -119,6 +124,23 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
                 save_checkpoint(self.model, run)
             return not self.stop_requested
 
+    class SaveBestSidecars(BaseCallback):
+        """On a new best evaluation (after EvalCallback wrote best_model.zip): its VecNormalize
+        statistics and a record, so that best_model.zip loads like model.zip."""
+
+        def _on_step(self) -> bool:
+            venv = self.model.get_env()
+            if hasattr(venv, "obs_rms"):
+                atomic_save(lambda p: venv.save(str(p)), run / f"{BEST_NAME}.vecnormalize.pkl")
+            record = {"algo": args.algo, "residual": args.algo == "residual",
+                      "residual_scale": float(hp.get("residual_scale", 0.3)),
+                      "timesteps": int(self.model.num_timesteps), "seed": args.seed,
+                      "scenarios": list(args.scenarios),
+                      "best_mean_reward": float(self.parent.best_mean_reward)}
+            atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
+                        run / f"{BEST_NAME}.json")
+            return True
+
     ckpt = AtomicCheckpoint(args.checkpoint_freq)
     cbs = [ckpt]
     if args.eval_freq:
@@ -130,10 +152,16 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
             eval_env.obs_rms = venv_norm.obs_rms
         n_envs = venv_norm.num_envs if venv_norm is not None else 1
-        cbs.append(EvalCallback(eval_env, n_eval_episodes=args.eval_episodes * len(args.scenarios),
-                                eval_freq=max(1, args.eval_freq // n_envs),
-                                log_path=str(run), best_model_save_path=None,
-                                deterministic=True, verbose=0))
+        evaluation = EvalCallback(eval_env,
+                                  n_eval_episodes=args.eval_episodes * len(args.scenarios),
+                                  eval_freq=max(1, args.eval_freq // n_envs), log_path=str(run),
+                                  best_model_save_path=str(run),
+                                  callback_on_new_best=SaveBestSidecars(), deterministic=True,
+                                  verbose=0)
+        best = run / f"{BEST_NAME}.json"
+        if args.resume and best.is_file():  # a resumed run keeps its best so far
+            evaluation.best_mean_reward = json.loads(best.read_text())["best_mean_reward"]
+        cbs.append(evaluation)
     return CallbackList(cbs), ckpt
 
 

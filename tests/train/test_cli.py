@@ -121,3 +121,22 @@ def test_init_from_starts_a_new_run_from_the_models_weights(tmp_path, tiny_hp):
         main(["train", *base, "--name", "d", "--init-from", str(tmp_path / "none.zip")])
     with pytest.raises(SystemExit):
         main(["train", "--resume", str(tmp_path / "a"), "--init-from", str(src)])
+
+
+def test_best_model_of_the_periodic_evaluation_loads_like_the_final_one(tmp_path, tiny_hp):
+    from train.training import TrainArgs, train
+
+    run = train(TrainArgs(algo="residual", timesteps=192, scenarios=("paper-sawtooth-ceiling",),
+                          hyperparams=tiny_hp("residual"), out=str(tmp_path), name="run",
+                          eval_freq=64, checkpoint_freq=0, progress_bar=False,
+                          env_kwargs={"area_length": 0.1}))
+    evaluations = np.load(run / "evaluations.npz")
+    best = json.loads((run / "best_model.json").read_text())
+    means = evaluations["results"].mean(axis=1)
+    assert len(means) == 3  # at 64, 128, 192 steps
+    # the saved best is the first evaluation with the highest mean return
+    assert best["timesteps"] == int(evaluations["timesteps"][int(np.argmax(means))])
+    assert best["best_mean_reward"] == pytest.approx(float(means.max()))
+    assert best["residual"] is True and (run / "best_model.vecnormalize.pkl").is_file()
+    policy = load_model(run / "best_model.zip", make_env("paper-sawtooth-ceiling"))
+    assert policy.residual is not None and policy.obs_rms is not None
