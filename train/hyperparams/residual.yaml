@@ -17,7 +17,7 @@ default:
   log_std_init: -3.0   # start close to the PID: correction noise std ~0.05 * residual_scale
   net_arch: [64, 64]
   normalize_reward: true
-  residual_scale: 0.1  # bound of the correction, fraction of the action range
+  residual_scale: 0.05 # bound of the correction, fraction of the action range (0.1: 0.137 mm)
   area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's
   train_env:           # gymnasium.make kwargs of the training envs only (evaluation: defaults)
     reward:            # a sharper cross-track term (the PID is at ~0.1-0.3 mm) and a weaker
