@@ -32,7 +32,7 @@ from train.algorithms import (
     make_env_fn,
     vec_env_class,
 )
-from train.policies import sidecars
+from train.policies import RESIDUAL_SCALE, sidecars
 
 CHECKPOINT_NAME = "last"
 BEST_NAME = "best_model"  # SB3 EvalCallback's file name
@@ -132,10 +132,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
             venv = self.model.get_env()
             if hasattr(venv, "obs_rms"):
                 atomic_save(lambda p: venv.save(str(p)), run / f"{BEST_NAME}.vecnormalize.pkl")
-            record = {"algo": args.algo, "residual": args.algo == "residual",
-                      "residual_scale": float(hp.get("residual_scale", 0.3)),
-                      "timesteps": int(self.model.num_timesteps), "seed": args.seed,
-                      "scenarios": list(args.scenarios),
+            record = {**model_record(args, hp, self.model),
                       "best_mean_reward": float(self.parent.best_mean_reward)}
             atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
                         run / f"{BEST_NAME}.json")
@@ -145,7 +142,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
     cbs = [ckpt]
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
-                         residual_scale=float(hp.get("residual_scale", 0.3)),
+                         residual_scale=residual_scale(hp),
                          env_kwargs=args.env_kwargs, cycle=True)
         eval_env = make_vec_env(fn, n_envs=1, seed=10_000 + args.seed)
         if venv_norm is not None:
@@ -163,6 +160,18 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
             evaluation.best_mean_reward = json.loads(best.read_text())["best_mean_reward"]
         cbs.append(evaluation)
     return CallbackList(cbs), ckpt
+
+
+def residual_scale(hp: dict) -> float:
+    """The residual correction's bound from the hyperparameters (default ``RESIDUAL_SCALE``)."""
+    return float(hp.get("residual_scale", RESIDUAL_SCALE))
+
+
+def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
+    """What a saved model's ``.json`` says about it (``train.policies.load_model`` reads it)."""
+    return {"algo": args.algo, "residual": args.algo == "residual",
+            "residual_scale": residual_scale(hp), "timesteps": int(model.num_timesteps),
+            "seed": args.seed, "scenarios": list(args.scenarios)}
 
 
 def save_checkpoint(model, run: Path) -> None:
@@ -200,7 +209,7 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), overridden
     # by TrainArgs.env_kwargs; evaluation envs get env_kwargs only
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
-                     residual_scale=float(hp.get("residual_scale", 0.3)),
+                     residual_scale=residual_scale(hp),
                      env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},
                      area_scale=hp.get("area_scale"))
     # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
@@ -264,13 +273,10 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     save_checkpoint(model, run)
     atomic_save(lambda p: model.save(str(p)), run / "model.zip")
     atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
-    summary = {"algo": args.algo, "residual": args.algo == "residual",
-               "residual_scale": float(hp.get("residual_scale", 0.3)),
-               "timesteps": int(model.num_timesteps),
+    summary = {**model_record(args, hp, model),
                "wall_time_s": wall + previous_wall,  # all sessions of this run
                "fps": (model.num_timesteps - start_steps) / max(wall, 1e-9),  # this session
-               "seed": args.seed, "scenarios": list(args.scenarios), "command": cmd,
-               "interrupted": ckpt.stop_requested}
+               "command": cmd, "interrupted": ckpt.stop_requested}
     (run / "model.json").write_text(json.dumps({**record, **summary}, indent=1))
     venv.close()
     return run
