@@ -226,7 +226,9 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
             venv = VecNormalize.load(str(ckpt_norm), venv)
         elif init_norm is not None and init_norm.is_file():  # the model's statistics, updated on
             venv = VecNormalize.load(str(init_norm), venv)  # the new run's envs from there on
-            venv.training = True
+            venv.training = True  # ... with this run's return normalisation, not the model's
+            venv.norm_reward = bool(hp.get("normalize_reward", True))
+            venv.gamma = float(hp.get("gamma", 0.99))
         else:
             venv = VecNormalize(venv, norm_obs=True,
                                 norm_reward=bool(hp.get("normalize_reward", True)),

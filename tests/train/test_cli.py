@@ -1,6 +1,7 @@
 """The command line: evaluate writes valid records; train, save/load and resume work."""
 
 import json
+import pickle
 import subprocess
 import sys
 
@@ -117,6 +118,10 @@ def test_init_from_starts_a_new_run_from_the_models_weights(tmp_path, tiny_hp):
         return max(float((weights[x][k] - weights[y][k]).abs().max()) for k in weights[x])
 
     assert 0.0 < distance("a", "b") < 0.05 < distance("a", "c")
+    # the normalisation statistics start from a's: its observation count plus b's 64 steps
+    counts = {n: pickle.loads((tmp_path / n / "model.vecnormalize.pkl").read_bytes()).obs_rms.count
+              for n in "abc"}
+    assert counts["b"] == pytest.approx(counts["a"] + 64, abs=2) and counts["c"] < counts["a"]
     with pytest.raises(SystemExit):
         main(["train", *base, "--name", "d", "--init-from", str(tmp_path / "none.zip")])
     with pytest.raises(SystemExit):
