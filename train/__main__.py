@@ -46,10 +46,17 @@ def _scenario(text: str) -> str:
     return text
 
 
+_PY_LITERALS = {"True": True, "False": False, "None": None}
+
+
 def _env_kwarg(text: str) -> tuple[str, object]:
+    """``KEY=VALUE`` with VALUE parsed as JSON (``0.5``, ``false``, ``[1, 2]``) or as Python's
+    ``True``/``False``/``None``; anything else stays a string (``tether=chain``)."""
     if "=" not in text:
         raise argparse.ArgumentTypeError(f"--env {text!r}: expected KEY=VALUE")
     key, value = text.split("=", 1)
+    if value in _PY_LITERALS:
+        return key, _PY_LITERALS[value]
     try:
         parsed = json.loads(value)
     except json.JSONDecodeError:

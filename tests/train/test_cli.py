@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from train.__main__ import main
+from train.__main__ import build_parser, main
 from train.evaluate import make_env
 from train.policies import load_model
 
@@ -49,6 +49,14 @@ def test_bad_arguments_are_named(capsys):
     with pytest.raises(SystemExit):
         main(["evaluate", "--policy", "pid", "--episodes", "0"])
     assert "--episodes" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text, value", [("noise=false", False), ("noise=False", False),
+                                         ("area_length=0.5", 0.5), ("tether=chain", "chain"),
+                                         ("obstacles=[]", []), ("render_mode=None", None)])
+def test_env_kwargs_parse_json_and_python_literals(text, value):
+    args = build_parser().parse_args(["evaluate", "--policy", "pid", "--env", text])
+    assert args.env == [(text.split("=")[0], value)]
 
 
 @pytest.mark.parametrize("algo", ["ppo", "sac", "residual"])
