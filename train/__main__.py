@@ -98,6 +98,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--init-from", metavar="MODEL",
                    help="start from a trained model's weights and VecNormalize statistics "
                         "(fine-tuning, e.g. on another mix); a new run, timesteps from 0")
+    t.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
+                   metavar="KEY=VALUE", help="gymnasium.make kwarg of the training and evaluation "
+                   "envs, e.g. adhesion=agent (a model trained so is evaluated with it too)")
     t.add_argument("--out", default="runs", help="parent folder of run folders")
     t.add_argument("--name", help="run folder name")
     t.add_argument("--eval-freq", type=int, default=20_000)
@@ -121,13 +124,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bool) -> list[dict]:
     from train.evaluate import evaluate, write_results
-    from train.policies import make_policy_factory
+    from train.policies import make_policy_factory, trained_env_kwargs
     from train.report import compare_table, paper_table, write_csv
 
-    env_kwargs = dict(a.env)
     records, all_traces = [], {}
     for spec in policies:
         name, factory = make_policy_factory(spec)
+        # a model trained with `train --env K=V` is evaluated with it too; --env K=V overrides
+        env_kwargs = {**trained_env_kwargs(spec), **dict(a.env)}
         for sc in a.scenarios:
             t0 = time.time()
             recs, traces = evaluate(name, factory, sc, a.episodes, a.seed, env_kwargs,
@@ -160,6 +164,7 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
         from train.video import record_video
 
         name, factory = make_policy_factory(policies[0])
+        env_kwargs = {**trained_env_kwargs(policies[0]), **dict(a.env)}
         for sc in a.scenarios:
             print(f"video: {record_video(factory, sc, a.seed, a.video, env_kwargs)}",
                   file=sys.stderr)
@@ -187,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
                          n_envs=a.n_envs, seed=a.seed, hyperparams=a.hyperparams, out=a.out,
                          name=a.name, eval_freq=a.eval_freq, checkpoint_freq=a.checkpoint_freq,
                          tensorboard=a.tensorboard, progress_bar=not a.no_progress,
-                         resume=a.resume, init_from=a.init_from)
+                         resume=a.resume, init_from=a.init_from, env_kwargs=dict(a.env))
         try:
             run = train(args, ["train", *argv[argv.index("train") + 1:]])
         except ValueError as exc:

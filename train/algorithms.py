@@ -16,7 +16,10 @@ import yaml
 
 from baselines import PIDPolicy
 from train.policies import RESIDUAL_SCALE, ResidualComposer
-from vortex_env.scenarios import resolve_scenario
+from vortex_env.scenarios import ScenarioConfig, resolve_scenario
+
+#: the gymnasium.make kwargs that are scenario fields (the rest: physics, reward, render_mode ...)
+SCENARIO_FIELDS = frozenset(ScenarioConfig.__dataclass_fields__)
 
 ALGOS = ("ppo", "sac", "residual")
 #: the default training mix: both paper scenarios and the wall presets
@@ -77,10 +80,15 @@ class ScenarioMix(gym.Wrapper):
     ``area_scale=(lo, hi)`` also draws the scan lines' length as a uniform fraction of the
     preset's (training only): short lines put a corner or a return every few seconds, where the
     full-size areas give one per 10-35 s and an episode that fails there never sees the next.
+
+    ``overrides``: ``ScenarioConfig`` fields (e.g. ``adhesion="agent"``, ``noise=False``) kept
+    over every preset drawn; a reset with ``options={"scenario": name}`` alone would go back to
+    the preset's own values.
     """
 
     def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False,
-                 area_scale: tuple[float, float] | None = None) -> None:
+                 area_scale: tuple[float, float] | None = None,
+                 overrides: dict[str, Any] | None = None) -> None:
         super().__init__(env)
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
@@ -94,8 +102,10 @@ class ScenarioMix(gym.Wrapper):
                                  "allowed 0 < lo <= hi <= 1")
             area_scale = (lo, hi)
         self.scenarios = tuple(scenarios)
-        #: each preset's own scan-line length [m], which area_scale scales
-        self._full_length = {n: resolve_scenario(n).area_length for n in self.scenarios}
+        self.overrides = dict(overrides or {})
+        #: each preset's scan-line length [m] (with the overrides), which area_scale scales
+        self._full_length = {n: resolve_scenario(n, self.overrides).area_length
+                             for n in self.scenarios}
         self.cycle = cycle
         self.area_scale = area_scale
         self._rng = np.random.default_rng(0)
@@ -109,7 +119,7 @@ class ScenarioMix(gym.Wrapper):
         else:
             name = self.scenarios[int(self._rng.integers(len(self.scenarios)))]
         self._count += 1
-        options = {**(options or {}), "scenario": name}
+        options = {**self.overrides, **(options or {}), "scenario": name}
         if self.area_scale is not None:
             options["area_length"] = (self._full_length[name]
                                       * float(self._rng.uniform(*self.area_scale)))
@@ -150,7 +160,8 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: f
 
         env = gym.make("vortex_env:VortexSawtooth-v0", scenario=scenarios[0],
                        **(env_kwargs or {}))
-        env = ScenarioMix(env, scenarios, cycle, area_scale)
+        overrides = {k: v for k, v in (env_kwargs or {}).items() if k in SCENARIO_FIELDS}
+        env = ScenarioMix(env, scenarios, cycle, area_scale, overrides)
         if residual:
             env = ResidualWrapper(env, residual_scale)
         return env

@@ -70,6 +70,17 @@ def sidecars(model_path: Path) -> tuple[Path, Path]:
     return Path(f"{stem}.vecnormalize.pkl"), Path(f"{stem}.json")
 
 
+def trained_env_kwargs(spec: str) -> dict[str, Any]:
+    """The ``gymnasium.make`` kwargs a model was trained with (``train --env``, recorded in its
+    ``.json``), so that it is evaluated on the env it acts in; ``{}`` for the PID or no record."""
+    path = Path(spec)
+    if spec in ("pid", "pid-paper") or not path.is_file():
+        return {}
+    record_path = sidecars(path)[1]
+    record = json.loads(record_path.read_text()) if record_path.is_file() else {}
+    return dict(record.get("env_kwargs") or {})
+
+
 def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     """Load a trained model for ``env``; a clear ``ValueError`` if it is corrupt or mismatched."""
     from stable_baselines3 import PPO, SAC

@@ -171,7 +171,8 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
     """What a saved model's ``.json`` says about it (``train.policies.load_model`` reads it)."""
     return {"algo": args.algo, "residual": args.algo == "residual",
             "residual_scale": residual_scale(hp), "timesteps": int(model.num_timesteps),
-            "seed": args.seed, "scenarios": list(args.scenarios)}
+            "seed": args.seed, "scenarios": list(args.scenarios),
+            "env_kwargs": dict(args.env_kwargs)}  # train --env: the env the model acts in
 
 
 def save_checkpoint(model, run: Path) -> None:

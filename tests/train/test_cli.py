@@ -92,6 +92,23 @@ def test_resume_continues_the_timestep_count(tmp_path, tiny_hp):
     assert first == 128 and second == 256
 
 
+def test_env_kwargs_of_training_are_recorded_and_used_by_evaluate(tmp_path, tiny_hp):
+    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
+          "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
+          "--scenario", "wall-pulse", "--env", "adhesion=agent"])
+    model = tmp_path / "run" / "model.zip"
+    record = json.loads((tmp_path / "run" / "model.json").read_text())
+    assert record["env_kwargs"] == {"adhesion": "agent"}
+    # evaluated without --env: on the adhesion="agent" env it was trained on (3 actions)
+    main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
+          "--out", str(tmp_path / "ev")])
+    rec = json.loads((tmp_path / "ev" / "results.json").read_text())
+    assert len(rec) == 1 and rec[0]["metrics"]["steps"] > 0
+    with pytest.raises(ValueError, match="acts with shape"):  # an explicit --env overrides it
+        main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
+              "--out", str(tmp_path / "ev2"), "--env", "adhesion=auto"])
+
+
 def test_mismatched_model_is_a_clear_error(tmp_path, tiny_hp):
     main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
           "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",

@@ -21,6 +21,20 @@ def test_area_scale_draws_line_lengths_within_the_range():
     assert len(seen) == 12  # drawn anew at each reset
 
 
+def test_scenario_kwargs_are_kept_over_every_preset_the_mix_draws():
+    env = make_env_fn(DEFAULT_MIX, residual=False, residual_scale=0.3,
+                      env_kwargs={"noise": False, "adhesion": "agent", "tether": "none"},
+                      area_scale=(0.5, 0.5))()
+    full = [resolve_scenario(n).area_length for n in DEFAULT_MIX]
+    env.reset(seed=3)
+    for _ in range(8):
+        env.reset()
+        sc = env.unwrapped.scenario
+        assert (sc.noise, sc.adhesion, sc.tether) == (False, "agent", "none")
+        assert any(sc.area_length == pytest.approx(0.5 * f) for f in full)
+    assert env.action_space.shape == (3,)  # adhesion="agent": the throttle is an action
+
+
 def test_area_scale_out_of_range_is_an_error():
     env = make_env_fn(("paper-pulse-floor",), residual=False, residual_scale=0.3)()
     with pytest.raises(ValueError, match="area_scale"):
