@@ -5,6 +5,7 @@ import math
 
 import gymnasium as gym
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -109,3 +110,21 @@ def test_penetration_counts_as_numerical():
     with pytest.warns(RuntimeWarning, match="penetrates"):
         _, _, term, _, info = env.step(np.zeros(2, dtype=np.float32))
     assert term and info["termination_reason"] == "numerical"
+
+
+def test_losing_grip_on_a_wall_is_lost_path_not_numerical():
+    import warnings
+
+    from vortex_env.envs.episode import speed_limit
+
+    # 10 x 0.18 m/s + 2 x sqrt(2 g d) on a 3 m x 4 m panel (d = 5 m): 1.8 + 2 x 9.905 m/s
+    assert speed_limit(0.18, -9.81, (0.0, 0.0, 3.0, 4.0)) == pytest.approx(21.61, abs=0.01)
+    env = gym.make("vortex_env:VortexPulse-v0", scenario="wall-pulse", adhesion="agent")
+    env.reset(seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "numerical" warning: the slide is physics
+        for _ in range(500):  # fan off: the robot slides down the wall faster than it drives
+            _, _, term, trunc, info = env.step(np.array([0.0, 0.0, -1.0], dtype=np.float32))
+            if term or trunc:
+                break
+    assert term and info["termination_reason"] == "lost_path"

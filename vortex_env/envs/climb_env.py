@@ -17,6 +17,7 @@ from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable from here too)
     ABSURD_SPEED_FACTOR,
+    FALL_SPEED_FACTOR,
     PENETRATION_LIMIT,
     RESET_OPTIONS,
     as_config,
@@ -24,6 +25,7 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     heading_error,
     numerical_fault,
     resolve_options,
+    speed_limit,
     step_info,
     termination,
 )
@@ -90,7 +92,9 @@ class VortexClimbEnv(gym.Env):
     the robot within ``finish_radius``), ``"detached"`` (normal force <= 0), ``"off_surface"``
     (beyond the panel), ``"lost_path"`` (tracking error > ``lost_distance``),
     ``"tether_overstretch"``, ``"tether_twist"`` (|net yaw| > ``twist_limit``), ``"numerical"``
-    (non-finite or absurd state; a warning says what). Truncated at ``time_limit_factor`` (1.5)
+    (non-finite state, or faster than ``episode.speed_limit``: 10x the wheels' top speed plus 2x a
+    free fall along the panel, so a real slide ends as ``"lost_path"``; a warning says what).
+    Truncated at ``time_limit_factor`` (1.5)
     times the trajectory's duration.
 
     ## Arguments
@@ -109,6 +113,8 @@ class VortexClimbEnv(gym.Env):
     * v0: initial release. Before the first tagged release (2026-12-14) the observation grew from
       26 to 28 entries (segment direction) and the reward gained the ``cross_track`` term on scan
       segments (what the paper's results measure); models trained before that do not load.
+      2026-12-15: a robot sliding down a wall after losing its grip ended as ``"numerical"``
+      (above 10x the wheel speed, 1.8 m/s); it now ends as ``"lost_path"`` (same penalty).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -220,7 +226,8 @@ class VortexClimbEnv(gym.Env):
         self._control_dt = cfg.sim.control_dt
         self._f_ref_model = (nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
                              sc.k_comp)  # [kg], [-], [m/s^2], [-]
-        self._max_wheel_speed = cfg.robot.max_wheel_speed  # [m/s]
+        self._speed_limit = speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity,
+                                        self.panel)  # [m/s]
         self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
@@ -268,7 +275,7 @@ class VortexClimbEnv(gym.Env):
         world.step(act[0], act[1], self.throttle)
         self.steps += 1
         x, y, yaw, vx, vy, w = state = body_state(world.robot._cbody)
-        reason = numerical_fault(world, state, self._max_wheel_speed)
+        reason = numerical_fault(world, state, self._speed_limit)
         pos = (x, y)
         f_va = world.edf.force
         if reason is None:

@@ -23,8 +23,10 @@ from vortex_env.scenarios import ScenarioConfig, resolve_scenario
 
 #: reset options besides the scenario fields
 RESET_OPTIONS = ("scenario",)
-#: speed beyond which the state counts as numerically broken, times the max wheel speed [-]
+#: speed beyond which the state counts as numerically broken: this factor times the max wheel
+#: speed, plus this factor times the speed of a free fall along the panel's diagonal [-]
 ABSURD_SPEED_FACTOR = 10.0
+FALL_SPEED_FACTOR = 2.0
 #: overlap of the robot with an obstacle that counts as a solver failure [m]
 PENETRATION_LIMIT = 0.01
 
@@ -57,9 +59,23 @@ def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: fl
     return e
 
 
+def speed_limit(max_wheel_speed: float, gravity: float,
+                panel: tuple[float, float, float, float]) -> float:
+    """The speed [m/s] beyond which the robot's state counts as numerically broken.
+
+    ``ABSURD_SPEED_FACTOR`` times the max wheel speed [m/s] plus ``FALL_SPEED_FACTOR`` times
+    ``sqrt(2 g d)``, the speed of a free fall [m/s] along the panel's diagonal ``d`` [m]: a robot
+    that loses its grip on a wall really does slide faster than it can drive, and that is a
+    ``lost_path`` or ``off_surface``, not a solver failure.
+    """
+    x0, y0, x1, y1 = panel
+    fall = math.sqrt(2.0 * abs(gravity) * math.hypot(x1 - x0, y1 - y0))
+    return ABSURD_SPEED_FACTOR * max_wheel_speed + FALL_SPEED_FACTOR * fall
+
+
 def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) -> str | None:
     """``"numerical"`` (with a warning) for a non-finite or absurd robot ``state`` (see
-    :func:`body_state`), else None; ``max_speed`` is the robot's maximum wheel speed [m/s]."""
+    :func:`body_state`), else None; ``max_speed`` is :func:`speed_limit` [m/s]."""
     x, y, yaw, vx, vy, w = state
     what = world.fault
     if what is not None:
@@ -69,7 +85,7 @@ def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) ->
             _isfinite(x) and _isfinite(y) and _isfinite(yaw) and _isfinite(vx)
             and _isfinite(vy) and _isfinite(w))):
         what = "non-finite robot state"
-    elif _hypot(vx, vy) > ABSURD_SPEED_FACTOR * max_speed:
+    elif _hypot(vx, vy) > max_speed:
         what = f"robot speed {_hypot(vx, vy):.3g} m/s is absurd"
     elif world.obstacle_shapes:
         depth = world.penetration()
