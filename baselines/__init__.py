@@ -1,6 +1,9 @@
-"""Reference policies: the paper's cascaded PI-PID controller (``PIDPolicy``)."""
+"""Reference policies: the paper's cascaded PI-PID controller (``PIDPolicy``) and a pursuit
+controller that turns in place at full speed (``PursuitPolicy``, not the paper's)."""
 
 from baselines.gains import ControllerConfig, LoopGains
+from baselines.pursuit import PursuitConfig, PursuitPolicy, pursuit_action
 from baselines.tracking import PIDPolicy, TrackingController
 
-__all__ = ["PIDPolicy", "TrackingController", "ControllerConfig", "LoopGains"]
+__all__ = ["PIDPolicy", "TrackingController", "ControllerConfig", "LoopGains", "PursuitPolicy",
+           "PursuitConfig", "pursuit_action"]

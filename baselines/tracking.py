@@ -206,7 +206,7 @@ class PIDPolicy:
     def predict(self, observation: np.ndarray, state: Any = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, Any]:
-        """Actions for one observation ``(26,)`` or a batch ``(n, 26)``; ``state`` is passed on."""
+        """Actions for one observation ``(28,)`` or a batch ``(n, 28)``; ``state`` is passed on."""
         obs = np.asarray(observation, dtype=np.float64)
         single = obs.ndim == 1
         batch = obs[None] if single else obs

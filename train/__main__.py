@@ -109,11 +109,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes")
-    e.add_argument("--policy", required=True, help="'pid', 'pid-paper' or a model .zip")
+    e.add_argument("--policy", required=True, help="'pid', 'pid-paper', 'pursuit' or a model .zip")
     _add_eval_args(e, many=False)
 
     c = sub.add_parser("compare", help="several policies on the same seeds, one table")
-    c.add_argument("--policies", nargs="+", required=True, help="'pid', 'pid-paper', model files")
+    c.add_argument("--policies", nargs="+", required=True,
+                   help="'pid', 'pid-paper', 'pursuit', model files")
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments

@@ -1,4 +1,5 @@
-"""Policies by name: ``pid``, ``pid-paper``, or a trained model file; all with ``predict()``.
+"""Policies by name: ``pid``, ``pid-paper``, ``pursuit``, or a trained model file; all with
+``predict()``.
 
 A trained model is a stable-baselines3 ``.zip``; beside it may lie ``<stem>.vecnormalize.pkl``
 (observation normalisation statistics) and ``<stem>.json`` (its run record, which says whether it
@@ -14,8 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from baselines import ControllerConfig, PIDPolicy
+from baselines import ControllerConfig, PIDPolicy, PursuitPolicy
 
+#: the policies known by name (the rest are model files)
+BUILTIN_POLICIES = ("pid", "pid-paper", "pursuit")
 #: default bound on the residual correction, as a fraction of the action range [-]
 RESIDUAL_SCALE = 0.3
 
@@ -74,7 +77,7 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     """The ``gymnasium.make`` kwargs a model was trained with (``train --env``, recorded in its
     ``.json``), so that it is evaluated on the env it acts in; ``{}`` for the PID or no record."""
     path = Path(spec)
-    if spec in ("pid", "pid-paper") or not path.is_file():
+    if spec in BUILTIN_POLICIES or not path.is_file():
         return {}
     record_path = sidecars(path)[1]
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
@@ -87,7 +90,8 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
 
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"--policy {str(path)!r}: no such model file (or use 'pid')")
+        raise ValueError(f"--policy {str(path)!r}: no such model file "
+                         f"(or one of {', '.join(BUILTIN_POLICIES)})")
     norm_path, record_path = sidecars(path)
     record = json.loads(record_path.read_text()) if record_path.is_file() else {}
     algo = record.get("algo") or ("sac" if "sac" in path.name else "ppo")
@@ -123,5 +127,7 @@ def make_policy_factory(spec: str):
 
         cfg = ControllerConfig.paper(floor_gains=TUNED.floor_gains, wall_gains=TUNED.wall_gains)
         return "pid-paper", lambda env: PIDPolicy(env, cfg)
+    if spec == "pursuit":  # baselines.PursuitPolicy: fast in-place turns (not the paper's)
+        return "pursuit", lambda env: PursuitPolicy(env)
     name = Path(spec).stem
     return name, lambda env: load_model(spec, env)

@@ -170,3 +170,10 @@ def test_best_model_of_the_periodic_evaluation_loads_like_the_final_one(tmp_path
     assert best["residual"] is True and (run / "best_model.vecnormalize.pkl").is_file()
     policy = load_model(run / "best_model.zip", make_env("paper-sawtooth-ceiling"))
     assert policy.residual is not None and policy.obs_rms is not None
+
+
+def test_pursuit_is_a_named_policy(tmp_path):
+    main(["evaluate", "--policy", "pursuit", "--scenario", "wall-pulse", "--episodes", "1",
+          "--out", str(tmp_path)])
+    rec = json.loads((tmp_path / "results.json").read_text())
+    assert rec[0]["policy"] == "pursuit" and rec[0]["metrics"]["success"] is True
