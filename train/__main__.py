@@ -5,6 +5,7 @@
     python -m train train --algo residual --timesteps 200000
     python -m train evaluate --policy pid --scenario paper-sawtooth-ceiling --episodes 5
     python -m train compare --policies pid models/ppo_default.zip --episodes 3
+    python -m train imitate --expert pursuit --scenario wall-pulse   # DAgger into a PPO network
     python -m train.tune_pid --write      # re-tune the PID gains
 """
 
@@ -108,6 +109,24 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--tensorboard", action="store_true")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+    m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)")
+    m.add_argument("--expert", default="pursuit", help="'pid', 'pid-paper', 'pursuit' or a model")
+    m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
+                   default=["wall-pulse"], help="presets drawn at every reset")
+    m.add_argument("--rounds", type=int, default=8, help="DAgger rounds after the expert's own")
+    m.add_argument("--expert-episodes", type=_positive("--expert-episodes"), default=8)
+    m.add_argument("--episodes", type=_positive("--episodes"), default=6,
+                   help="the network's episodes per round")
+    m.add_argument("--epochs-first", type=_positive("--epochs-first"), default=200)
+    m.add_argument("--epochs", type=_positive("--epochs"), default=40)
+    m.add_argument("--net-arch", type=int, nargs="+", default=[256, 256])
+    m.add_argument("--seed", type=int, default=0)
+    m.add_argument("--hyperparams", metavar="FILE", help="PPO YAML of the model built")
+    m.add_argument("--out", default="runs", help="parent folder of run folders")
+    m.add_argument("--name", help="run folder name")
+    m.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
+                   metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. adhesion=agent")
+
     e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes")
     e.add_argument("--policy", required=True, help="'pid', 'pid-paper', 'pursuit' or a model .zip")
     _add_eval_args(e, many=False)
@@ -186,6 +205,19 @@ def main(argv: list[str] | None = None) -> int:
         from train.sweep import cli as sweep_cli
 
         return sweep_cli(a, p, argv)
+    elif a.command == "imitate":
+        from train.imitation import ImitateArgs, imitate
+
+        args = ImitateArgs(expert=a.expert, scenarios=tuple(a.scenarios), rounds=a.rounds,
+                           expert_episodes=a.expert_episodes, episodes=a.episodes,
+                           epochs_first=a.epochs_first, epochs=a.epochs,
+                           net_arch=tuple(a.net_arch), seed=a.seed, hyperparams=a.hyperparams,
+                           out=a.out, name=a.name, env_kwargs=dict(a.env))
+        try:
+            run = imitate(args, ["imitate", *argv[argv.index("imitate") + 1:]])
+        except ValueError as exc:
+            p.error(str(exc))
+        print(f"run folder: {run}")
     elif a.command == "train":
         from train.training import TrainArgs, train
 

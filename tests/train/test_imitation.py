@@ -1,0 +1,38 @@
+"""python -m train imitate: DAgger fits a PPO network to the expert; the run folder loads."""
+
+import json
+
+import numpy as np
+import torch
+from stable_baselines3 import PPO
+
+from train.evaluate import make_env
+from train.imitation import ImitateArgs, imitate
+from train.policies import load_model
+
+
+def _tiny(tmp_path, name):
+    return ImitateArgs(expert="pursuit", scenarios=("wall-pulse",), rounds=1, expert_episodes=1,
+                       episodes=1, epochs_first=5, epochs=2, net_arch=(32, 32), area_scale=None,
+                       out=str(tmp_path), name=name, env_kwargs={"area_length": 0.15})
+
+
+def test_dagger_fits_the_expert_and_writes_a_loadable_deterministic_model(tmp_path):
+    run = imitate(_tiny(tmp_path, "a"))
+    record = json.loads((run / "model.json").read_text())
+    rounds = record["imitation"]["history"]
+    assert [r["round"] for r in rounds] == [0, 1]
+    assert rounds[1]["samples"] > rounds[0]["samples"]  # round 1 adds the network's states
+    for r in rounds:
+        assert r["loss"] < r["loss_before"], r  # the fit lowers the error on the data
+    assert record["env_kwargs"] == {"area_length": 0.15} and record["algo"] == "ppo"
+    env = make_env("wall-pulse", area_length=0.15)
+    policy = load_model(run / "model.zip", env)
+    obs, _ = env.reset(seed=0)
+    action, _ = policy.predict(obs, episode_start=np.array([True]))
+    assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+    # the same seed: the same network, bit for bit
+    again = imitate(_tiny(tmp_path, "b"))
+    p1 = PPO.load(run / "model.zip", device="cpu").policy.state_dict()
+    p2 = PPO.load(again / "model.zip", device="cpu").policy.state_dict()
+    assert all(torch.equal(p1[k], p2[k]) for k in p1)

@@ -1,0 +1,187 @@
+"""Imitation by DAgger: a PPO network that acts like another policy, as a loadable model.
+
+``python -m train imitate --expert pursuit --scenario wall-pulse`` fits the mean action of an SB3
+PPO ``MlpPolicy`` to the expert's actions (``baselines.PursuitPolicy`` by default; any named
+policy or model file works) by least squares on the normalised observation. The first round
+runs the expert's own episodes; each later round runs the network's (deterministic) episodes
+and labels every state it visits with the expert's action (DAgger: Ross, Gordon & Bagnell 2011),
+so that the network learns what to do where its own mistakes take it; the data of all rounds are
+kept. The VecNormalize statistics are those of all the data. The result is a run folder like
+``python -m train train``'s (``model.zip``, ``model.vecnormalize.pkl``, ``model.json``,
+``config.json``, ``command.txt``): evaluate it with ``--policy``, or start PPO from it with
+``train --init-from`` (the same ``net_arch`` in the hyperparameter file).
+
+Why: on ``wall-pulse`` the one maneuver known to work (spin in place at full speed, then sprint;
+see ``baselines.pursuit``) is a narrow one that PPO did not find by itself.
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from train.algorithms import build_model, load_hyperparams, make_env_fn
+from train.training import atomic_save, versions
+
+
+@dataclass
+class ImitateArgs:
+    """Arguments of one imitation run."""
+
+    expert: str = "pursuit"  # policy imitated: 'pid', 'pid-paper', 'pursuit' or a model file
+    scenarios: tuple[str, ...] = ("wall-pulse",)  # presets drawn at every reset
+    rounds: int = 8  # DAgger rounds after the expert's own episodes
+    expert_episodes: int = 8  # round 0: the expert's own episodes
+    episodes: int = 6  # the network's episodes per later round
+    epochs_first: int = 200  # passes over the data after round 0
+    epochs: int = 40  # passes over the data after each later round
+    batch_size: int = 256  # samples per gradient step
+    learning_rate: float = 1e-3  # Adam's step size for the fit
+    net_arch: tuple[int, ...] = (256, 256)  # hidden layers of the policy and value networks
+    log_std_init: float = -2.0  # the Gaussian's log-std, for PPO fine-tuning afterwards
+    area_scale: tuple[float, float] | None = (0.3, 1.0)  # scan-line length fraction drawn
+    seed: int = 0  # seed of the network, the fit's shuffling and the episodes
+    hyperparams: str | None = None  # PPO YAML of the model built (default: ppo.yaml)
+    out: str = "runs"  # parent folder of run folders
+    name: str | None = None  # run folder name (default: imitate-<expert>-s<seed>-<time>)
+    env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
+
+    def validate(self) -> None:
+        from vortex_env.scenarios import SCENARIOS
+
+        for name, lo in (("rounds", 0), ("expert_episodes", 1), ("episodes", 1),
+                         ("epochs_first", 1), ("epochs", 1), ("batch_size", 1)):
+            v = getattr(self, name)
+            if not isinstance(v, int) or v < lo:
+                raise ValueError(f"--{name.replace('_', '-')}={v!r} must be an int >= {lo}")
+        if not 0.0 < self.learning_rate <= 1.0:
+            raise ValueError(f"learning_rate={self.learning_rate!r}: allowed (0, 1]")
+        for s in self.scenarios:
+            if s not in SCENARIOS:
+                raise ValueError(f"unknown scenario {s!r}; valid: {sorted(SCENARIOS)}")
+
+
+def _fit(model, venv, obs: np.ndarray, actions: np.ndarray, epochs: int, batch_size: int,
+         lr: float, generator) -> tuple[float, float]:
+    """Least-squares fit of the policy's mean action to ``actions``; returns the mean squared
+    error on all the data before the fit and in its final epoch."""
+    import torch
+
+    venv.obs_rms.mean = obs.mean(axis=0)
+    venv.obs_rms.var = obs.var(axis=0)
+    venv.obs_rms.count = float(len(obs))
+    z = torch.as_tensor(venv.normalize_obs(obs).astype(np.float32))
+    y = torch.as_tensor(actions, dtype=torch.float32)
+    pol = model.policy
+    params = [*pol.mlp_extractor.policy_net.parameters(), *pol.action_net.parameters()]
+    opt = torch.optim.Adam(params, lr=lr)
+
+    def mean_action(batch):
+        latent = pol.mlp_extractor.forward_actor(pol.extract_features(batch,
+                                                                      pol.pi_features_extractor))
+        return pol.action_net(latent)
+
+    with torch.no_grad():
+        before = float(((mean_action(z) - y) ** 2).mean())
+    loss_sum = 0.0
+    for _ in range(epochs):
+        perm = torch.randperm(len(z), generator=generator)
+        loss_sum = 0.0
+        for i in range(0, len(z), batch_size):
+            idx = perm[i:i + batch_size]
+            loss = ((mean_action(z[idx]) - y[idx]) ** 2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            loss_sum += float(loss.detach()) * len(idx)
+    return before, loss_sum / len(z)
+
+
+def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
+    """Run DAgger; write and return the run folder."""
+    import torch
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from train.policies import make_policy_factory
+
+    args.validate()
+    torch.set_num_threads(1)
+    torch.manual_seed(args.seed)
+    generator = torch.Generator().manual_seed(args.seed)
+    hp = {**load_hyperparams("ppo", "default", args.hyperparams),
+          "net_arch": list(args.net_arch), "log_std_init": args.log_std_init}
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    name = args.name or f"imitate-{Path(args.expert).stem}-s{args.seed}-{stamp}"
+    run = Path(args.out) / name
+    run.mkdir(parents=True, exist_ok=True)
+    fn = make_env_fn(tuple(args.scenarios), residual=False, residual_scale=0.1,
+                     env_kwargs=args.env_kwargs, area_scale=args.area_scale)
+    venv = VecNormalize(make_vec_env(fn, n_envs=1, seed=args.seed, vec_env_cls=DummyVecEnv),
+                        norm_obs=True, norm_reward=bool(hp.get("normalize_reward", True)),
+                        gamma=float(hp.get("gamma", 0.99)))
+    model = build_model("ppo", venv, hp, args.seed)
+    env = fn()
+    expert = make_policy_factory(args.expert)[1](env)
+    data_obs: list[np.ndarray] = []
+    data_act: list[np.ndarray] = []
+
+    def episodes(n: int, learner: bool, seed0: int) -> list[dict[str, Any]]:
+        outcomes = []
+        for k in range(n):
+            obs, _ = env.reset(seed=seed0 + k)
+            if hasattr(expert, "reset"):
+                expert.reset()
+            start = np.ones((1,), dtype=bool)
+            while True:
+                label, _ = expert.predict(obs, episode_start=start, deterministic=True)
+                start = np.zeros((1,), dtype=bool)
+                data_obs.append(np.asarray(obs, dtype=np.float64))
+                data_act.append(np.asarray(label, dtype=np.float32))
+                if learner:
+                    action = model.predict(venv.normalize_obs(obs[None]), deterministic=True)[0][0]
+                else:
+                    action = label
+                obs, _, terminated, truncated, info = env.step(action)
+                if terminated or truncated:
+                    outcomes.append({"reason": info["termination_reason"] or "truncated",
+                                     "time_s": round(float(info["time"]), 2)})
+                    break
+        return outcomes
+
+    t0 = time.time()
+    history = []
+    for r in range(args.rounds + 1):
+        n = args.episodes if r else args.expert_episodes
+        outcomes = episodes(n, learner=r > 0, seed0=args.seed * 1000 + 100 * r)
+        before, loss = _fit(model, venv, np.array(data_obs), np.array(data_act),
+                    args.epochs if r else args.epochs_first, args.batch_size, args.learning_rate,
+                    generator)
+        done = sum(o["reason"] == "completed" for o in outcomes)
+        history.append({"round": r, "episodes": outcomes, "samples": len(data_obs),
+                        "loss_before": before, "loss": loss, "completed": done})
+        print(f"round {r}: {history[-1]['completed']}/{n} completed "
+              f"({'network' if r else 'expert'}), {len(data_obs)} samples, loss {loss:.4f}",
+              file=sys.stderr)
+    wall = time.time() - t0
+    cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
+    (run / "command.txt").write_text(cmd + "\n")
+    config = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
+              "versions": versions()}
+    (run / "config.json").write_text(json.dumps(config, indent=1))
+    atomic_save(lambda p: model.save(str(p)), run / "model.zip")
+    atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
+    record = {**config, "algo": "ppo", "residual": False, "timesteps": 0, "seed": args.seed,
+              "scenarios": list(args.scenarios), "env_kwargs": dict(args.env_kwargs),
+              "imitation": {"expert": args.expert, "history": history}, "wall_time_s": wall,
+              "command": cmd}
+    (run / "model.json").write_text(json.dumps(record, indent=1))
+    venv.close()
+    return run
