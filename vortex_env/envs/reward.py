@@ -1,8 +1,12 @@
 """Named reward terms; the reward is their weighted sum (weights in ``RewardConfig``).
 
 Each term is a unit-free number, positive for what we want and negative for what we don't. The
-tracking term is positive (a robot near p_ref earns up to 1 per step), so ending an episode early
-always loses reward: a failure can never pay better than going on.
+tracking term is positive (a robot near p_ref earns up to 1 per step), so while the robot tracks,
+ending an episode early loses reward. It is not so far from p_ref: beyond ``tracking_scale``
+(5 cm) the tracking term is 0 and a scan step costs up to ``heading + cross_track`` (0.8), so
+a policy that falls 5-25 cm behind (the fast corner of ``wall-pulse``) earns less by going on
+than by ending at ``lost_path`` (-``terminal``) once enough such steps lie ahead; a larger
+``tracking_scale`` (e.g. 0.3 m, the ``lost_distance``) keeps going on worth it there.
 
 ============  ==========================================================  ================
 term          per step                                                    range
