@@ -24,3 +24,13 @@ def test_shipped_model_evaluates(tmp_path, name):
         runs.append(json.loads((tmp_path / d / "results.json").read_text()))
     assert runs[0] == runs[1]  # deterministic evaluation
     assert runs[0][0]["policy"] == name and runs[0][0]["metrics"]["steps"] > 0
+
+
+def test_shipped_imitation_completes_wall_pulse(tmp_path):
+    model = MODELS / "imitation_wall_pulse.zip"
+    record = json.loads((MODELS / "imitation_wall_pulse.json").read_text())
+    assert record["algo"] == "ppo" and record["imitation"]["expert"] == "pursuit"
+    main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
+          "--out", str(tmp_path)])
+    rec = json.loads((tmp_path / "results.json").read_text())[0]
+    assert rec["metrics"]["success"] is True  # the PID's is False: lost_path at 28.2 s
