@@ -193,6 +193,16 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     return records
 
 
+def _start_run(p: argparse.ArgumentParser, run_fn, args, argv: list[str], command: str) -> None:
+    """``run_fn(args, the command line from the subcommand on)``; a ``ValueError`` is a usage
+    error that names the bad argument; prints the run folder."""
+    try:
+        run = run_fn(args, [command, *argv[argv.index(command) + 1:]])
+    except ValueError as exc:
+        p.error(str(exc))
+    print(f"run folder: {run}")
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     p = build_parser()
@@ -213,11 +223,7 @@ def main(argv: list[str] | None = None) -> int:
                            epochs_first=a.epochs_first, epochs=a.epochs,
                            net_arch=tuple(a.net_arch), seed=a.seed, hyperparams=a.hyperparams,
                            out=a.out, name=a.name, env_kwargs=dict(a.env))
-        try:
-            run = imitate(args, ["imitate", *argv[argv.index("imitate") + 1:]])
-        except ValueError as exc:
-            p.error(str(exc))
-        print(f"run folder: {run}")
+        _start_run(p, imitate, args, argv, "imitate")
     elif a.command == "train":
         from train.training import TrainArgs, train
 
@@ -226,11 +232,7 @@ def main(argv: list[str] | None = None) -> int:
                          name=a.name, eval_freq=a.eval_freq, checkpoint_freq=a.checkpoint_freq,
                          tensorboard=a.tensorboard, progress_bar=not a.no_progress,
                          resume=a.resume, init_from=a.init_from, env_kwargs=dict(a.env))
-        try:
-            run = train(args, ["train", *argv[argv.index("train") + 1:]])
-        except ValueError as exc:
-            p.error(str(exc))
-        print(f"run folder: {run}")
+        _start_run(p, train, args, argv, "train")
     else:
         from train.main_job import main_job
 

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from train.algorithms import build_model, load_hyperparams, make_env_fn
+from train.policies import RESIDUAL_SCALE, make_policy_factory  # scale: unused, not residual
 from train.training import atomic_save, versions
 
 
@@ -61,6 +62,8 @@ class ImitateArgs:
             v = getattr(self, name)
             if not isinstance(v, int) or v < lo:
                 raise ValueError(f"--{name.replace('_', '-')}={v!r} must be an int >= {lo}")
+        if not self.net_arch or any(not isinstance(n, int) or n < 1 for n in self.net_arch):
+            raise ValueError(f"--net-arch={list(self.net_arch)!r} must be layer sizes >= 1")
         if not 0.0 < self.learning_rate <= 1.0:
             raise ValueError(f"learning_rate={self.learning_rate!r}: allowed (0, 1]")
         for s in self.scenarios:
@@ -110,8 +113,6 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    from train.policies import make_policy_factory
-
     args.validate()
     torch.set_num_threads(1)
     torch.manual_seed(args.seed)
@@ -122,7 +123,7 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     name = args.name or f"imitate-{Path(args.expert).stem}-s{args.seed}-{stamp}"
     run = Path(args.out) / name
     run.mkdir(parents=True, exist_ok=True)
-    fn = make_env_fn(tuple(args.scenarios), residual=False, residual_scale=0.1,
+    fn = make_env_fn(tuple(args.scenarios), residual=False, residual_scale=RESIDUAL_SCALE,
                      env_kwargs=args.env_kwargs, area_scale=args.area_scale)
     venv = VecNormalize(make_vec_env(fn, n_envs=1, seed=args.seed, vec_env_cls=DummyVecEnv),
                         norm_obs=True, norm_reward=bool(hp.get("normalize_reward", True)),
