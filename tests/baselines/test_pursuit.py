@@ -51,8 +51,12 @@ def test_predict_batches_and_owns_the_throttle_with_agent_adhesion():
     assert PursuitPolicy(gym.make("vortex_env:VortexPulse-v0")).predict(obs)[0].shape == (2,)
 
 
-def test_it_completes_wall_pulse_which_the_pid_does_not():
-    env = gym.make("vortex_env:VortexPulse-v0", scenario="wall-pulse")  # adhesion="auto"
+@pytest.mark.parametrize("env_id, kwargs", [
+    ("vortex_env:VortexPulse-v0", {"scenario": "wall-pulse"}),  # adhesion="auto"
+    ("vortex_env:VortexSawtooth-v0", {"scenario": "wall-sawtooth", "area_yaw_deg": 90.0}),
+])
+def test_it_completes_the_wall_cases_the_pid_does_not(env_id, kwargs):
+    env = gym.make(env_id, **kwargs)
     obs, _ = env.reset(seed=0)
     policy = PursuitPolicy(env)
     while True:
