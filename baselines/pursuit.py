@@ -9,8 +9,8 @@ least in time), otherwise it drives at ``speed_gain`` times the distance (up to 
 catches up after a corner) with a proportional steer. With the fan's onboard PI (the default
 ``adhesion="auto"``) it completes ``wall-pulse`` and the vertical-lines wall sawtooth, which the
 PID does not: it slides as far in the turn, then drives at full speed to catch p_ref up. The
-hard case is feasible in this model. Its cross-track error on scan lines is larger than the PID's (no
-integral, no direction filter: it always drives forwards).
+hard case is feasible in this model. Its cross-track error on scan lines is larger than the
+PID's (no integral, no direction filter: it always drives forwards).
 
 Everything comes from the observation (:mod:`vortex_env.envs.observation`); no pymunk, no env
 internals. Same ``predict`` interface as a stable-baselines3 model.
