@@ -98,3 +98,39 @@ class PursuitPolicy:
             if n_act == 3:
                 actions[i, 2] = 2.0 * self.config.throttle - 1.0
         return (actions[0] if obs.ndim == 1 else actions), state
+
+
+class PIDPursuitPolicy:
+    """The paper's PID on scan segments, :class:`PursuitPolicy` on transits and pauses.
+
+    An experiment, not the paper's: the PID keeps the scan lines, the pursuit takes the corners
+    fast. The PID is stepped on every observation (its state follows the robot) and its action
+    is used only on scan segments (observation entry ``IS_SCAN``). It completes all four
+    evaluation presets, at mm-level cross-track on the scan lines that follow a fast corner.
+
+    Args:
+        env: as for :class:`PursuitPolicy`.
+        pid: the scan-line policy (default: ``PIDPolicy(env)`` with the shipped gains).
+        pursuit: the corner policy (default: ``PursuitPolicy(env)``).
+    """
+
+    def __init__(self, env: Any = None, pid: Any = None, pursuit: PursuitPolicy | None = None
+                 ) -> None:
+        from baselines.tracking import PIDPolicy
+
+        self.pid = pid if pid is not None else PIDPolicy(env)
+        self.pursuit = pursuit if pursuit is not None else PursuitPolicy(env)
+
+    def reset(self) -> None:
+        """Forget the PID's state."""
+        self.pid.reset()
+
+    def predict(self, observation: np.ndarray, state: Any = None,
+                episode_start: np.ndarray | None = None, deterministic: bool = True
+                ) -> tuple[np.ndarray, Any]:
+        """Actions for one observation ``(28,)`` or a batch ``(n, 28)``; ``state`` is passed on."""
+        obs = np.asarray(observation)
+        scan_action, _ = self.pid.predict(obs, episode_start=episode_start)
+        corner_action, _ = self.pursuit.predict(obs)
+        on_scan = (obs[..., O.IS_SCAN] > 0.5)[..., None]
+        return np.where(on_scan, scan_action, corner_action).astype(np.float32), state

@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from baselines import ControllerConfig, PIDPolicy, PursuitPolicy
+from baselines import ControllerConfig, PIDPolicy, PIDPursuitPolicy, PursuitPolicy
 
 #: the policies known by name (the rest are model files)
-BUILTIN_POLICIES = ("pid", "pid-paper", "pursuit")
+BUILTIN_POLICIES = ("pid", "pid-paper", "pursuit", "pid+pursuit")
 #: default bound on the residual correction, as a fraction of the action range [-]
 RESIDUAL_SCALE = 0.3
 
@@ -129,5 +129,7 @@ def make_policy_factory(spec: str):
         return "pid-paper", lambda env: PIDPolicy(env, cfg)
     if spec == "pursuit":  # baselines.PursuitPolicy: fast in-place turns (not the paper's)
         return "pursuit", lambda env: PursuitPolicy(env)
+    if spec == "pid+pursuit":  # the PID on scan lines, pursuit at the corners (an experiment)
+        return "pid+pursuit", lambda env: PIDPursuitPolicy(env)
     name = Path(spec).stem
     return name, lambda env: load_model(spec, env)

@@ -65,3 +65,26 @@ def test_it_completes_the_wall_cases_the_pid_does_not(env_id, kwargs):
             break
     assert info["termination_reason"] == "completed"
     assert info["coverage"] > 0.95
+
+
+def test_pid_pursuit_takes_the_pids_action_on_scan_and_pursuits_elsewhere():
+    from baselines import PIDPolicy, PIDPursuitPolicy
+
+    env = gym.make("vortex_env:VortexPulse-v0", scenario="wall-pulse")
+    obs, _ = env.reset(seed=0)
+    hybrid, pid, pursuit = PIDPursuitPolicy(env), PIDPolicy(env), PursuitPolicy(env)
+    n_scan = n_corner = 0
+    for _ in range(1500):  # past the end of the first line (~21 s) into the corner
+        a, _ = hybrid.predict(obs)
+        b, _ = pid.predict(obs)  # a second PID fed the same observations: the same state
+        c, _ = pursuit.predict(obs)
+        if obs[O.IS_SCAN] > 0.5:
+            assert np.array_equal(a, b)
+            n_scan += 1
+        else:
+            assert np.array_equal(a, c)
+            n_corner += 1
+        obs, _, term, trunc, _ = env.step(a)
+        if term or trunc:
+            break
+    assert n_scan > 100 and n_corner > 100
