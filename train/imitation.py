@@ -28,7 +28,11 @@ from typing import Any
 import numpy as np
 
 from train.algorithms import build_model, load_hyperparams, make_env_fn
-from train.policies import RESIDUAL_SCALE, make_policy_factory  # scale: unused, not residual
+from train.policies import (  # RESIDUAL_SCALE: unused by a non-residual env
+    BUILTIN_POLICIES,
+    RESIDUAL_SCALE,
+    make_policy_factory,
+)
 from train.training import atomic_save, versions
 
 
@@ -66,6 +70,9 @@ class ImitateArgs:
             raise ValueError(f"--net-arch={list(self.net_arch)!r} must be layer sizes >= 1")
         if not 0.0 < self.learning_rate <= 1.0:
             raise ValueError(f"learning_rate={self.learning_rate!r}: allowed (0, 1]")
+        if self.expert not in BUILTIN_POLICIES and not Path(self.expert).is_file():
+            raise ValueError(f"--expert {self.expert!r}: no such model file "
+                             f"(or one of {', '.join(BUILTIN_POLICIES)})")
         for s in self.scenarios:
             if s not in SCENARIOS:
                 raise ValueError(f"unknown scenario {s!r}; valid: {sorted(SCENARIOS)}")
@@ -122,7 +129,6 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     name = args.name or f"imitate-{Path(args.expert).stem}-s{args.seed}-{stamp}"
     run = Path(args.out) / name
-    run.mkdir(parents=True, exist_ok=True)
     fn = make_env_fn(tuple(args.scenarios), residual=False, residual_scale=RESIDUAL_SCALE,
                      env_kwargs=args.env_kwargs, area_scale=args.area_scale)
     venv = VecNormalize(make_vec_env(fn, n_envs=1, seed=args.seed, vec_env_cls=DummyVecEnv),
@@ -130,7 +136,8 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
                         gamma=float(hp.get("gamma", 0.99)))
     model = build_model("ppo", venv, hp, args.seed)
     env = fn()
-    expert = make_policy_factory(args.expert)[1](env)
+    expert = make_policy_factory(args.expert)[1](env)  # a mismatched model: ValueError, no folder
+    run.mkdir(parents=True, exist_ok=True)
     data_obs: list[np.ndarray] = []
     data_act: list[np.ndarray] = []
 
@@ -163,8 +170,8 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
         n = args.episodes if r else args.expert_episodes
         outcomes = episodes(n, learner=r > 0, seed0=args.seed * 1000 + 100 * r)
         before, loss = _fit(model, venv, np.array(data_obs), np.array(data_act),
-                    args.epochs if r else args.epochs_first, args.batch_size, args.learning_rate,
-                    generator)
+                            args.epochs if r else args.epochs_first, args.batch_size,
+                            args.learning_rate, generator)
         done = sum(o["reason"] == "completed" for o in outcomes)
         history.append({"round": r, "episodes": outcomes, "samples": len(data_obs),
                         "loss_before": before, "loss": loss, "completed": done})

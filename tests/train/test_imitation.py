@@ -36,3 +36,14 @@ def test_dagger_fits_the_expert_and_writes_a_loadable_deterministic_model(tmp_pa
     p1 = PPO.load(run / "model.zip", device="cpu").policy.state_dict()
     p2 = PPO.load(again / "model.zip", device="cpu").policy.state_dict()
     assert all(torch.equal(p1[k], p2[k]) for k in p1)
+
+
+def test_bad_arguments_are_named_before_anything_is_written(tmp_path):
+    import pytest
+
+    for bad, name in (({"expert": str(tmp_path / "nosuch.zip")}, "--expert"),
+                      ({"rounds": -1}, "--rounds"), ({"net_arch": (0,)}, "--net-arch"),
+                      ({"scenarios": ("wall-pulze",)}, "wall-pulze")):
+        with pytest.raises(ValueError, match=name):
+            imitate(ImitateArgs(out=str(tmp_path / "runs"), name="x", **bad))
+    assert not (tmp_path / "runs").exists()
