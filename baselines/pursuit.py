@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from baselines.tracking import _physics_of
+from baselines.tracking import PIDPolicy, physics_of
 from vortex_env.envs import observation as O
 
 
@@ -79,7 +79,7 @@ class PursuitPolicy:
     """
 
     def __init__(self, env: Any = None, config: PursuitConfig | None = None) -> None:
-        self.adhesion_agent = _physics_of(env)[1]
+        self.adhesion_agent = physics_of(env)[1]
         self.config = config or PursuitConfig()
 
     def reset(self) -> None:
@@ -116,8 +116,6 @@ class PIDPursuitPolicy:
 
     def __init__(self, env: Any = None, pid: Any = None, pursuit: PursuitPolicy | None = None
                  ) -> None:
-        from baselines.tracking import PIDPolicy
-
         self.pid = pid if pid is not None else PIDPolicy(env)
         self.pursuit = pursuit if pursuit is not None else PursuitPolicy(env)
 

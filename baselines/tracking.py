@@ -183,7 +183,7 @@ class PIDPolicy:
 
     def __init__(self, env: Any = None, config: ControllerConfig | None = None, *,
                  adhesion_agent: bool | None = None) -> None:
-        physics, agent = _physics_of(env)
+        physics, agent = physics_of(env)
         self.physics = physics
         self.adhesion_agent = agent if adhesion_agent is None else adhesion_agent
         if config is None:
@@ -223,7 +223,7 @@ class PIDPolicy:
         return (actions[0] if single else actions), state
 
 
-def _physics_of(env: Any) -> tuple[PhysicsConfig, bool]:
+def physics_of(env: Any) -> tuple[PhysicsConfig, bool]:
     """The physics config and adhesion mode of an env, wrapped env, vector env or config."""
     if env is None:
         return PhysicsConfig(), False

@@ -17,6 +17,7 @@ import sys
 import time
 from pathlib import Path
 
+from train.policies import BUILTIN_POLICIES
 from vortex_env.scenarios import SCENARIOS
 
 PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
@@ -48,6 +49,8 @@ def _scenario(text: str) -> str:
 
 
 _PY_LITERALS = {"True": True, "False": False, "None": None}
+#: the named policies, for the help texts
+_NAMED = ", ".join(f"'{n}'" for n in BUILTIN_POLICIES)
 
 
 def _env_kwarg(text: str) -> tuple[str, object]:
@@ -110,7 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)")
-    m.add_argument("--expert", default="pursuit", help="'pid', 'pid-paper', 'pursuit' or a model")
+    m.add_argument("--expert", default="pursuit", help=f"{_NAMED} or a model .zip")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=["wall-pulse"], help="presets drawn at every reset")
     m.add_argument("--rounds", type=int, default=8, help="DAgger rounds after the expert's own")
@@ -128,12 +131,11 @@ def build_parser() -> argparse.ArgumentParser:
                    metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. adhesion=agent")
 
     e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes")
-    e.add_argument("--policy", required=True, help="'pid', 'pid-paper', 'pursuit' or a model .zip")
+    e.add_argument("--policy", required=True, help=f"{_NAMED} or a model .zip")
     _add_eval_args(e, many=False)
 
     c = sub.add_parser("compare", help="several policies on the same seeds, one table")
-    c.add_argument("--policies", nargs="+", required=True,
-                   help="'pid', 'pid-paper', 'pursuit', model files")
+    c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments
@@ -142,16 +144,23 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _env_kwargs_for(spec: str, a: argparse.Namespace) -> dict:
+    """The env kwargs to evaluate ``spec`` with: those a model was trained with (``train
+    --env``), overridden by this command's ``--env``."""
+    from train.policies import trained_env_kwargs
+
+    return {**trained_env_kwargs(spec), **dict(a.env)}
+
+
 def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bool) -> list[dict]:
     from train.evaluate import evaluate, write_results
-    from train.policies import make_policy_factory, trained_env_kwargs
+    from train.policies import make_policy_factory
     from train.report import compare_table, paper_table, write_csv
 
     records, all_traces = [], {}
     for spec in policies:
         name, factory = make_policy_factory(spec)
-        # a model trained with `train --env K=V` is evaluated with it too; --env K=V overrides
-        env_kwargs = {**trained_env_kwargs(spec), **dict(a.env)}
+        env_kwargs = _env_kwargs_for(spec, a)
         for sc in a.scenarios:
             t0 = time.time()
             recs, traces = evaluate(name, factory, sc, a.episodes, a.seed, env_kwargs,
@@ -184,7 +193,7 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
         from train.video import record_video
 
         name, factory = make_policy_factory(policies[0])
-        env_kwargs = {**trained_env_kwargs(policies[0]), **dict(a.env)}
+        env_kwargs = _env_kwargs_for(policies[0], a)
         for sc in a.scenarios:
             print(f"video: {record_video(factory, sc, a.seed, a.video, env_kwargs)}",
                   file=sys.stderr)

@@ -94,8 +94,7 @@ class VortexClimbEnv(gym.Env):
     ``"tether_overstretch"``, ``"tether_twist"`` (|net yaw| > ``twist_limit``), ``"numerical"``
     (non-finite state, or faster than ``episode.speed_limit``: 10x the wheels' top speed plus 2x a
     free fall along the panel, so a real slide ends as ``"lost_path"``; a warning says what).
-    Truncated at ``time_limit_factor`` (1.5)
-    times the trajectory's duration.
+    Truncated at ``time_limit_factor`` (1.5) times the trajectory's duration.
 
     ## Arguments
 
