@@ -1,8 +1,8 @@
 """Episode videos (MP4): ``python -m train evaluate ... --video DIR``.
 
 One seeded episode is recorded through gymnasium's ``RecordVideo`` (which needs moviepy: the
-project's optional ``video`` extra, ``pip install -e ".[video]"``). Two changes to its defaults
-keep long episodes (4000-7000 control steps at 50 Hz) practical:
+project's optional ``video`` extra, ``pip install -c constraints.txt -e ".[video]"``). Two changes
+to its defaults keep long episodes (4000-7000 control steps at 50 Hz) practical:
 
 * a frame stride: only every ``stride``-th step is rendered and recorded, with
   ``stride = round(speedup * render_fps / fps)``; the default 25 fps at 2x real time renders every
@@ -27,7 +27,7 @@ DEFAULT_FPS = 25
 DEFAULT_SPEEDUP = 2.0
 
 INSTALL_HINT = ('recording videos needs moviepy, the optional "video" extra: '
-                'pip install -e ".[video]"  (or: pip install moviepy)')
+                'pip install -c constraints.txt -e ".[video]"  (or: pip install moviepy)')
 
 
 def frame_stride(render_fps: float, fps: float = DEFAULT_FPS,

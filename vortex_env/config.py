@@ -62,7 +62,7 @@ def check_choice(name: str, value: Any, choices: tuple) -> Any:
 def unknown_key_error(kind: str, key: str, valid: list[str]) -> ValueError:
     """The error for an unknown key, with the nearest valid name suggested."""
     near = difflib.get_close_matches(key, valid, n=1)
-    hint = f"; did you mean {near[0]!r}?" if near else ""
+    hint = f"; did you mean {near[0]!r}?" if near else "."
     return ValueError(f"unknown {kind} {key!r}{hint} Valid: {sorted(valid)}")
 
 

@@ -54,6 +54,8 @@ def test_registration_defaults_to_the_paper_scenarios():
 def test_unknown_kwarg_and_option_are_named():
     with pytest.raises(ValueError, match="inclinaton_deg.*inclination_deg"):
         gym.make("vortex_env:VortexSawtooth-v0", inclinaton_deg=90)
+    with pytest.raises(ValueError, match="'bogus'. Valid: .*'randomization'.*'render_mode'"):
+        gym.make("vortex_env:VortexSawtooth-v0", bogus=1)  # the env's own keywords listed too
     with pytest.raises(ValueError, match="scenario"):
         gym.make("vortex_env:VortexSawtooth-v0", scenario="moon")
     env = gym.make("vortex_env:VortexSawtooth-v0")

@@ -18,7 +18,8 @@ At the end the cells of the grid are merged into ``OUT/results.json`` (``evaluat
 a ``"cell"`` dict), ``OUT/results.csv``, ``OUT/summary.md`` (mean ± std and 95 % interval over
 seeds per group) and ``OUT/plots/<metric>.png``.
 
-Ray is optional (``pip install -e ".[sweep]"``) and imported only inside the functions that run.
+Ray is optional (``pip install -c constraints.txt -e ".[sweep]"``) and imported only inside the
+functions that run.
 """
 
 from __future__ import annotations

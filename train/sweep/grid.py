@@ -13,7 +13,8 @@ import numpy as np
 import yaml
 
 GRID_DIR = Path(__file__).resolve().parent.parent / "grids"
-INSTALL_HINT = 'Ray is needed for sweeps; install it with: pip install -e ".[sweep]"'
+INSTALL_HINT = ('Ray is needed for sweeps; install it with: '
+                'pip install -c constraints.txt -e ".[sweep]"')
 #: bump when the meaning of a cell's key changes (invalidates stored cells)
 CELL_FORMAT = 1
 

@@ -12,7 +12,7 @@ import numpy as np
 from gymnasium import spaces
 
 from vortex_env import paths
-from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig
+from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig, unknown_key_error
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable from here too)
@@ -38,6 +38,10 @@ from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import make_tether
 from vortex_env.physics.world import World
 from vortex_env.scenarios import RandomizationConfig, ScenarioConfig, resolve_scenario
+
+#: the env's own keyword arguments; every other keyword is a ``ScenarioConfig`` field
+ENV_KEYWORDS = ("scenario", "path_kind", "render_mode", "physics", "task", "reward",
+                "randomization")
 
 _isfinite = math.isfinite
 _FLOAT32 = np.dtype(np.float32)
@@ -135,6 +139,10 @@ class VortexClimbEnv(gym.Env):
         self.task_cfg = as_config(TaskConfig, task)
         self.reward_cfg = as_config(RewardConfig, reward)
         self.randomization_cfg = as_config(RandomizationConfig, randomization)
+        fields = list(ScenarioConfig.__dataclass_fields__)
+        for key in overrides:  # name every keyword the env takes, not only the scenario fields
+            if key not in fields:
+                raise unknown_key_error("keyword argument", key, fields + list(ENV_KEYWORDS))
         name = scenario if scenario is not None else DEFAULT_SCENARIO[path_kind]
         self.scenario = resolve_scenario(name, overrides)
         self._configure(self.scenario)
