@@ -165,7 +165,7 @@ def test_without_ray_the_error_says_how_to_install(monkeypatch):
     import sys
 
     monkeypatch.setitem(sys.modules, "ray", None)
-    with pytest.raises(sweep.RayMissing, match=r'pip install -e "\.\[sweep\]"'):
+    with pytest.raises(sweep.RayMissing, match=r'pip install -c constraints.txt -e "\.\[sweep\]"'):
         sweep.import_ray()
 
 
@@ -187,8 +187,9 @@ def test_stats_interval():
 # ---------------------------------------------------------------------------- on Ray
 
 def test_tiny_sweep_on_local_ray(tmp_path, capsys):
-    pytest.importorskip("ray", reason='Ray is an optional extra: pip install -e ".[sweep]"')
-    pytest.importorskip("ray.tune", reason='Ray Tune is missing: pip install -e ".[sweep]"')
+    hint = 'pip install -c constraints.txt -e ".[sweep]"'
+    pytest.importorskip("ray", reason=f"Ray is an optional extra: {hint}")
+    pytest.importorskip("ray.tune", reason=f"Ray Tune is missing: {hint}")
     from train.evaluate import evaluate
     from train.policies import make_policy_factory
 
