@@ -2,9 +2,10 @@
 
 import json
 
+import numpy as np
 import pytest
 
-from vortex_env.config import PhysicsConfig, RobotConfig, SimConfig, TetherConfig
+from vortex_env.config import PhysicsConfig, RobotConfig, SimConfig, TaskConfig, TetherConfig
 from vortex_env.scenarios import SCENARIOS, ScenarioConfig
 
 
@@ -23,6 +24,27 @@ def test_bad_values_name_the_field_and_range(make, field):
     with pytest.raises(ValueError, match=field.replace(".", r"\.")) as err:
         make()
     assert "allowed" in str(err.value) or "choose" in str(err.value) or "divide" in str(err.value)
+
+
+@pytest.mark.parametrize("make, field, what", [
+    (lambda: RobotConfig(mass="2.2"), "robot.mass", "must be a number"),  # a string, not 2.2 kg
+    (lambda: RobotConfig(mass=True), "robot.mass", "must be a number"),  # not 1 kg
+    (lambda: ScenarioConfig(v_scan="0.06"), "v_scan", "must be a number"),
+    (lambda: SimConfig(solver_iterations=10.5), "sim.solver_iterations", "must be an integer"),
+    (lambda: TetherConfig(chain_links=20.5), "tether.chain_links", "must be an integer"),
+    (lambda: TaskConfig(max_advance=2.5), "task.max_advance", "must be an integer"),
+    (lambda: TaskConfig(lookahead_steps=(25.7,)), "task.lookahead_steps", "must be an integer"),
+    (lambda: TaskConfig(lookahead_steps=(1, 2, 3, 4)), "task.lookahead_steps", "1 to 3"),
+])
+def test_wrong_types_are_named_not_coerced(make, field, what):
+    with pytest.raises(ValueError, match=field.replace(".", r"\.").replace("[", r"\[")) as err:
+        make()
+    assert what in str(err.value)
+
+
+def test_numpy_scalars_are_numbers():
+    assert RobotConfig(mass=np.float32(2.21)).mass == np.float32(2.21)
+    assert SimConfig(solver_iterations=np.int64(12)).solver_iterations == 12
 
 
 def test_nan_is_rejected():

@@ -15,6 +15,7 @@ import dataclasses
 import difflib
 import json
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,11 +36,14 @@ def check_range(
     lo_open: bool = False,
     hi_open: bool = False,
 ) -> float:
-    """Return ``value`` as float if it lies in the interval, else raise ``ValueError`` naming it."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    """Return ``value`` as float if it lies in the interval, else raise ``ValueError`` naming it.
+
+    Only real numbers pass (int, float, numpy scalars): a string such as ``"0.5"`` or a bool is an
+    error here rather than a ``TypeError`` deep in the physics later.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    v = float(value)
     bad = (
         not math.isfinite(v)
         or (v <= lo if lo_open else v < lo)
@@ -50,6 +54,15 @@ def check_range(
         right = ")" if hi_open else "]"
         raise ValueError(f"{name}={value!r} is out of range; allowed {left}{lo}, {hi}{right}")
     return v
+
+
+def check_int(name: str, value: Any, lo: int, hi: int) -> int:
+    """Return ``value`` if it is an integer in ``[lo, hi]``, else raise ``ValueError`` naming it."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+    if not lo <= value <= hi:
+        raise ValueError(f"{name}={value!r} is out of range; allowed integers [{lo}, {hi}]")
+    return int(value)
 
 
 def check_choice(name: str, value: Any, choices: tuple) -> Any:
@@ -234,7 +247,7 @@ class SimConfig:
                 f"sim.physics_dt={self.physics_dt!r} must divide sim.control_dt="
                 f"{self.control_dt!r} a whole number of times"
             )
-        check_range("sim.solver_iterations", self.solver_iterations, 1, 200)
+        check_int("sim.solver_iterations", self.solver_iterations, 1, 200)
         check_range("sim.gravity", self.gravity, 0, 100)
 
     @property
@@ -283,7 +296,7 @@ class TetherConfig:
         check_range("tether.ceiling_sag", self.ceiling_sag, 0, 10)
         check_range("tether.twist_limit", self.twist_limit, 0, 1e3, lo_open=True)
         check_range("tether.overstretch", self.overstretch, 0, 10, lo_open=True)
-        check_range("tether.chain_links", self.chain_links, 20, 200)
+        check_int("tether.chain_links", self.chain_links, 20, 200)
         check_range("tether.chain_radius", self.chain_radius, 0, 0.1)
 
 
@@ -301,10 +314,13 @@ class TaskConfig:
     obs_position_range: float = 1.0  # bound of relative positions in the observation [m]
 
     def __post_init__(self) -> None:
-        if not self.lookahead_steps or any(int(k) < 1 for k in self.lookahead_steps):
-            raise ValueError(f"task.lookahead_steps={self.lookahead_steps!r} must be ints >= 1")
+        if not 1 <= len(self.lookahead_steps) <= 3:  # the observation has 3 look-ahead points
+            raise ValueError(f"task.lookahead_steps={self.lookahead_steps!r} must hold 1 to 3 "
+                             "step counts")
+        for k in self.lookahead_steps:
+            check_int("task.lookahead_steps[]", k, 1, 100_000)
         check_range("task.reach_radius", self.reach_radius, 0, 1, lo_open=True)
-        check_range("task.max_advance", self.max_advance, 1, 100)
+        check_int("task.max_advance", self.max_advance, 1, 100)
         check_range("task.finish_radius", self.finish_radius, 0, 1, lo_open=True)
         check_range("task.lost_distance", self.lost_distance, 0.01, 10)
         check_range("task.panel_margin", self.panel_margin, 0.1, 100)
