@@ -46,6 +46,8 @@ def test_rect_and_polygon_distances():
         ({"type": "rect", "center": (0, 0), "size": (1, 1), "angle": 3}, "'angle'"),
         ({"type": "polygon", "points": [(0, 0), (1, 0)]}, "2 vertices"),
         ({"type": "polygon", "points": [(0, 0), (1, 0), (2, 0)]}, "no area"),
+        ({"type": "polygon", "points": [(0, 0), (2, 0), (2, 2), (1, -1), (0, 2)]},
+         r"edges 0 and 2 cross"),  # self-intersecting (concave is allowed)
         ({"type": "polygon", "points": "abc"}, "points"),
         ("circle", "must be a dict"),
     ],

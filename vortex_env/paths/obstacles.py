@@ -5,7 +5,8 @@ An obstacle is a dict in surface coordinates [m]:
 - ``{"type": "circle", "center": (x, y), "radius": r}``
 - ``{"type": "rect", "center": (x, y), "size": (w, h), "angle_deg": a}`` (``angle_deg``
   optional, counter-clockwise [deg], default 0)
-- ``{"type": "polygon", "points": [(x, y), ...]}`` (at least 3 vertices, non-zero area)
+- ``{"type": "polygon", "points": [(x, y), ...]}`` (at least 3 vertices, non-zero area, simple:
+  concave is fine, its edges may not cross; the physics splits it into convex pieces)
 """
 
 from __future__ import annotations
@@ -40,6 +41,28 @@ def _point_segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) ->
 
 def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def _self_intersection(pts: np.ndarray) -> tuple[int, int] | None:
+    """The first pair of non-adjacent edges (i, j) of the closed polygon that touch, or None."""
+    n = len(pts)
+    for i in range(n):
+        a, b = pts[i], pts[(i + 1) % n]
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:  # the closing edge shares vertex 0 with edge 0
+                continue
+            c, d = pts[j], pts[(j + 1) % n]
+            d1, d2 = _cross(b - a, c - a), _cross(b - a, d - a)
+            d3, d4 = _cross(d - c, a - c), _cross(d - c, b - c)
+            if d1 * d2 <= 0 and d3 * d4 <= 0 and _boxes_overlap(a, b, c, d):
+                return i, j
+    return None
+
+
+def _boxes_overlap(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> bool:
+    """Whether the bounding boxes of segments a-b and c-d overlap (for collinear segments)."""
+    return bool(np.all(np.minimum(a, b) <= np.maximum(c, d))
+                and np.all(np.minimum(c, d) <= np.maximum(a, b)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -183,6 +206,10 @@ def parse_obstacle(spec: Mapping[str, Any], index: int = 0) -> Shape:
     area = 0.5 * float(np.sum(_cross(pts, np.roll(pts, -1, axis=0))))
     if area == 0.0:
         raise ValueError(f"{where}.points enclose no area")
+    crossing = _self_intersection(pts)
+    if crossing is not None:
+        raise ValueError(f"{where}.points: edges {crossing[0]} and {crossing[1]} cross; a polygon "
+                         "obstacle must be simple (concave is fine, self-intersecting is not)")
     return Polygon(pts, {"type": kind, "points": tuple(map(tuple, pts.tolist()))})
 
 

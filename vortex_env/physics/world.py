@@ -17,6 +17,7 @@ import math
 from collections.abc import Sequence
 
 import pymunk
+from pymunk.autogeometry import convex_decomposition
 
 from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
@@ -26,6 +27,21 @@ from vortex_env.physics.tether import NoTether
 
 #: pymunk's collision slop [m]; its default (0.1) would be 10 cm in SI units
 COLLISION_SLOP = 1e-4
+
+
+def convex_pieces(points: Sequence[Sequence[float]]) -> list[list[tuple[float, float]]]:
+    """A simple polygon's vertices [m] as convex pieces that tile it exactly.
+
+    ``pymunk.Poly`` takes the convex hull of its vertices, so a concave obstacle (an L, a U) must
+    be split, or the physics would fill the notch that the path planner walks into. Chipmunk's
+    convex decomposition (``pymunk.autogeometry``) needs counter-clockwise vertices.
+    """
+    pts = [(float(x), float(y)) for x, y in points]
+    twice_area = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1]))
+    if twice_area < 0:
+        pts.reverse()
+    hulls = convex_decomposition(pts + [pts[0]], 0.0)
+    return [[(v.x, v.y) for v in hull[:-1]] for hull in hulls]
 
 
 def obstacle_shapes(body: pymunk.Body, obstacles: Sequence[dict]) -> list[pymunk.Shape]:
@@ -45,7 +61,7 @@ def obstacle_shapes(body: pymunk.Body, obstacles: Sequence[dict]) -> list[pymunk
                 pts.append((cx + c * dx - s * dy, cy + s * dx + c * dy))
             shapes.append(pymunk.Poly(body, pts))
         elif kind == "polygon":
-            shapes.append(pymunk.Poly(body, [tuple(p) for p in ob["points"]]))
+            shapes.extend(pymunk.Poly(body, piece) for piece in convex_pieces(ob["points"]))
         else:
             raise ValueError(f"obstacle type {kind!r} is not one of ['circle', 'rect', 'polygon']")
     for sh in shapes:
