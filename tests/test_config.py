@@ -42,6 +42,13 @@ def test_wrong_types_are_named_not_coerced(make, field, what):
     assert what in str(err.value)
 
 
+def test_no_dead_fields():  # k_comp is the scenario's; the tether pulls in the plane
+    with pytest.raises(ValueError, match="unknown adhesion_control field 'k_comp'"):
+        PhysicsConfig.from_dict({"adhesion_control": {"k_comp": 0.0}})
+    with pytest.raises(ValueError, match="unknown tether field 'attach_height'"):
+        PhysicsConfig.from_dict({"tether": {"attach_height": 0.04}})
+
+
 def test_numpy_scalars_are_numbers():
     assert RobotConfig(mass=np.float32(2.21)).mass == np.float32(2.21)
     assert SimConfig(solver_iterations=np.int64(12)).solver_iterations == 12

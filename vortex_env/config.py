@@ -201,15 +201,17 @@ class EDFConfig:
 
 @dataclass(frozen=True)
 class AdhesionControlConfig:
-    """The onboard adhesion PI of SPEC §2 (e_F = F_VA - F_ref to throttle)."""
+    """The onboard adhesion PI of SPEC §2 (e_F = F_VA - F_ref to throttle).
 
-    k_comp: float = 0.66  # compensator gain K in F_ref = F_c (K + 1), in [0, 1] [-] (paper)
+    The compensator gain K of F_ref = F_c (K + 1) is a scenario field (``ScenarioConfig.k_comp``,
+    ``gymnasium.make(..., k_comp=...)``), since it is chosen per surface and tether.
+    """
+
     kp: float = 0.004  # proportional gain [1/N] (assumed, tuned)
     ki: float = 0.08  # integral gain [1/(N s)] (assumed, tuned)
     feedforward: bool = True  # add the steady-state throttle of F_ref to the PI output
 
     def __post_init__(self) -> None:
-        check_range("adhesion_control.k_comp", self.k_comp, 0, 1)
         check_range("adhesion_control.kp", self.kp, 0, 1)
         check_range("adhesion_control.ki", self.ki, 0, 10)
 
@@ -271,8 +273,8 @@ class TetherConfig:
     # the robot's largest floor traction mu_s m g = 13 N; explicit, stable while k < 4 m / dt^2
     stiffness: float = 5000.0  # spring rate when taut [N/m] (assumed)
     damping: float = 100.0  # damping when taut [N s/m] (assumed; ~0.5 of critical with the robot)
-    attach_x: float = -0.10  # attachment point on the robot, body x [m] (assumed: rear)
-    attach_height: float = 0.04  # attachment height above the surface [m] (assumed)
+    attach_x: float = -0.10  # attachment point on the robot, body x [m] (assumed: rear); its
+    # height above the surface is neglected (the cable pulls in the surface's plane)
     ceiling_sag: float = 0.3  # on a ceiling: cable length hanging off the robot [m] (assumed)
     twist_limit: float = 2 * math.pi  # |accumulated net yaw| that ends the episode [rad]
     overstretch: float = 0.05  # extension beyond the length that ends the episode [m]
@@ -292,7 +294,6 @@ class TetherConfig:
         check_range("tether.stiffness", self.stiffness, 0, 1e5, lo_open=True)
         check_range("tether.damping", self.damping, 0, 1e3)
         check_range("tether.attach_x", self.attach_x, -1, 1)
-        check_range("tether.attach_height", self.attach_height, 0, 1)
         check_range("tether.ceiling_sag", self.ceiling_sag, 0, 10)
         check_range("tether.twist_limit", self.twist_limit, 0, 1e3, lo_open=True)
         check_range("tether.overstretch", self.overstretch, 0, 10, lo_open=True)

@@ -95,7 +95,8 @@ class Robot:
         self.joints: list[pymunk.PivotJoint] = []  # friction joints, FL FR RL RR
         pins = []
         for sx, sy in WHEEL_SIGNS:
-            wheel = pymunk.Body(mw, mw * cfg.wheel_radius**2 / 2)  # a disc; its spin is irrelevant
+            # a disc, free to spin on its pivot, so its own inertia is not part of the yaw inertia
+            wheel = pymunk.Body(mw, mw * cfg.wheel_radius**2 / 2)
             pins.append(pymunk.PivotJoint(self.body, wheel, (sx * a, sy * b), (0.0, 0.0)))
             control = self.control_left if sy > 0 else self.control_right
             joint = pymunk.PivotJoint(wheel, control, (0.0, 0.0), (0.0, 0.0))
