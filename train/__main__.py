@@ -24,17 +24,23 @@ PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
 EVAL_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 
 
-def _positive(name: str):
+def _at_least(name: str, lo: int):
+    """An argparse type: an integer >= ``lo``, else an error naming the flag and the range."""
+
     def parse(text: str) -> int:
         try:
             v = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if v < 1:
-            raise argparse.ArgumentTypeError(f"{name}={v} is out of range; allowed >= 1")
+        if v < lo:
+            raise argparse.ArgumentTypeError(f"{name}={v} is out of range; allowed >= {lo}")
         return v
 
     return parse
+
+
+def _positive(name: str):
+    return _at_least(name, 1)
 
 
 def _scenario(text: str) -> str:
@@ -73,7 +79,8 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
                    default=list(PAPER_SCENARIOS if not many else EVAL_MIX),
                    help="scenario preset(s)")
     p.add_argument("--episodes", type=_positive("--episodes"), default=5, help="seeds per scenario")
-    p.add_argument("--seed", type=int, default=0, help="first seed; episode k uses seed + k")
+    p.add_argument("--seed", type=_at_least("--seed", 0), default=0,
+                   help="first seed; episode k uses seed + k")
     p.add_argument("--out", default="runs/eval", help="folder for results.json and results.csv")
     p.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
                    metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. inclination_deg=135")
@@ -96,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(EVAL_MIX), help="training mix")
     t.add_argument("--n-envs", type=_positive("--n-envs"), default=None)
-    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--seed", type=_at_least("--seed", 0), default=0)
     t.add_argument("--hyperparams", metavar="FILE", help="YAML hyperparameters")
     t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
     t.add_argument("--init-from", metavar="MODEL",
@@ -107,8 +114,10 @@ def build_parser() -> argparse.ArgumentParser:
                    "envs, e.g. adhesion=agent (a model trained so is evaluated with it too)")
     t.add_argument("--out", default="runs", help="parent folder of run folders")
     t.add_argument("--name", help="run folder name")
-    t.add_argument("--eval-freq", type=int, default=20_000)
-    t.add_argument("--checkpoint-freq", type=int, default=20_000)
+    t.add_argument("--eval-freq", type=_at_least("--eval-freq", 0), default=20_000,
+                   help="steps between periodic evaluations (0: none)")
+    t.add_argument("--checkpoint-freq", type=_at_least("--checkpoint-freq", 0), default=20_000,
+                   help="steps between checkpoints (0: none)")
     t.add_argument("--tensorboard", action="store_true")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -116,14 +125,15 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--expert", default="pursuit", help=f"{_NAMED} or a model .zip")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=["wall-pulse"], help="presets drawn at every reset")
-    m.add_argument("--rounds", type=int, default=8, help="DAgger rounds after the expert's own")
+    m.add_argument("--rounds", type=_at_least("--rounds", 0), default=8,
+                   help="DAgger rounds after the expert's own")
     m.add_argument("--expert-episodes", type=_positive("--expert-episodes"), default=8)
     m.add_argument("--episodes", type=_positive("--episodes"), default=6,
                    help="the network's episodes per round")
     m.add_argument("--epochs-first", type=_positive("--epochs-first"), default=200)
     m.add_argument("--epochs", type=_positive("--epochs"), default=40)
-    m.add_argument("--net-arch", type=int, nargs="+", default=[256, 256])
-    m.add_argument("--seed", type=int, default=0)
+    m.add_argument("--net-arch", type=_positive("--net-arch"), nargs="+", default=[256, 256])
+    m.add_argument("--seed", type=_at_least("--seed", 0), default=0)
     m.add_argument("--hyperparams", metavar="FILE", help="PPO YAML of the model built")
     m.add_argument("--out", default="runs", help="parent folder of run folders")
     m.add_argument("--name", help="run folder name")

@@ -68,6 +68,10 @@ class TrainArgs:
             raise ValueError(f"--algo {self.algo!r} is not one of {list(ALGOS)}")
         if self.timesteps < 1:
             raise ValueError(f"--timesteps={self.timesteps} must be >= 1")
+        for flag, value in (("--seed", self.seed), ("--eval-freq", self.eval_freq),
+                            ("--checkpoint-freq", self.checkpoint_freq)):
+            if value < 0:
+                raise ValueError(f"{flag}={value} is out of range; allowed >= 0")
         if self.n_envs is not None and not 1 <= self.n_envs <= 64:
             raise ValueError(f"--n-envs={self.n_envs} is out of range; allowed [1, 64]")
         if self.init_from is not None:

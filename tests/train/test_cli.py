@@ -49,6 +49,19 @@ def test_bad_arguments_are_named(capsys):
     with pytest.raises(SystemExit):
         main(["evaluate", "--policy", "pid", "--episodes", "0"])
     assert "--episodes" in capsys.readouterr().err
+    for argv, flag in ((["evaluate", "--policy", "pid", "--seed", "-1"], "--seed=-1"),
+                       (["train", "--eval-freq", "-5"], "--eval-freq=-5"),
+                       (["train", "--checkpoint-freq", "-1"], "--checkpoint-freq=-1")):
+        with pytest.raises(SystemExit):
+            main(argv)
+        assert f"{flag} is out of range; allowed >= 0" in capsys.readouterr().err
+
+
+def test_train_args_validate_the_frequencies_too():  # for use from Python, not only the CLI
+    from train.training import TrainArgs
+
+    with pytest.raises(ValueError, match=r"--eval-freq=-1 is out of range"):
+        TrainArgs(eval_freq=-1).validate()
 
 
 @pytest.mark.parametrize("text, value", [("noise=false", False), ("noise=False", False),
