@@ -68,6 +68,13 @@ class ControllerConfig:
         check_range("lag_gain", self.lag_gain, 0.0, 100.0)
         check_range("catchup_speed_max", self.catchup_speed_max, 0.0, 10.0, lo_open=True)
         check_range("schedule_cos", self.schedule_cos, 0.0, 1.0)
+        for name in ("floor_gains", "wall_gains"):
+            if not isinstance(getattr(self, name), LoopGains):
+                raise ValueError(f"{name}={getattr(self, name)!r} must be a LoopGains")
+        for name in ("los_guidance", "reset_integrator_at_pause", "velocity_feedforward",
+                     "heading_rate_from_gyro", "gain_scheduling"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}={getattr(self, name)!r} must be True or False")
 
     @classmethod
     def paper(cls, **changes) -> ControllerConfig:

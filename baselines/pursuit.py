@@ -25,7 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from baselines.tracking import PIDPolicy, physics_of
+from baselines.tracking import PIDPolicy, as_observations, physics_of
+from vortex_env.config import check_int, check_range
 from vortex_env.envs import observation as O
 
 
@@ -46,12 +47,10 @@ class PursuitConfig:
                   "throttle": (0.0, 1.0)}
         for f in dataclasses.fields(self):
             lo, hi = limits[f.name]
-            v = getattr(self, f.name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
-                raise ValueError(f"PursuitConfig.{f.name}={v!r} is out of range; "
-                                 f"allowed [{lo}, {hi}]")
-        if not isinstance(self.lookahead, int):
-            raise ValueError(f"PursuitConfig.lookahead={self.lookahead!r} must be an int")
+            if f.name == "lookahead":
+                check_int(f"PursuitConfig.{f.name}", self.lookahead, lo, hi)
+            else:  # numpy scalars are numbers too
+                check_range(f"PursuitConfig.{f.name}", getattr(self, f.name), lo, hi)
 
 
 def pursuit_action(obs: np.ndarray, cfg: PursuitConfig) -> tuple[float, float]:
@@ -89,7 +88,7 @@ class PursuitPolicy:
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, Any]:
         """Actions for one observation ``(28,)`` or a batch ``(n, 28)``; ``state`` is passed on."""
-        obs = np.asarray(observation, dtype=np.float64)
+        obs = as_observations(observation)
         batch = obs[None] if obs.ndim == 1 else obs
         n_act = 3 if self.adhesion_agent else 2
         actions = np.empty((len(batch), n_act), dtype=np.float32)

@@ -185,11 +185,16 @@ class PIDPolicy:
                  adhesion_agent: bool | None = None) -> None:
         physics, agent = physics_of(env)
         self.physics = physics
+        if adhesion_agent is not None and not isinstance(adhesion_agent, bool):
+            raise ValueError(f"adhesion_agent={adhesion_agent!r} must be True, False or None")
         self.adhesion_agent = agent if adhesion_agent is None else adhesion_agent
         if config is None:
             from baselines.tuned import TUNED
 
             config = TUNED
+        if not isinstance(config, ControllerConfig):
+            raise ValueError(f"config={config!r} must be a baselines.ControllerConfig (or None: "
+                             "the tuned gains)")
         self.config = config
         self._controllers: list[TrackingController] = []
 
@@ -207,7 +212,7 @@ class PIDPolicy:
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, Any]:
         """Actions for one observation ``(28,)`` or a batch ``(n, 28)``; ``state`` is passed on."""
-        obs = np.asarray(observation, dtype=np.float64)
+        obs = as_observations(observation)
         single = obs.ndim == 1
         batch = obs[None] if single else obs
         n_act = 3 if self.adhesion_agent else 2
@@ -221,6 +226,15 @@ class PIDPolicy:
             if n_act == 3:
                 actions[i, 2] = 2.0 * (throttle if throttle is not None else 0.0) - 1.0
         return (actions[0] if single else actions), state
+
+
+def as_observations(observation: Any) -> np.ndarray:
+    """``observation`` as float64, checked to be one vortex_env observation or a batch of them."""
+    obs = np.asarray(observation, dtype=np.float64)
+    if obs.ndim not in (1, 2) or obs.shape[-1] != O.SIZE:
+        raise ValueError(f"observation of shape {obs.shape}; expected ({O.SIZE},) or "
+                         f"(n, {O.SIZE}) (vortex_env's observation)")
+    return obs
 
 
 def physics_of(env: Any) -> tuple[PhysicsConfig, bool]:

@@ -105,3 +105,22 @@ def test_policy_predict_batch_and_agent_throttle():
     assert actions.shape == (2, 3) and state is None
     # at F_VA = F_ref the adhesion PI holds the steady throttle, mapped to [-1, 1]
     assert actions[0, 2] == pytest.approx(2 * (36.0 / 70.0) ** (2 / 3) - 1, abs=1e-3)
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: PIDPolicy(None, config="fast"), "config='fast' must be a baselines.ControllerConfig"),
+    (lambda: PIDPolicy(None, adhesion_agent="no"), "adhesion_agent='no' must be True"),
+    (lambda: ControllerConfig(los_guidance="off"), "los_guidance='off' must be True or False"),
+    (lambda: ControllerConfig(floor_gains={"heading_kp": 2}), "floor_gains=.* must be a LoopGains"),
+    (lambda: ControllerConfig(e_delta_c="0.1"), "e_delta_c must be a number"),
+])
+def test_bad_controller_arguments_are_named(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
+
+
+def test_predict_rejects_an_observation_of_the_wrong_shape():
+    with pytest.raises(ValueError, match=r"shape \(5,\); expected \(28,\)"):
+        PIDPolicy().predict(np.zeros(5))
+    action, _ = PIDPolicy().predict(np.zeros(O.SIZE))  # the right shape still works
+    assert action.shape == (2,)

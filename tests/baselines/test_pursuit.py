@@ -38,6 +38,7 @@ def test_config_is_validated():
                 {"speed_gain": float("nan")}):
         with pytest.raises(ValueError, match=next(iter(bad))):
             PursuitConfig(**bad)
+    assert PursuitConfig(throttle=np.float32(0.5)).throttle == 0.5  # a numpy scalar is a number
 
 
 def test_predict_batches_and_owns_the_throttle_with_agent_adhesion():
