@@ -56,6 +56,7 @@ class ControllerConfig:
     heading_rate_from_gyro: bool = True  # heading D term from -yaw rate (gyro), not d(e)/dt
     gain_scheduling: bool = True  # wall gains where |cos alpha| < schedule_cos, else floor gains
     schedule_cos: float = 0.8  # |cos alpha| below which the wall gains apply [-]
+    schedule_band: float = 0.02  # hysteresis of that switch, in |cos alpha| (~1.4 deg at 37) [-]
 
     def __post_init__(self) -> None:
         check_range("e_delta_c", self.e_delta_c, 0.0, math.pi, lo_open=True)
@@ -68,6 +69,7 @@ class ControllerConfig:
         check_range("lag_gain", self.lag_gain, 0.0, 100.0)
         check_range("catchup_speed_max", self.catchup_speed_max, 0.0, 10.0, lo_open=True)
         check_range("schedule_cos", self.schedule_cos, 0.0, 1.0)
+        check_range("schedule_band", self.schedule_band, 0.0, 0.5)
         for name in ("floor_gains", "wall_gains"):
             if not isinstance(getattr(self, name), LoopGains):
                 raise ValueError(f"{name}={getattr(self, name)!r} must be a LoopGains")

@@ -90,11 +90,21 @@ class TrackingController:
             self.adhesion.reset()
 
     def gains_for(self, cos_alpha: float) -> LoopGains:
-        """Gain schedule on the measured inclination (or the floor gains when it is off)."""
+        """Gain schedule on the measured inclination (or the floor gains when it is off).
+
+        The gains in use are kept until ``|cos alpha|`` is ``schedule_band`` past
+        ``schedule_cos``: IMU noise near the threshold must not switch them every step (each
+        switch rebuilds the loops, clearing their integrators).
+        """
         c = self.cfg
-        if c.gain_scheduling and abs(cos_alpha) < c.schedule_cos:
+        if not c.gain_scheduling:
+            return c.floor_gains
+        a = abs(cos_alpha)
+        if self._gains is c.wall_gains and a < c.schedule_cos + c.schedule_band:
             return c.wall_gains
-        return c.floor_gains
+        if self._gains is c.floor_gains and a >= c.schedule_cos - c.schedule_band:
+            return c.floor_gains
+        return c.wall_gains if a < c.schedule_cos else c.floor_gains
 
     def __call__(self, obs: np.ndarray) -> tuple[float, float, float | None]:
         """Left, right wheel commands in [-1, 1] and the throttle in [0, 1] (None: env's own)."""

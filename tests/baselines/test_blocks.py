@@ -124,3 +124,23 @@ def test_predict_rejects_an_observation_of_the_wrong_shape():
         PIDPolicy().predict(np.zeros(5))
     action, _ = PIDPolicy().predict(np.zeros(O.SIZE))  # the right shape still works
     assert action.shape == (2,)
+
+
+def test_gain_schedule_does_not_chatter_on_imu_noise_at_its_threshold():
+    cfg = ControllerConfig()  # switch at |cos alpha| = 0.8, band 0.02
+    ctrl = TrackingController(cfg, PhysicsConfig())
+    obs = np.zeros(O.SIZE)
+    obs[O.IS_SCAN], obs[O.V_REF], obs[O.COS_ALPHA] = 1.0, 0.06, 0.79  # below: wall gains
+    ctrl(obs)
+    assert ctrl._gains is cfg.wall_gains
+    loops = ctrl.heading
+    for k in range(20):  # IMU noise of +-0.001 around the threshold (0.0012 at 37 deg)
+        obs[O.COS_ALPHA] = 0.8 + (0.001 if k % 2 else -0.001)
+        ctrl(obs)
+    assert ctrl._gains is cfg.wall_gains and ctrl.heading is loops  # kept, loops not rebuilt
+    obs[O.COS_ALPHA] = 0.83  # clearly past the band: floor gains
+    ctrl(obs)
+    assert ctrl._gains is cfg.floor_gains
+    obs[O.COS_ALPHA] = 0.79  # inside the band on the other side: kept
+    ctrl(obs)
+    assert ctrl._gains is cfg.floor_gains
