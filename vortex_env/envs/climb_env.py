@@ -118,6 +118,11 @@ class VortexClimbEnv(gym.Env):
       segments (what the paper's results measure); models trained before that do not load.
       2026-12-15: a robot sliding down a wall after losing its grip ended as ``"numerical"``
       (above 10x the wheel speed, 1.8 m/s); it now ends as ``"lost_path"`` (same penalty).
+      A concave polygon obstacle was solid over its convex hull in the physics (the planner
+      walked into its notch); it is now split into convex pieces, and a self-intersecting one
+      is an error. Strings and bools for numeric fields, non-integers for integer ones, and
+      ``physics.adhesion_control.k_comp`` / ``physics.tether.attach_height`` (never used) are
+      errors now.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
