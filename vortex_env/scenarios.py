@@ -131,9 +131,12 @@ SCENARIOS: dict[str, ScenarioConfig] = {
 DEFAULT_SCENARIO = {"sawtooth": "paper-sawtooth-ceiling", "pulse": "paper-pulse-floor"}
 
 
-def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | None = None
-                     ) -> ScenarioConfig:
-    """The preset ``name`` (or a config) with ``overrides`` applied; errors name the bad key."""
+def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | None = None,
+                     *, also_valid: tuple[str, ...] = ()) -> ScenarioConfig:
+    """The preset ``name`` (or a config) with ``overrides`` applied; errors name the bad key.
+
+    ``also_valid``: the caller's own keywords, listed beside the fields when a key is unknown.
+    """
     if isinstance(name, ScenarioConfig):
         base = name
     elif name in SCENARIOS:
@@ -145,7 +148,8 @@ def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | 
     valid = [f for f in base.__dataclass_fields__]
     for key in overrides:
         if key not in valid:
-            raise unknown_key_error("scenario field", key, valid)
+            kind = "keyword argument" if also_valid else "scenario field"
+            raise unknown_key_error(kind, key, valid + list(also_valid))
     data = {k: getattr(base, k) for k in valid}
     data.update(overrides)
     if isinstance(data.get("area_origin"), list):

@@ -12,7 +12,7 @@ import numpy as np
 from gymnasium import spaces
 
 from vortex_env import paths
-from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig, unknown_key_error
+from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable from here too)
@@ -144,12 +144,8 @@ class VortexClimbEnv(gym.Env):
         self.task_cfg = as_config(TaskConfig, task)
         self.reward_cfg = as_config(RewardConfig, reward)
         self.randomization_cfg = as_config(RandomizationConfig, randomization)
-        fields = list(ScenarioConfig.__dataclass_fields__)
-        for key in overrides:  # name every keyword the env takes, not only the scenario fields
-            if key not in fields:
-                raise unknown_key_error("keyword argument", key, fields + list(ENV_KEYWORDS))
         name = scenario if scenario is not None else DEFAULT_SCENARIO[path_kind]
-        self.scenario = resolve_scenario(name, overrides)
+        self.scenario = resolve_scenario(name, overrides, also_valid=ENV_KEYWORDS)
         self._configure(self.scenario)
         n_act = 3 if self.scenario.adhesion == "agent" else 2
         self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
