@@ -65,6 +65,27 @@ def test_around_a_rasterised_inflated_box():
     _assert_valid_path(path, occ, start, goal)
 
 
+def test_diagonal_m_line_crossed_at_a_corner():
+    # centre cell occupied, m-line the diagonal (0,2)-(1,1)-(2,0): the follower's diagonal step
+    # (1,0)->(2,1) would jump over the goal cell; it steps onto the m-line there instead
+    occ = np.zeros((3, 3), dtype=bool)
+    occ[1, 1] = True
+    assert bug2(occ, (0, 2), (2, 0)).tolist() == [[0, 2], [0, 1], [1, 0], [2, 0]]
+    occ = np.zeros((9, 9), dtype=bool)
+    occ[3:6, 3:6] = True  # a 3x3 block on the diagonal m-line
+    _assert_valid_path(bug2(occ, (1, 7), (7, 1)), occ, (1, 7), (7, 1))
+
+
+def test_leave_point_blocked_again_is_a_new_hit_point():
+    # two single cells on the vertical m-line x = 2, one free cell apart: the follower meets
+    # the m-line between them, whose next cell is blocked by the second one
+    occ = np.zeros((8, 5), dtype=bool)
+    occ[3, 2] = occ[5, 2] = True
+    path = bug2(occ, (2, 0), (2, 7))
+    _assert_valid_path(path, occ, (2, 0), (2, 7))
+    assert [2, 4] in path.tolist()  # the cell between the two obstacles, on the m-line
+
+
 def test_goal_walled_in_raises():
     occ = np.zeros((20, 20), dtype=bool)
     occ[8:13, 8:13] = True

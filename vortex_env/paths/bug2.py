@@ -2,10 +2,11 @@
 
 Bug2 (Lumelsky & Stepanov 1987; Corke, *Robotics, Vision and Control*): move along the m-line
 (start → goal) until the next m-line cell is occupied (the hit point), then follow the obstacle's
-boundary with the obstacle on the left (Moore-neighbour tracing, clockwise neighbour scan) until a
-cell of the m-line further along than the hit point whose next m-line cell is free (the leave
-point); repeat. A boundary state (cell, direction) seen twice means the follower came back
-without a leave point: the goal is unreachable.
+boundary with the obstacle on the left (Moore-neighbour tracing, clockwise neighbour scan) until it
+meets the m-line further along than the hit point (the leave point; where a diagonal follower step
+would cross a diagonal m-line step at a cell corner, it steps onto the m-line cell there instead);
+repeat, a blocked next cell making the leave point a new hit point. A boundary state (cell,
+direction) seen twice means the follower came back without a leave point: the goal is unreachable.
 """
 
 from __future__ import annotations
@@ -116,14 +117,20 @@ def bug2_cells(
                     f"goal {goal} is unreachable from {start}: cell {cur} is walled in"
                 )
             back = NEIGHBOURS[(nd + 1) % len(NEIGHBOURS)]  # the last occupied neighbour scanned
-            d = _DIRECTION[(cur[0] + back[0] - c[0], cur[1] + back[1] - c[1])]
+            wall = (cur[0] + back[0], cur[1] + back[1])
+            if nd % 2:  # diagonal: it crosses a diagonal m-line step through the same corner
+                side = NEIGHBOURS[nd - 1]  # the axis neighbour beyond the corner, not scanned
+                q = (cur[0] + side[0], cur[1] + side[1])
+                if index.get(q, -1) > hit_k and free(q):
+                    c = q  # step onto the m-line there instead of jumping over it
+            d = _DIRECTION[(wall[0] - c[0], wall[1] - c[1])]
             cur = c
             path.append(cur)
             on_line.append(False)
             if cur == goal:
                 break
             j = index.get(cur)
-            if j is not None and j > hit_k and free(line[j + 1]):
+            if j is not None and j > hit_k:  # leave (a new hit point if blocked again)
                 k = j
                 on_line[-1] = True
                 break
