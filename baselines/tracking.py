@@ -39,6 +39,7 @@ from baselines.gains import ControllerConfig, LoopGains
 from vortex_env.config import PhysicsConfig
 from vortex_env.control import PID, AdhesionController
 from vortex_env.envs import observation as O
+from vortex_env.scenarios import ScenarioConfig
 
 HALF_PI = 0.5 * math.pi
 
@@ -185,8 +186,13 @@ class PIDPolicy:
     """The reference controller with a stable-baselines3 model's ``predict`` interface.
 
     Args:
-        env: the env (possibly wrapped or vectorised) or its ``PhysicsConfig``; it gives the time
-            step, the maximum wheel speed and whether the agent owns the throttle.
+        env: the env (possibly wrapped or vectorised), its ``PhysicsConfig``, or a
+            ``ScenarioConfig`` (default physics); it gives the time step, the maximum wheel
+            speed and whether the agent owns the throttle.
+
+    Like a recurrent SB3 model it keeps state between calls: each robot's loops (integrators,
+    direction filter, gain schedule), one per row of a batch. Pass ``episode_start`` (as SB3's
+    ``evaluate_policy`` does) or call ``reset()`` when an episode starts.
         config: the controller's gains and switches (default: the tuned, shipped ones).
         adhesion_agent: override whether the action has a throttle entry (default: from env).
     """
@@ -227,9 +233,16 @@ class PIDPolicy:
         batch = obs[None] if single else obs
         n_act = 3 if self.adhesion_agent else 2
         actions = np.zeros((len(batch), n_act), dtype=np.float32)
+        starts = None
+        if episode_start is not None:
+            starts = np.atleast_1d(np.asarray(episode_start, dtype=bool))
+            if starts.shape not in ((1,), (len(batch),)):
+                raise ValueError(f"episode_start of shape {starts.shape}; expected () or "
+                                 f"({len(batch)},) for {len(batch)} observation(s)")
+            starts = np.broadcast_to(starts, (len(batch),))
         for i, ob in enumerate(batch):
             ctrl = self._controller(i)
-            if episode_start is not None and bool(np.atleast_1d(episode_start)[i]):
+            if starts is not None and starts[i]:
                 ctrl.reset()
             left, right, throttle = ctrl(ob)
             actions[i, 0], actions[i, 1] = left, right
@@ -253,6 +266,8 @@ def physics_of(env: Any) -> tuple[PhysicsConfig, bool]:
         return PhysicsConfig(), False
     if isinstance(env, PhysicsConfig):
         return env, False
+    if isinstance(env, ScenarioConfig):  # the default physics, the scenario's adhesion mode
+        return PhysicsConfig(), env.adhesion == "agent"
     for getter in (lambda e: e.unwrapped, lambda e: e.envs[0].unwrapped):
         try:
             base = getter(env)
@@ -265,4 +280,6 @@ def physics_of(env: Any) -> tuple[PhysicsConfig, bool]:
         return cfg, sc.adhesion == "agent"
     except AttributeError:
         pass
-    raise ValueError(f"PIDPolicy(env): cannot find the physics config of {type(env).__name__}")
+    raise ValueError(f"PIDPolicy(env): cannot find the physics config of {type(env).__name__}; "
+                     "give a vortex_env env (wrapped or vectorised), a PhysicsConfig or a "
+                     "ScenarioConfig")

@@ -226,10 +226,12 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     p = build_parser()
     a = p.parse_args(argv)
-    if a.command == "evaluate":
-        cmd_evaluate([a.policy], a, paper_tables=True)
-    elif a.command == "compare":
-        cmd_evaluate(a.policies, a, paper_tables=False)
+    if a.command in ("evaluate", "compare"):
+        try:  # a bad --policy, --env or --scenario: a usage error that names it, no traceback
+            cmd_evaluate([a.policy] if a.command == "evaluate" else a.policies, a,
+                         paper_tables=a.command == "evaluate")
+        except ValueError as exc:
+            p.error(str(exc))
     elif a.command == "sweep":
         from train.sweep import cli as sweep_cli
 

@@ -82,8 +82,9 @@ class ScenarioMix(gym.Wrapper):
     full-size areas give one per 10-35 s and an episode that fails there never sees the next.
 
     ``overrides``: ``ScenarioConfig`` fields (e.g. ``adhesion="agent"``, ``noise=False``) kept
-    over every preset drawn; a reset with ``options={"scenario": name}`` alone would go back to
-    the preset's own values.
+    over every preset drawn, passed with each reset's options (the env keeps its own
+    ``gymnasium.make`` keywords over a new preset as well; passing them makes the mix
+    independent of how the env was made).
     """
 
     def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False,

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from vortex_env.config import check_choice, check_range, from_dict, load_file, unknown_key_error
 
 PATH_KINDS = ("sawtooth", "pulse")
@@ -66,10 +68,11 @@ class ScenarioConfig:
         check_choice("adhesion", self.adhesion, ADHESION_MODES)
         check_choice("tether", self.tether, TETHER_KINDS)
         check_choice("reference", self.reference, REFERENCE_MODES)
-        if not isinstance(self.randomize, bool):
-            raise ValueError(f"randomize={self.randomize!r} must be a bool")
-        if not isinstance(self.noise, bool):
-            raise ValueError(f"noise={self.noise!r} must be a bool")
+        for name in ("randomize", "noise"):
+            value = getattr(self, name)
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"{name}={value!r} must be a bool")
+            object.__setattr__(self, name, bool(value))  # numpy's bool stored as Python's
         if isinstance(self.obstacles, (str, bytes)) or not isinstance(self.obstacles, Sequence):
             raise ValueError(f"obstacles={self.obstacles!r} must be a sequence of dicts")
         for ob in self.obstacles:

@@ -107,6 +107,31 @@ def test_policy_predict_batch_and_agent_throttle():
     assert actions[0, 2] == pytest.approx(2 * (36.0 / 70.0) ** (2 / 3) - 1, abs=1e-3)
 
 
+def test_policy_state_is_per_episode_like_a_recurrent_model():
+    pol = PIDPolicy(PhysicsConfig())
+    ob = _obs(0.02, 0.0)
+    first, _ = pol.predict(ob)
+    second, _ = pol.predict(ob)
+    assert not np.array_equal(first, second)  # the integrators moved
+    again, _ = pol.predict(ob, episode_start=True)  # a scalar flag, as for one env
+    assert np.array_equal(again, first)
+    batch = np.stack([ob, ob])
+    pol.predict(batch)
+    actions, _ = pol.predict(batch, episode_start=True)  # a scalar flag for the whole batch
+    assert np.array_equal(actions, np.stack([first, first]))
+    with pytest.raises(ValueError, match=r"episode_start of shape \(3,\)"):
+        pol.predict(batch, episode_start=np.ones(3, dtype=bool))
+
+
+def test_policy_from_a_scenario_config():
+    from vortex_env import SCENARIOS
+    from vortex_env.scenarios import resolve_scenario
+
+    assert PIDPolicy(SCENARIOS["wall-pulse"]).adhesion_agent is False
+    agent = resolve_scenario("wall-pulse", {"adhesion": "agent"})
+    assert PIDPolicy(agent).predict(_obs(0.0, 0.0))[0].shape == (3,)
+
+
 @pytest.mark.parametrize("make, match", [
     (lambda: PIDPolicy(None, config="fast"), "config='fast' must be a baselines.ControllerConfig"),
     (lambda: PIDPolicy(None, adhesion_agent="no"), "adhesion_agent='no' must be True"),

@@ -74,6 +74,41 @@ def test_reset_options_change_the_scenario():
     assert env.unwrapped.scenario.inclination_deg == 45.0
 
 
+def test_numpy_bools_are_bools():
+    env = gym.make("vortex_env:VortexSawtooth-v0", randomize=np.True_, noise=np.False_)
+    sc = env.unwrapped.scenario
+    assert sc.randomize is True and sc.noise is False  # stored as Python bools
+    with pytest.raises(ValueError, match="noise=1 must be a bool"):
+        gym.make("vortex_env:VortexSawtooth-v0", noise=1)
+
+
+def test_reset_options_keep_the_make_keywords():
+    env = gym.make("vortex_env:VortexSawtooth-v0", tether="chain", noise=False,
+                   adhesion="agent")
+    env.reset(seed=0, options={"scenario": "wall-pulse"})
+    sc = env.unwrapped.scenario
+    assert (sc.path, sc.inclination_deg) == ("pulse", 90.0)  # the new preset's ...
+    assert (sc.tether, sc.noise, sc.adhesion) == ("chain", False, "agent")  # ... with the kwargs
+    env.reset(seed=0, options={"scenario": "wall-sawtooth", "tether": "none"})
+    assert env.unwrapped.scenario.tether == "none"  # an option overrides a make keyword
+
+
+def test_rejected_reset_options_change_nothing():
+    env = gym.make("vortex_env:VortexSawtooth-v0",
+                   physics={"tether": {"anchor": (0.3, 0.6), "length": 1.2}})
+    first = env.reset(seed=0)[0]
+    before = (env.unwrapped.scenario, env.unwrapped.path.waypoints.copy(),
+              env.unwrapped.start_pose, env.unwrapped.max_steps)
+    with pytest.raises(ValueError, match="tether.length"):
+        env.reset(seed=0, options={"area_origin": (3.0, 0.0)})  # start beyond the tether's reach
+    with pytest.raises(ValueError, match="zeta"):
+        env.reset(options={"inclination_deg": 90.0, "zeta": 0.5})  # lines wider than the area
+    u = env.unwrapped
+    assert u.scenario == before[0] and np.array_equal(u.path.waypoints, before[1])
+    assert (u.start_pose, u.max_steps) == before[2:]
+    assert np.array_equal(env.reset(seed=0)[0], first)
+
+
 def test_bad_actions():
     env = gym.make("vortex_env:VortexSawtooth-v0")
     env.reset(seed=0)
@@ -81,8 +116,28 @@ def test_bad_actions():
         env.step(np.zeros(3))
     with pytest.raises(ValueError, match="non-finite"):
         env.step(np.array([np.nan, 0.0]))
+    with pytest.raises(ValueError, match="must be numbers"):
+        env.step(np.array(["0.5", "0.5"]))  # not converted silently
     env.step(np.array([5.0, -5.0]))  # clipped, not an error
     assert env.unwrapped.world.robot.cmd_left == pytest.approx(0.18)
+
+
+def test_step_after_the_episode_ended_raises():
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env.reset(seed=0)
+    env.unwrapped.max_steps = 2  # truncated at the second step
+    assert env.step(np.zeros(2))[3] is False
+    assert env.step(np.zeros(2))[3] is True
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step(np.zeros(2))  # would pay the last step's terms again
+    env.reset(seed=0)
+    assert env.step(np.zeros(2))[3] is False
+
+
+def test_render_fps_is_the_control_rate():
+    assert gym.make("vortex_env:VortexSawtooth-v0").metadata["render_fps"] == 50
+    env = gym.make("vortex_env:VortexSawtooth-v0", physics={"sim": {"control_dt": 0.05}})
+    assert env.metadata["render_fps"] == 20  # 1 / 0.05 s
 
 
 def _rollout(env, seed, n):
@@ -113,6 +168,12 @@ def test_pickle_round_trip_and_vector_envs():
         o1, _ = env.reset(seed=5)
         o2, _ = clone.reset(seed=5)
         assert np.array_equal(o1, o2)
+    env = gym.make("vortex_env:VortexPulse-v0", render_mode="rgb_array")
+    env.reset(seed=1)
+    frame = env.render()
+    clone = pickle.loads(pickle.dumps(env))  # the renderer (pygame surfaces) is not copied
+    clone.reset(seed=1)
+    assert np.array_equal(clone.render(), frame)
     for mode in ("sync", "async"):
         venv = gym.make_vec("vortex_env:VortexSawtooth-v0", num_envs=2, vectorization_mode=mode)
         obs, _ = venv.reset(seed=0)

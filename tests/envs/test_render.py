@@ -98,6 +98,7 @@ def test_human_mode_runs_headless(monkeypatch):
 
     env = gym.make("vortex_env:VortexPulse-v0", render_mode="human")
     obs, _ = env.reset(seed=0)
+    assert env.unwrapped._renderer is not None  # reset() draws the first frame
     policy = PIDPolicy(env)
     for _ in range(10):
         obs, *_ = env.step(policy.predict(obs)[0])  # step() draws in human mode

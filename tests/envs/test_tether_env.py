@@ -34,6 +34,13 @@ def test_twist_limit_ends_the_episode():
             break
     assert info["termination_reason"] == "tether_twist"
     assert abs(info["tether_twist"]) > math.pi
+    env = gym.make("vortex_env:VortexPulse-v0", noise=False, reference="progress", tether="none",
+                   physics={"tether": {"twist_limit": math.pi}})
+    env.reset(seed=0)
+    for _ in range(600):  # 12 s of spinning in place
+        _, _, term, _, info = env.step(np.array([-0.5, 0.5], dtype=np.float32))
+        assert not term  # no cable to twist
+    assert abs(info["tether_twist"]) > 1.5 * math.pi  # well past the limit, still counted
 
 
 def test_overstretch_ends_the_episode():

@@ -55,6 +55,12 @@ def test_bad_arguments_are_named(capsys):
         with pytest.raises(SystemExit):
             main(argv)
         assert f"{flag} is out of range; allowed >= 0" in capsys.readouterr().err
+    for argv, text in ((["evaluate", "--policy", "nope.zip"], "'nope.zip': no such model file"),
+                       (["compare", "--policies", "pid", "--env", "inclination_deg=500"],
+                        "inclination_deg=500 is out of range; allowed [0.0, 180.0]")):
+        with pytest.raises(SystemExit) as exc:  # a usage error (exit 2), not a traceback
+            main(argv)
+        assert exc.value.code == 2 and text in capsys.readouterr().err
 
 
 def test_train_args_validate_the_frequencies_too():  # for use from Python, not only the CLI
@@ -105,7 +111,7 @@ def test_resume_continues_the_timestep_count(tmp_path, tiny_hp):
     assert first == 128 and second == 256
 
 
-def test_env_kwargs_of_training_are_recorded_and_used_by_evaluate(tmp_path, tiny_hp):
+def test_env_kwargs_of_training_are_recorded_and_used_by_evaluate(tmp_path, tiny_hp, capsys):
     main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
           "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
           "--scenario", "wall-pulse", "--env", "adhesion=agent"])
@@ -117,9 +123,10 @@ def test_env_kwargs_of_training_are_recorded_and_used_by_evaluate(tmp_path, tiny
           "--out", str(tmp_path / "ev")])
     rec = json.loads((tmp_path / "ev" / "results.json").read_text())
     assert len(rec) == 1 and rec[0]["metrics"]["steps"] > 0
-    with pytest.raises(ValueError, match="acts with shape"):  # an explicit --env overrides it
+    with pytest.raises(SystemExit):  # an explicit --env overrides it
         main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
               "--out", str(tmp_path / "ev2"), "--env", "adhesion=auto"])
+    assert "acts with shape (3,), the env expects (2,)" in capsys.readouterr().err
 
 
 def test_mismatched_model_is_a_clear_error(tmp_path, tiny_hp):

@@ -95,10 +95,13 @@ class VortexClimbEnv(gym.Env):
     Terminated with ``info["termination_reason"]``: ``"completed"`` (p_ref at the last point and
     the robot within ``finish_radius``), ``"detached"`` (normal force <= 0), ``"off_surface"``
     (beyond the panel), ``"lost_path"`` (tracking error > ``lost_distance``),
-    ``"tether_overstretch"``, ``"tether_twist"`` (|net yaw| > ``twist_limit``), ``"numerical"``
-    (non-finite state, or faster than ``episode.speed_limit``: 10x the wheels' top speed plus 2x a
-    free fall along the panel, so a real slide ends as ``"lost_path"``; a warning says what).
-    Truncated at ``time_limit_factor`` (1.5) times the trajectory's duration.
+    ``"tether_overstretch"``, ``"tether_twist"`` (|net yaw| > ``twist_limit``, with a tether),
+    ``"numerical"`` (non-finite state, or faster than ``episode.speed_limit``: 10x the wheels'
+    top speed plus 2x a free fall along the panel, so a real slide ends as ``"lost_path"``; a
+    warning says what). Truncated at ``time_limit_factor`` (1.5) times the trajectory's duration
+    (by the env itself: ``env.spec.max_episode_steps`` is None). ``step()`` after the end is a
+    ``RuntimeError``: call ``reset()``. A pickled or deep-copied env continues an episode, but
+    not bit for bit: pymunk does not save the solver's accumulated impulses (its warm start).
 
     ## Arguments
 
@@ -109,7 +112,9 @@ class VortexClimbEnv(gym.Env):
     ``zeta``, ``v_scan``, ...) may be given too; ``physics``, ``task``, ``reward`` and
     ``randomization`` take config objects or nested dicts. An unknown keyword is a ``ValueError``
     that names it. ``reset(options={"scenario": name, <field>: value})`` changes the scenario from
-    that episode on.
+    that episode on: a new preset with this env's ``gymnasium.make`` keywords (``tether``,
+    ``noise``, ...) and then the options' fields over it. A reset whose options are rejected
+    raises and leaves the env as it was.
 
     ## Version History
 
@@ -122,7 +127,12 @@ class VortexClimbEnv(gym.Env):
       walked into its notch); it is now split into convex pieces, and a self-intersecting one
       is an error. Strings and bools for numeric fields, non-integers for integer ones, and
       ``physics.adhesion_control.k_comp`` / ``physics.tether.attach_height`` (never used) are
-      errors now.
+      errors now. ``reset(options={"scenario": name})`` keeps the env's ``gymnasium.make``
+      keywords over the new preset (it went back to the bare preset); rejected reset options
+      leave the env as it was (they left it half-configured); ``step()`` after the episode's
+      end raises (it paid the final terms again); ``"tether_twist"`` needs a tether;
+      ``metadata["render_fps"]`` is the control rate; a human-mode ``reset()`` draws;
+      non-numeric actions are an error; numpy bools are accepted for ``randomize``/``noise``.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -146,6 +156,7 @@ class VortexClimbEnv(gym.Env):
         self.randomization_cfg = as_config(RandomizationConfig, randomization)
         name = scenario if scenario is not None else DEFAULT_SCENARIO[path_kind]
         self.scenario = resolve_scenario(name, overrides, also_valid=ENV_KEYWORDS)
+        self._make_overrides = dict(overrides)  # kept when reset options switch the preset
         self._configure(self.scenario)
         n_act = 3 if self.scenario.adhesion == "agent" else 2
         self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
@@ -155,47 +166,54 @@ class VortexClimbEnv(gym.Env):
         self._lookahead = tuple(int(k) for k in self.task_cfg.lookahead_steps[: O.N_LOOKAHEAD])
         self._renderer = None
         self.world: World | None = None
+        self._ended = False  # the episode has ended: step() needs a reset() first
+        # frames at the control rate (human-mode clock, RecordVideo) [1/s]
+        self.metadata = {**self.metadata,
+                         "render_fps": round(1.0 / self.physics_cfg.sim.control_dt)}
 
     # ------------------------------------------------------------------ configuration
     def _configure(self, sc: ScenarioConfig) -> None:
-        """Plan the path and trajectory of scenario ``sc``."""
+        """Plan the path and trajectory of scenario ``sc`` and make it the env's; on an error
+        (the planner's, or a tether that cannot reach the start) nothing is changed."""
         cfg = self.physics_cfg
         common = dict(origin=sc.area_origin, yaw_deg=sc.area_yaw_deg, p_offset=sc.p_offset,
                       obstacles=sc.obstacles, robot_length=cfg.robot.length,
                       inflate_radius=cfg.robot.half_diagonal)
         if sc.path == "sawtooth":
-            self.path = paths.sawtooth(sc.area_length, sc.area_width, sc.zeta,
-                                       s_offset=sc.s_offset, **common)
+            path = paths.sawtooth(sc.area_length, sc.area_width, sc.zeta,
+                                  s_offset=sc.s_offset, **common)
         else:
-            self.path = paths.pulse(sc.area_length, sc.area_width, sc.zeta, **common)
-        ts = cfg.sim.control_dt
-        self.trajectory = self.path.trajectory(ts, v_scan=sc.v_scan, v_transit=sc.v_transit,
-                                               pause=sc.pause)
-        self.task = CoverageTask(self.path, self.trajectory, self.task_cfg, sc.reference, sc.zeta)
-        self.max_steps = int(math.ceil(sc.time_limit_factor * self.task.n))
-        wps = np.asarray(self.path.waypoints)
+            path = paths.pulse(sc.area_length, sc.area_width, sc.zeta, **common)
+        trajectory = path.trajectory(cfg.sim.control_dt, v_scan=sc.v_scan,
+                                     v_transit=sc.v_transit, pause=sc.pause)
+        wps = np.asarray(path.waypoints)
         lo, hi = wps.min(axis=0), wps.max(axis=0)
-        m = self.task_cfg.panel_margin
-        self.panel = (lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m)  # x0, y0, x1, y1 [m]
         tc = cfg.tether
         anchor = tc.anchor if tc.anchor is not None else (
             0.5 * (lo[0] + hi[0]), hi[1] + tc.anchor_margin)
         far = float(np.max(np.hypot(wps[:, 0] - anchor[0], wps[:, 1] - anchor[1])))
+        length = tc.length if tc.length is not None else far + tc.slack  # [m]
+        reach = math.hypot(wps[0, 0] - anchor[0], wps[0, 1] - anchor[1])
+        if sc.tether != "none" and length < reach:
+            raise ValueError(f"tether.length={length!r} m does not reach the start "
+                             f"{path.names[0]} ({reach:.3g} m from the anchor); allowed >= "
+                             f"{reach:.3g} m")
+        task = CoverageTask(path, trajectory, self.task_cfg, sc.reference, sc.zeta)
+        # checks passed: from here on only assignments
+        self.scenario, self.path, self.trajectory, self.task = sc, path, trajectory, task
+        self.max_steps = int(math.ceil(sc.time_limit_factor * task.n))
+        m = self.task_cfg.panel_margin
+        self.panel = (lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m)  # x0, y0, x1, y1 [m]
         self.tether_anchor = (float(anchor[0]), float(anchor[1]))  # [m]
-        self.tether_length = tc.length if tc.length is not None else far + tc.slack  # [m]
+        self.tether_length = length  # [m]
         d0 = wps[1] - wps[0]
         self.start_pose = (float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0]))
-        reach = math.hypot(wps[0, 0] - anchor[0], wps[0, 1] - anchor[1])
-        if sc.tether != "none" and self.tether_length < reach:
-            raise ValueError(f"tether.length={self.tether_length!r} m does not reach the start "
-                             f"{self.path.names[0]} ({reach:.3g} m from the anchor); allowed >= "
-                             f"{reach:.3g} m")
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        if options:
+        if options:  # first: rejected options change nothing, not even the seed
             self._apply_options(options)
+        super().reset(seed=seed)
         sc = self.scenario
         rng = self.np_random
         cfg, randomized = self.physics_cfg, {}
@@ -226,6 +244,7 @@ class VortexClimbEnv(gym.Env):
         self.task.reset()
         self.yaw0 = yaw0
         self.steps = 0
+        self._ended = False
         self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
         # per-episode constants of the step
         self._agent_throttle = sc.adhesion == "agent"
@@ -252,6 +271,8 @@ class VortexClimbEnv(gym.Env):
                          self.f_ref, state[2] - yaw0, 0, {}, None)
         if sc.randomize:
             info["randomized"] = randomized
+        if self.render_mode == "human":
+            self.render()
         return self._obs, info
 
     def step(self, action):
@@ -261,7 +282,10 @@ class VortexClimbEnv(gym.Env):
         if type(action) is np.ndarray and action.dtype.kind == "f":
             a = action  # its tolist() gives the same doubles as a float64 copy's
         else:
-            a = np.asarray(action, dtype=np.float64)
+            a = np.asarray(action)
+            if a.dtype.kind not in "iuf":
+                raise ValueError(f"action {action!r} must be numbers; got dtype {a.dtype}")
+            a = a.astype(np.float64)
         if a.shape != self._action_shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
         act = a.tolist()
@@ -275,6 +299,9 @@ class VortexClimbEnv(gym.Env):
         world = self.world
         if world is None:
             raise RuntimeError("call reset() before step()")
+        if self._ended:
+            raise RuntimeError("step() after the episode ended (terminated or truncated); "
+                               "call reset() first")
         task = self.task
         if self._agent_throttle:
             self.throttle = 0.5 * (act[2] + 1.0)
@@ -316,6 +343,7 @@ class VortexClimbEnv(gym.Env):
         # rounded to float32 as prev_action is (float32 actions, clipped or not, already are)
         self._prev_action = act if a.dtype is _FLOAT32 else array("f", act).tolist()
         truncated = reason is None and self.steps >= self.max_steps
+        self._ended = truncated or reason is not None
         info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
                          self.f_ref, twist, self.steps, terms, reason)
         if self.render_mode == "human":
@@ -347,6 +375,11 @@ class VortexClimbEnv(gym.Env):
             self._renderer = Renderer(self, self.render_mode)
         return self._renderer.render()
 
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # pygame surfaces: a copy opens its own on its first render()
+        return state
+
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()
@@ -354,8 +387,7 @@ class VortexClimbEnv(gym.Env):
 
     # ------------------------------------------------------------------ internals
     def _apply_options(self, options: Mapping[str, Any]) -> None:
-        self.scenario = resolve_options(self.scenario, options)
-        self._configure(self.scenario)
+        self._configure(resolve_options(self.scenario, options, self._make_overrides))
 
     def _read(self):
         x, y, yaw, _, _, w = body_state(self.world.robot._cbody)

@@ -110,7 +110,7 @@ def termination(world: World, task: CoverageTask, panel: tuple[float, float, flo
         return "off_surface"
     if world.tether.extension > tether_cfg.overstretch:
         return "tether_overstretch"
-    if abs(twist) > tether_cfg.twist_limit:
+    if abs(twist) > tether_cfg.twist_limit and world.tether.name != "none":  # no cable to twist
         return "tether_twist"
     if err > task_cfg.lost_distance:
         return "lost_path"
@@ -161,15 +161,20 @@ def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: fl
     }
 
 
-def resolve_options(current: ScenarioConfig, options: Mapping[str, Any]) -> ScenarioConfig:
+def resolve_options(current: ScenarioConfig, options: Mapping[str, Any],
+                    kept: Mapping[str, Any] | None = None) -> ScenarioConfig:
     """The scenario of ``reset(options=...)``: ``{"scenario": name, <field>: value, ...}`` over
-    ``current``; an unknown key or a change of the action space is a ``ValueError``."""
+    ``current``; a new preset ``name`` gets the fields in ``kept`` (the env's ``gymnasium.make``
+    keywords) first, then the options'. An unknown key or a change of the action space is a
+    ``ValueError``."""
     options = dict(options)
     name = options.pop("scenario", current)
     valid = list(RESET_OPTIONS) + list(ScenarioConfig.__dataclass_fields__)
     for key in options:
         if key not in valid:
             raise unknown_key_error("reset option", key, valid)
+    if not isinstance(name, ScenarioConfig) and kept:
+        options = {**kept, **options}
     new = resolve_scenario(name, options)
     if new.adhesion != current.adhesion:
         raise ValueError(f"reset option adhesion={new.adhesion!r} would change the action "
