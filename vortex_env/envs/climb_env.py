@@ -82,6 +82,10 @@ class VortexClimbEnv(gym.Env):
     The weighted sum of the named terms of :mod:`vortex_env.envs.reward` (tracking, heading,
     cross_track, coverage, progress, effort, smoothness, energy, terminal, completion) with the
     weights of ``RewardConfig``; ``info["rewards"]`` holds the unweighted terms of the step.
+    ``info["cross_track_error"]`` (and the ``cross_track`` term, and the metrics) is the distance
+    to the reference polyline near p_ref: its current segment and the one on either side, so that
+    a robot lagging p_ref round a waypoint, still on the segment before, is not counted off the
+    path (to the current segment alone it would read up to ~17 mm at the paper's line starts).
 
     ## Starting State
 
