@@ -11,7 +11,6 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from vortex_env import paths
 from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
@@ -29,9 +28,9 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     step_info,
     termination,
 )
+from vortex_env.envs.layout import plan_layout
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import step_reward
-from vortex_env.envs.task import CoverageTask
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
 from vortex_env.physics.surface import Surface
@@ -177,41 +176,14 @@ class VortexClimbEnv(gym.Env):
 
     # ------------------------------------------------------------------ configuration
     def _configure(self, sc: ScenarioConfig) -> None:
-        """Plan the path and trajectory of scenario ``sc`` and make it the env's; on an error
-        (the planner's, or a tether that cannot reach the start) nothing is changed."""
-        cfg = self.physics_cfg
-        common = dict(origin=sc.area_origin, yaw_deg=sc.area_yaw_deg, p_offset=sc.p_offset,
-                      obstacles=sc.obstacles, robot_length=cfg.robot.length,
-                      inflate_radius=cfg.robot.half_diagonal)
-        if sc.path == "sawtooth":
-            path = paths.sawtooth(sc.area_length, sc.area_width, sc.zeta,
-                                  s_offset=sc.s_offset, **common)
-        else:
-            path = paths.pulse(sc.area_length, sc.area_width, sc.zeta, **common)
-        trajectory = path.trajectory(cfg.sim.control_dt, v_scan=sc.v_scan,
-                                     v_transit=sc.v_transit, pause=sc.pause)
-        wps = np.asarray(path.waypoints)
-        lo, hi = wps.min(axis=0), wps.max(axis=0)
-        tc = cfg.tether
-        anchor = tc.anchor if tc.anchor is not None else (
-            0.5 * (lo[0] + hi[0]), hi[1] + tc.anchor_margin)
-        far = float(np.max(np.hypot(wps[:, 0] - anchor[0], wps[:, 1] - anchor[1])))
-        length = tc.length if tc.length is not None else far + tc.slack  # [m]
-        reach = math.hypot(wps[0, 0] - anchor[0], wps[0, 1] - anchor[1])
-        if sc.tether != "none" and length < reach:
-            raise ValueError(f"tether.length={length!r} m does not reach the start "
-                             f"{path.names[0]} ({reach:.3g} m from the anchor); allowed >= "
-                             f"{reach:.3g} m")
-        task = CoverageTask(path, trajectory, self.task_cfg, sc.reference, sc.zeta)
-        # checks passed: from here on only assignments
-        self.scenario, self.path, self.trajectory, self.task = sc, path, trajectory, task
-        self.max_steps = int(math.ceil(sc.time_limit_factor * task.n))
-        m = self.task_cfg.panel_margin
-        self.panel = (lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m)  # x0, y0, x1, y1 [m]
-        self.tether_anchor = (float(anchor[0]), float(anchor[1]))  # [m]
-        self.tether_length = length  # [m]
-        d0 = wps[1] - wps[0]
-        self.start_pose = (float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0]))
+        """Make scenario ``sc`` the env's, with its layout (path, trajectory, task, panel,
+        tether, start pose); on an error (the planner's, or a tether that cannot reach the
+        start) nothing is changed."""
+        lay = plan_layout(sc, self.physics_cfg, self.task_cfg)
+        self.scenario, self.path, self.trajectory, self.task = (sc, lay.path, lay.trajectory,
+                                                                lay.task)
+        self.max_steps, self.panel, self.start_pose = lay.max_steps, lay.panel, lay.start_pose
+        self.tether_anchor, self.tether_length = lay.tether_anchor, lay.tether_length
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):

@@ -1,0 +1,64 @@
+"""The layout of a scenario: its coverage path, trajectory and task, the panel, the tether's anchor
+and length, and the start pose; planned once per scenario (at construction and when reset options
+change it), a pure function of the configs."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vortex_env import paths
+from vortex_env.config import PhysicsConfig, TaskConfig
+from vortex_env.envs.task import CoverageTask
+from vortex_env.scenarios import ScenarioConfig
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Everything an episode of one scenario starts from (SI units)."""
+
+    path: paths.CoveragePath
+    trajectory: paths.Trajectory
+    task: CoverageTask
+    max_steps: int  # control steps before truncation [-]
+    panel: tuple[float, float, float, float]  # x0, y0, x1, y1 of the surface [m]
+    tether_anchor: tuple[float, float]  # [m]
+    tether_length: float  # [m]
+    start_pose: tuple[float, float, float]  # x [m], y [m], yaw [rad]
+
+
+def plan_layout(sc: ScenarioConfig, physics: PhysicsConfig, task_cfg: TaskConfig) -> Layout:
+    """The layout of scenario ``sc``; a ``ValueError`` from the planner, or if the tether cannot
+    reach the path's start."""
+    common = dict(origin=sc.area_origin, yaw_deg=sc.area_yaw_deg, p_offset=sc.p_offset,
+                  obstacles=sc.obstacles, robot_length=physics.robot.length,
+                  inflate_radius=physics.robot.half_diagonal)
+    if sc.path == "sawtooth":
+        path = paths.sawtooth(sc.area_length, sc.area_width, sc.zeta, s_offset=sc.s_offset,
+                              **common)
+    else:
+        path = paths.pulse(sc.area_length, sc.area_width, sc.zeta, **common)
+    trajectory = path.trajectory(physics.sim.control_dt, v_scan=sc.v_scan,
+                                 v_transit=sc.v_transit, pause=sc.pause)
+    wps = np.asarray(path.waypoints)
+    lo, hi = wps.min(axis=0), wps.max(axis=0)
+    tc = physics.tether
+    anchor = tc.anchor if tc.anchor is not None else (
+        0.5 * (lo[0] + hi[0]), hi[1] + tc.anchor_margin)
+    far = float(np.max(np.hypot(wps[:, 0] - anchor[0], wps[:, 1] - anchor[1])))
+    length = tc.length if tc.length is not None else far + tc.slack  # [m]
+    reach = math.hypot(wps[0, 0] - anchor[0], wps[0, 1] - anchor[1])
+    if sc.tether != "none" and length < reach:
+        raise ValueError(f"tether.length={length!r} m does not reach the start "
+                         f"{path.names[0]} ({reach:.3g} m from the anchor); allowed >= "
+                         f"{reach:.3g} m")
+    task = CoverageTask(path, trajectory, task_cfg, sc.reference, sc.zeta)
+    m = task_cfg.panel_margin
+    d0 = wps[1] - wps[0]
+    return Layout(path=path, trajectory=trajectory, task=task,
+                  max_steps=int(math.ceil(sc.time_limit_factor * task.n)),
+                  panel=(lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m),
+                  tether_anchor=(float(anchor[0]), float(anchor[1])), tether_length=length,
+                  start_pose=(float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0])))
