@@ -160,3 +160,47 @@ def test_rasterise_circle_by_hand():
     assert not occ[5, 7] and not occ[7, 6]
     assert occ[0, :].all() and occ[:, -1].all()  # border
     assert int(occ[1:-1, 1:-1].sum()) == 9
+
+
+def _reachable(occ, start, goal):
+    """Breadth-first search over the 8 neighbours: whether ``goal`` can be reached at all."""
+    ny, nx = occ.shape
+    seen, frontier = {start}, [start]
+    while frontier:
+        nxt = []
+        for x, y in frontier:
+            for dx in (-1, 0, 1):
+                for dy in (-1, 0, 1):
+                    c = (x + dx, y + dy)
+                    if 0 <= c[0] < nx and 0 <= c[1] < ny and not occ[c[1], c[0]] and c not in seen:
+                        seen.add(c)
+                        nxt.append(c)
+        frontier = nxt
+    return goal in seen
+
+
+def test_bug2_agrees_with_breadth_first_reachability_on_random_grids():
+    rng = np.random.default_rng(0)
+    checked = unreachable = 0
+    for _ in range(300):
+        ny, nx = (int(v) for v in rng.integers(5, 25, 2))
+        occ = np.zeros((ny, nx), dtype=bool)
+        for _ in range(int(rng.integers(0, 8))):  # boxes
+            cx, cy = int(rng.integers(0, nx)), int(rng.integers(0, ny))
+            w, h = (int(v) for v in rng.integers(1, 8, 2))
+            occ[max(0, cy - h // 2):cy + h // 2 + 1, max(0, cx - w // 2):cx + w // 2 + 1] = True
+        if rng.random() < 0.3:
+            occ |= rng.random(occ.shape) < 0.15  # scattered single cells
+        free = np.argwhere(~occ)
+        if len(free) < 2:
+            continue
+        start, goal = (tuple(int(v) for v in free[rng.integers(len(free))][::-1])
+                       for _ in range(2))
+        if _reachable(occ, start, goal):
+            _assert_valid_path(bug2(occ, start, goal), occ, start, goal)
+        else:
+            unreachable += 1
+            with pytest.raises(ValueError, match="unreachable"):
+                bug2(occ, start, goal)
+        checked += 1
+    assert checked > 250 and unreachable > 10  # both kinds of case were drawn
