@@ -14,6 +14,9 @@ import numpy as np
 
 from vortex_env.config import TaskConfig
 
+#: relative tolerance of "a straight continuation of the scan line": direction (1 - cos) and
+#: lateral offset (as a fraction of zeta) [-]
+COLLINEAR_TOL = 1e-6
 #: segment-kind codes of trajectory points
 SCAN, TRANSIT, PAUSE = 0, 1, 2
 KIND_NAMES = ("scan", "transit", "pause")
@@ -54,14 +57,23 @@ class CoverageTask:
         self._n_cells = dict(zip(scan_segs.tolist(), n_cells.tolist()))
         self.covered = np.zeros(int(n_cells.sum()) if len(n_cells) else 1, dtype=bool)
         self._total_cells = max(1, int(n_cells.sum()))
-        # the latest scan segment at or before each point's segment, -1 if none yet
+        # the scan segment the sensor records on while p_ref is on segment j: j itself, or the
+        # scan that j continues in a straight line (the overrun and run-out: a robot lagging
+        # p_ref there is still on the scan line); -1 elsewhere: the sensor records on the scan
+        # line only, and a sawtooth's return passes within zeta/2 of the line it leaves
         latest = np.full(len(wps), -1, dtype=int)
         is_scan = np.zeros(len(wps), dtype=bool)
         is_scan[scan_segs] = True
         cur = -1
-        for j in range(len(wps)):
+        for j in range(len(wps) - 1):
             if is_scan[j]:
                 cur = j
+            elif cur >= 0:
+                u, a = self.seg_u[cur], self.seg_a[cur]
+                off = wps[j] - a
+                straight = (float(u @ self.seg_u[j]) > 1.0 - COLLINEAR_TOL
+                            and abs(u[0] * off[1] - u[1] * off[0]) < COLLINEAR_TOL * zeta)
+                cur = cur if straight else -1
             latest[j] = cur
         self._latest_scan = latest
         # plain-Python mirrors of the arrays for the per-step methods (same values)
@@ -193,7 +205,14 @@ class CoverageTask:
         return math.atan2(uy, ux)
 
     def update_coverage(self, position: tuple[float, float]) -> float:
-        """Mark the scan-line cells the sensor swath covers now; return the coverage gained."""
+        """Mark the scan-line cells the sensor swath covers now; return the coverage gained.
+
+        A cell of ``coverage_cell`` along a scan line counts as covered when the robot centre
+        passes within zeta/2 of the line there while p_ref is on that line or its straight
+        continuation. This is the swept-area fraction of SPEC §8 along the line, not across
+        it: a robot offset by d leaves a strip d wide of the line's zeta-wide band unswept,
+        which is counted as covered (the errors that matter are millimetres against zeta of
+        5-30 cm)."""
         j = self._latest_scan_l[self._seg[self.idx]]
         if j < 0:
             return 0.0
