@@ -238,6 +238,10 @@ class SimConfig:
     control_dt: float = 0.02  # control period T_s [s] (assumed)
     physics_dt: float = 0.005  # physics step; must divide control_dt [s] (assumed, <= 0.005)
     solver_iterations: int = 10  # pymunk solver iterations per physics step [-]
+    # iterations of the first control step after a reset, when the solver has no warm start:
+    # at solver_iterations it leaves the resting wheels a little slip, they break into sliding
+    # friction, and a robot held at 1.0-1.15 F_c on a wall slides off [-]
+    start_iterations: int = 100
     gravity: float = G  # gravitational acceleration [m/s^2]
 
     def __post_init__(self) -> None:
@@ -250,6 +254,7 @@ class SimConfig:
                 f"{self.control_dt!r} a whole number of times"
             )
         check_int("sim.solver_iterations", self.solver_iterations, 1, 200)
+        check_int("sim.start_iterations", self.start_iterations, 1, 1000)
         check_range("sim.gravity", self.gravity, 0, 100)
 
     @property

@@ -31,6 +31,21 @@ def test_wall_holds_at_1p2_critical(yaw):
     assert math.hypot(*w.robot.position) < 1e-3  # < 1 mm over 10 s
 
 
+@pytest.mark.parametrize("inclination", [45.0, 60.0, 90.0, 120.0, 135.0])
+def test_the_hold_threshold_from_rest_is_the_critical_force(inclination):
+    # Eq. 1: from rest the robot holds just above F_c and slides just below it, on any incline
+    # and heading (the first step after a reset converges the resting friction; at the
+    # default 10 solver iterations it used to break into sliding at up to 1.4 F_c)
+    fc = critical_force(R.mass, R.mu_static, math.radians(inclination))
+    for yaw in (0.0, 1.0):
+        for k, holds in ((1.02, True), (0.97, False)):
+            w, thr = make_world(inclination, k * fc, yaw)
+            for _ in range(int(3.0 / DT)):
+                w.step(0.0, 0.0, thr)
+            moved = math.hypot(*w.robot.position)
+            assert (moved < 1e-4) == holds, (inclination, yaw, k, moved)
+
+
 def test_wall_slides_at_0p8_critical():
     fc = critical_force(R.mass, R.mu_static, math.pi / 2)
     w, thr = make_world(90, 0.8 * fc)
@@ -43,6 +58,12 @@ def test_wall_slides_at_0p8_critical():
     t = DT * np.arange(1, 26)
     acc = -2 * np.polyfit(t[5:], np.array(ys)[5:], 2)[0]
     assert acc == pytest.approx(expected, rel=0.03)
+
+
+def test_wall_with_the_fan_off_is_detached():
+    w, _ = make_world(90, 0.0)  # N = F_VA + m g cos(90 deg) = 0: nothing presses it on
+    w.step(0.0, 0.0, 0.0)
+    assert w.normal_force == 0.0 and w.detached
 
 
 def test_ceiling_zero_throttle_detaches_within_1s():

@@ -12,6 +12,14 @@ from dataclasses import dataclass
 
 from vortex_env.config import G, check_range
 
+#: |sin| or |cos| below this is exactly 0: cos(pi/2) is 6e-17 in floats, which left a wall robot
+#: with the fan off a normal force of 1e-15 N, never "detached" [-]
+TRIG_ZERO = 1e-12
+
+
+def _snap(x: float) -> float:
+    return 0.0 if abs(x) < TRIG_ZERO else x
+
 
 @dataclass(frozen=True)
 class Surface:
@@ -32,12 +40,12 @@ class Surface:
     @property
     def g_inplane(self) -> float:
         """Magnitude of gravity's in-plane part, ``g sin(alpha)`` [m/s^2], pointing down-slope."""
-        return self.g * math.sin(self.alpha)
+        return self.g * _snap(math.sin(self.alpha))
 
     @property
     def g_normal(self) -> float:
         """Gravity's normal part ``g cos(alpha)`` [m/s^2]; positive presses the robot on."""
-        return self.g * math.cos(self.alpha)
+        return self.g * _snap(math.cos(self.alpha))
 
     @property
     def gravity_vector(self) -> tuple[float, float]:

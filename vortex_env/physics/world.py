@@ -106,6 +106,7 @@ class World:
         # a tether whose pull acts through pymunk joints (the chain) must not be applied again
         self._apply_pull = getattr(self.tether, "applies_force", True)
         self.time = 0.0  # simulated time since reset [s]
+        self._cold = True  # no solver warm start yet: the first step runs at start_iterations
         self.fault: str | None = None  # why stepping stopped (a non-finite input), if it did
         self.throttle_energy = 0.0  # EDF electrical energy since reset [J]
 
@@ -123,6 +124,7 @@ class World:
         """Robot at rest at ``position`` [m], ``yaw`` [rad]; EDF steady at ``throttle`` [0-1]."""
         self.robot.reset(position, yaw)
         self.edf.reset(throttle)
+        self._cold = True  # the next control step runs at sim.start_iterations
         self.time = 0.0
         self.fault = None
         self.throttle_energy = 0.0
@@ -152,6 +154,8 @@ class World:
         energy = None  # EDF energy per physics step: the throttle is the same in each [J]
         total_energy = self.throttle_energy  # [J]
         isfinite = math.isfinite
+        if self._cold:  # no warm start yet: converge the resting contact forces first
+            space.iterations = sim.start_iterations
         for _ in range(self._substeps):
             f_va = edf_step(throttle)  # = edf.force
             tether_update(self, dt)
@@ -175,6 +179,9 @@ class World:
             total_energy += energy
         self.throttle_energy = total_energy
         self.time += sim.control_dt
+        if self._cold:
+            space.iterations = sim.solver_iterations
+            self._cold = False
 
     # ------------------------------------------------------------------ readings
     @property
