@@ -17,6 +17,7 @@ import numpy as np
 from baselines import ControllerConfig, PIDPolicy
 from baselines.tuned import TUNED
 from train.evaluate import evaluate
+from train.policies import paper_loop_config
 from vortex_env.config import replace
 
 SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth")
@@ -38,8 +39,7 @@ def variants() -> dict[str, ControllerConfig]:
     out = {"shipped (all additions)": TUNED}
     for name, change in ABLATIONS.items():
         out[f"without {name}"] = replace(TUNED, **change)
-    out["paper's loop (no additions)"] = ControllerConfig.paper(
-        floor_gains=TUNED.floor_gains, wall_gains=TUNED.wall_gains)
+    out["paper's loop (no additions)"] = paper_loop_config()
     return out
 
 

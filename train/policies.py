@@ -118,14 +118,21 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     return LearnedPolicy(model, obs_rms, clip if clip is not None else 10.0, residual=composer)
 
 
+def paper_loop_config() -> ControllerConfig:
+    """The paper's loop taken literally (every addition off) with the shipped, tuned gains and
+    heading-output limit: ``--policy pid-paper`` and the ablation's last row."""
+    from baselines.tuned import TUNED
+
+    return ControllerConfig.paper(floor_gains=TUNED.floor_gains, wall_gains=TUNED.wall_gains,
+                                  heading_limit=TUNED.heading_limit)
+
+
 def make_policy_factory(spec: str):
     """``spec`` -> (name, factory(env) -> policy)."""
     if spec == "pid":
         return "pid", lambda env: PIDPolicy(env)
-    if spec == "pid-paper":  # the paper's loop with the shipped (tuned) floor gains
-        from baselines.tuned import TUNED
-
-        cfg = ControllerConfig.paper(floor_gains=TUNED.floor_gains, wall_gains=TUNED.wall_gains)
+    if spec == "pid-paper":
+        cfg = paper_loop_config()
         return "pid-paper", lambda env: PIDPolicy(env, cfg)
     if spec == "pursuit":  # baselines.PursuitPolicy: fast in-place turns (not the paper's)
         return "pursuit", lambda env: PursuitPolicy(env)

@@ -25,12 +25,16 @@ def _within(c: float, tol: float) -> Check:
     return lambda v: abs(v - c) <= tol
 
 
-#: per paper scenario: (row label, metric, paper's value, requirement text, check on the worst)
+#: per paper scenario: (row label, metric, paper's value, requirement text, check on every
+#: seed, None: shown, not judged). The paper's tracking-error figures are judged as SPEC §8
+#: defines tracking error (distance to p_ref), which the shipped PID does not meet (it keeps
+#: p_ref ``lag_set`` ahead: docs/REPRODUCTION.md); the cross-track rows put the same bounds on
+#: the cross-track error on scan segments (the paper's plots' quantity), which it does meet.
 PAPER_ROWS: dict[str, list[tuple[str, str, str, str, Check | None]]] = {
     "paper-sawtooth-ceiling": [
-        ("max cross-track on scan [mm]", "max_cross_track_scan_mm", "< 4 (tracking)", "< 4",
+        ("max cross-track on scan [mm]", "max_cross_track_scan_mm", "(tracking < 4)", "< 4",
          _lt(4.0)),
-        ("max tracking error [mm]", "max_tracking_error_mm", "< 4", "report", None),
+        ("max tracking error [mm]", "max_tracking_error_mm", "< 4", "< 4", _lt(4.0)),
         ("max |heading error| on scan [rad]", "max_abs_heading_scan_rad", "±0.1", "<= 0.1",
          _le(0.1)),
         ("mean F_ref [N]", "mean_adhesion_ref_N", "≈ 36", "36 ± 2", _within(36.0, 2.0)),
@@ -40,9 +44,9 @@ PAPER_ROWS: dict[str, list[tuple[str, str, str, str, Check | None]]] = {
         ("completed [-]", "success", "yes", "all", lambda v: v >= 1.0),
     ],
     "paper-pulse-floor": [
-        ("max cross-track on scan [mm]", "max_cross_track_scan_mm", "6 (tracking)", "<= 6",
+        ("max cross-track on scan [mm]", "max_cross_track_scan_mm", "(tracking 6)", "<= 6",
          _le(6.0)),
-        ("max tracking error [mm]", "max_tracking_error_mm", "6", "report", None),
+        ("max tracking error [mm]", "max_tracking_error_mm", "6", "<= 6", _le(6.0)),
         ("mean speed on scan [m/s]", "mean_speed_scan_mps", "0.06", "0.06 ± 0.005",
          _within(0.06, 0.005)),
         ("max |heading error| on scan [rad]", "max_abs_heading_scan_rad", "≈ 0 off turns",
@@ -95,15 +99,16 @@ def paper_table(scenario: str, records: Sequence[dict], policy: str = "") -> tup
             worst_txt = f"peak − mean ≥ {w:.3f}"
         else:
             if key in ("mean_speed_scan_mps", "mean_throttle", "mean_adhesion_ref_N") and check:
-                # the seed farthest from the target
+                # the seed farthest from the mean over seeds
                 w = float(vals[np.nanargmax(np.abs(vals - np.nanmean(vals)))])
             else:
                 w = worst(key, vals)
             ok = bool(all(check(v) for v in vals)) if check else True
             worst_txt = f"{w:.3f}"
         all_ok &= ok
-        lines.append(f"| {label} | {paper} | {req} | {mean:.3f} | {worst_txt} | "
-                     f"{'yes' if ok else 'NO'} |")
+        verdict = "—" if check is None and key != "first_peak_throttle" else (
+            "yes" if ok else "NO")
+        lines.append(f"| {label} | {paper} | {req} | {mean:.3f} | {worst_txt} | {verdict} |")
     return "\n".join(lines), all_ok
 
 

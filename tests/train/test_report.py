@@ -1,0 +1,30 @@
+"""The paper-figure table: what it judges, on which seeds."""
+
+from train.report import PAPER_ROWS, paper_table
+
+
+def _record(**metrics):
+    base = {key: 0.0 for _, key, *_ in PAPER_ROWS["paper-pulse-floor"]}
+    base.update(success=1.0, mean_speed_scan_mps=0.06)
+    base.update(metrics)
+    return {"policy": "pid", "scenario": "paper-pulse-floor", "seed": 0, "metrics": base}
+
+
+def _row(table, label):
+    return next(line for line in table.splitlines() if line.startswith(f"| {label}"))
+
+
+def test_tracking_error_is_judged_as_distance_to_p_ref():
+    good = _record(max_cross_track_scan_mm=0.3, max_tracking_error_mm=5.0)
+    table, ok = paper_table("paper-pulse-floor", [good])
+    assert ok and _row(table, "max tracking error").endswith("| yes |")
+    lagging = _record(max_cross_track_scan_mm=0.3, max_tracking_error_mm=95.0)  # the PID's
+    table, ok = paper_table("paper-pulse-floor", [good, lagging])
+    assert not ok  # one seed out of bounds fails the row
+    assert _row(table, "max tracking error").endswith("| NO |")
+    assert _row(table, "max cross-track on scan").endswith("| yes |")
+    assert "| 95.000 |" in _row(table, "max tracking error")  # the worst seed shown
+
+
+def test_scenarios_without_paper_figures_have_no_table():
+    assert paper_table("wall-pulse", [_record()]) == ("", True)
