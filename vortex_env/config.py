@@ -278,8 +278,9 @@ class TetherConfig:
     # the robot's largest floor traction mu_s m g = 13 N; explicit, stable while k < 4 m / dt^2
     stiffness: float = 5000.0  # spring rate when taut [N/m] (assumed)
     damping: float = 100.0  # damping when taut [N s/m] (assumed; ~0.5 of critical with the robot)
-    attach_x: float = -0.10  # attachment point on the robot, body x [m] (assumed: rear); its
-    # height above the surface is neglected (the cable pulls in the surface's plane)
+    attach_x: float = -0.10  # attachment point on the robot, body x [m] (assumed: rear); the
+    # cable pulls parallel to the surface, and for the wheels' load transfer its pull acts at
+    # the CM height, as gravity's in-plane part does (attachment height = CM height, assumed)
     ceiling_sag: float = 0.3  # on a ceiling: cable length hanging off the robot [m] (assumed)
     twist_limit: float = 2 * math.pi  # |accumulated net yaw| that ends the episode [rad]
     overstretch: float = 0.05  # extension beyond the length that ends the episode [m]

@@ -79,6 +79,10 @@ def test_edf_step_response_delay_plus_tau():
     times = dt * np.arange(1, len(forces) + 1)
     t63 = times[np.argmax(np.array(forces) >= (1 - math.exp(-1)) * final)]
     assert t63 == pytest.approx(cfg.delay + cfg.tau, rel=0.10)  # 0.13 s
+    # by hand, every sample: nothing for the 0.03 s delay, then F (1 - exp(-(t - delay) / tau))
+    hand = np.where(times > cfg.delay + 1e-12,
+                    final * (1 - np.exp(-(times - cfg.delay) / cfg.tau)), 0.0)
+    assert np.array(forces) == pytest.approx(hand, abs=1e-9)
     assert forces[-1] == pytest.approx(final, rel=1e-3)
     edf.step(1.7)  # saturates
     assert edf.throttle == 1.0

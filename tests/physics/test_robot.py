@@ -66,15 +66,19 @@ def test_wall_with_the_fan_off_is_detached():
     assert w.normal_force == 0.0 and w.detached
 
 
-def test_ceiling_zero_throttle_detaches_within_1s():
-    fc = critical_force(R.mass, R.mu_static, math.pi)
+def test_ceiling_zero_throttle_detaches_at_the_hand_computed_time():
+    fc = critical_force(R.mass, R.mu_static, math.pi)  # m g = 21.68 N
     w, _ = make_world(180, 1.66 * fc)
     t = 0.0
     while not w.detached and t < 1.0:
         w.step(0.0, 0.0, 0.0)
         t += DT
-    # F_VA decays from 36 N with tau 0.1 s after the 0.03 s delay; N = F_VA - m g < 0 at ~0.08 s
-    assert w.detached and t < 1.0
+    # F_VA decays from 1.66 m g with tau 0.1 s after the 0.03 s delay; N = F_VA - m g < 0 from
+    # t = 0.03 + 0.1 ln(1.66) = 0.0807 s, i.e. within the control step that ends at 0.10 s
+    edf = CFG.edf
+    t_hand = edf.delay + edf.tau * math.log(1.66)
+    assert t_hand == pytest.approx(0.0807, abs=1e-4)
+    assert w.detached and t == pytest.approx(math.ceil(t_hand / DT) * DT)
 
 
 def test_floor_straight_line_speed_and_heading():
@@ -107,6 +111,15 @@ def test_wheel_loads_sum_and_transfer_on_wall():
     d = R.mass * G * R.com_height / (4 * R.wheel_a)
     assert loads[0] == pytest.approx(w.normal_force / 4 - d, rel=1e-3)
     assert loads[2] == pytest.approx(w.normal_force / 4 + d, rel=1e-3)
+    # yaw 1 rad: gravity (0, -m g) in the body frame is (-m g sin 1, -m g cos 1); the front
+    # loses m g sin(1) h / (4 a), the left side m g cos(1) h / (4 b) (left = body +y)
+    w, thr = make_world(90, 1.2 * fc, yaw=1.0)
+    w.step(0.0, 0.0, thr)
+    n4 = w.normal_force / 4
+    dx = R.mass * G * math.sin(1.0) * R.com_height / (4 * R.wheel_a)
+    dy = R.mass * G * math.cos(1.0) * R.com_height / (4 * R.wheel_b)
+    hand = [n4 - dx - dy, n4 - dx + dy, n4 + dx - dy, n4 + dx + dy]  # FL FR RL RR
+    assert list(w.robot.wheel_loads) == pytest.approx(hand, abs=1e-3)
 
 
 def test_turning_on_a_wall_costs_down_slope_slip():
