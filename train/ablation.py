@@ -59,8 +59,9 @@ def main(argv: list[str] | None = None) -> None:
             records += recs
             ok = np.mean([r["metrics"]["success"] for r in recs])
             ct = [r["metrics"]["max_cross_track_scan_mm"] for r in recs]
-            worst = max((c for c in ct if c is not None), default=float("nan"))
-            cells.append(f"{ok:.2f} / {worst:.2f}")
+            seen = [c for c in ct if c is not None and np.isfinite(c)]
+            worst = f"{max(seen):.2f}" if seen else "—"  # no scan segment reached
+            cells.append(f"{ok:.2f} / {worst}")
         rows.append(f"| {label} | " + " | ".join(cells) + " |")
         print(rows[-1], flush=True)
     head = "| controller | " + " | ".join(SCENARIOS) + " |"
