@@ -24,7 +24,12 @@ The solver then gives: sticking with zero command while ``mu_s N`` exceeds the i
 sliding at ``g sin(alpha) - mu_k N / m`` otherwise, and the skid-steer turning slip. A wheel whose
 slip speed is below ``stick_speed`` gets the static limit ``mu_s N_i``; a sticking wheel breaks away
 (to the sliding limit ``mu_k N_i``) only when it slips *and* its last impulse used up the static
-limit, so the solver's start-up transient cannot tip a held robot into sliding.
+limit, so the solver's start-up transient cannot tip a held robot into sliding (the first control
+step after a reset also runs at ``sim.start_iterations``, see ``World.step``). The switch to the
+sliding limit takes effect one physics step after the slip starts: a kicked robot that re-sticks
+stops ~10-15 % short of ``v^2 / (2 a)`` at the default 5 ms step (less at smaller steps). With 10
+solver iterations a sudden load on a settled robot is held up to ~80-85 % of ``mu_s N`` before
+it slips (95 % at 100): static friction is a little weak under shocks, exact under slow loads.
 
 Normal loads: ``N = F_VA + m g cos(alpha) - F_pull`` in total (F_pull: tether pull away from the
 surface), each wheel ``N/4`` plus the load transfer of the in-plane forces acting at the
@@ -32,8 +37,10 @@ centre-of-mass height ``h`` (gravity's in-plane part and the tether's in-plane p
 ``(F_x, F_y)`` in the body frame moves ``F_x h / (4 a)`` onto each front wheel (off each rear
 one) and ``F_y h / (4 b)`` onto each left wheel. Inertial (d'Alembert) load transfer is
 neglected: at the robot's accelerations (< 1 m/s^2) it is < 1 % of the load. A wheel with
-``N_i <= 0`` has lifted and carries no friction; ``N <= 0`` means the robot is off the surface
-(``detached``).
+``N_i <= 0`` has lifted and carries no friction; its negative load is not moved onto the others
+(tipping is not modelled), so their limits then sum to more than ``mu N``: this happens only
+below ``N = m g h / a`` (9.6 N on a wall), far under the 36 N that holds the robot at all.
+``N <= 0`` means the robot is off the surface (``detached``).
 
 Body frame: x forward, y to the left. Left wheels at ``y = +b``, right wheels at ``y = -b``.
 
