@@ -136,6 +136,11 @@ class VortexClimbEnv(gym.Env):
       end raises (it paid the final terms again); ``"tether_twist"`` needs a tether;
       ``metadata["render_fps"]`` is the control rate; a human-mode ``reset()`` draws;
       non-numeric actions are an error; numpy bools are accepted for ``randomize``/``noise``.
+      Physics: the first control step after a reset runs at ``sim.start_iterations`` (a robot
+      held from rest at 1.0-1.15 F_c on a wall slid off; episodes shift slightly, e.g. the
+      PID's mean RMS cross-track over the presets 0.141 -> 0.145 mm); a wall robot with the fan
+      off is ``"detached"``. Coverage is credited only while p_ref is on a scan line or its
+      straight continuation (a sawtooth's return credited the line it left).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
