@@ -136,3 +136,28 @@ def test_turning_on_a_wall_costs_down_slope_slip():
     for s in slips:
         assert 0.05 < s < 0.15
     assert slips[0] == pytest.approx(slips[1], rel=0.1)
+
+
+def test_edf_energy_is_power_times_time():
+    # 350 W * T^1.5 at T = 0.64 (F = 70 * 0.512 = 35.84 N): 179.2 W, so 179.2 J in 1 s
+    w, thr = make_world(0, 35.84)
+    assert thr == pytest.approx(0.64, abs=1e-6)
+    for _ in range(int(round(1.0 / DT))):
+        w.step(0.0, 0.0, thr)
+    assert w.throttle_energy == pytest.approx(350.0 * 0.64**1.5 * 1.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("physics_dt", [0.005, 0.0025, 0.001])
+def test_wall_slide_does_not_depend_on_the_physics_step(physics_dt):
+    from vortex_env.config import replace
+
+    cfg = replace(CFG, sim=replace(CFG.sim, physics_dt=physics_dt))
+    w = World(cfg, Surface.from_degrees(90))
+    fc = critical_force(R.mass, R.mu_static, math.pi / 2)
+    thr = w.edf.throttle_for(0.8 * fc)
+    w.reset((0.0, 0.0), 0.0, thr)
+    for _ in range(int(round(0.5 / DT))):
+        w.step(0.0, 0.0, thr)
+    # 0.5 s at g - mu_k N / m = 3.27 m/s^2 from rest: 0.409 m down, whatever the physics step
+    expected = 0.5 * (G - R.mu_kinetic * 0.8 * fc / R.mass) * 0.5**2
+    assert -w.robot.position[1] == pytest.approx(expected, rel=0.03)
