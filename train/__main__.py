@@ -86,6 +86,8 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
                    metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. inclination_deg=135")
     p.add_argument("--plot", metavar="DIR", help="write the paper-style figures (PNG) here")
     p.add_argument("--video", metavar="DIR", help="record the first episode as MP4 here")
+    p.add_argument("--render", action="store_true",
+                   help="watch the episodes in a pygame window (render_mode='human', real time)")
     p.add_argument("--dpi", type=_positive("--dpi"), default=100, help="figure resolution")
 
 
@@ -159,17 +161,33 @@ def _env_kwargs_for(spec: str, a: argparse.Namespace) -> dict:
     --env``), overridden by this command's ``--env``."""
     from train.policies import trained_env_kwargs
 
-    return {**trained_env_kwargs(spec), **dict(a.env)}
+    kwargs = {**trained_env_kwargs(spec), **dict(a.env)}
+    if getattr(a, "render", False):
+        kwargs["render_mode"] = "human"
+    return kwargs
+
+
+def policy_names(policies: list[str]) -> list[tuple[str, object]]:
+    """``(name, factory)`` per policy spec; model files of the same name (every run's final model
+    is ``model.zip``) are told apart by their folder, then by their whole path."""
+    from train.policies import make_policy_factory
+
+    made = [make_policy_factory(spec) for spec in policies]
+    first = [n for n, _ in made]
+    names = [f"{Path(spec).parent.name}/{n}" if first.count(n) > 1 else n
+             for spec, n in zip(policies, first)]
+    names = [str(Path(spec).with_suffix("")) if names.count(n) > 1 else n
+             for spec, n in zip(policies, names)]
+    return [(n, f) for n, (_, f) in zip(names, made)]
 
 
 def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bool) -> list[dict]:
     from train.evaluate import evaluate, write_results
-    from train.policies import make_policy_factory
     from train.report import compare_table, paper_table, write_csv
 
     records, all_traces = [], {}
-    for spec in policies:
-        name, factory = make_policy_factory(spec)
+    named = policy_names(policies)
+    for spec, (name, factory) in zip(policies, named):
         env_kwargs = _env_kwargs_for(spec, a)
         for sc in a.scenarios:
             t0 = time.time()
@@ -185,8 +203,7 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     print(compare_table(records))
     ok = True
     if paper_tables:
-        for spec in policies:
-            name = make_policy_factory(spec)[0]
+        for name, _ in named:
             for sc in a.scenarios:
                 table, good = paper_table(sc, [r for r in records
                                                if r["policy"] == name and r["scenario"] == sc],
@@ -202,8 +219,9 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     if a.video:
         from train.video import record_video
 
-        name, factory = make_policy_factory(policies[0])
-        env_kwargs = _env_kwargs_for(policies[0], a)
+        name, factory = named[0]
+        env_kwargs = {k: v for k, v in _env_kwargs_for(policies[0], a).items()
+                      if k != "render_mode"}  # the video renders its own rgb_array frames
         for sc in a.scenarios:
             print(f"video: {record_video(factory, sc, a.seed, a.video, env_kwargs)}",
                   file=sys.stderr)

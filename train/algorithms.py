@@ -7,6 +7,8 @@ algorithm wraps each env so that its action is the PID's plus a bounded learned 
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -36,34 +38,92 @@ SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "ta
             "train_freq", "gradient_steps")
 
 
+#: env ids a hyperparameter file may have a section for, besides ``default``
+ENV_IDS = ("VortexSawtooth-v0", "VortexPulse-v0")
+#: keys whose value is an integer >= 1, and keys whose value is a number
+INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
+            "gradient_steps")
+NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
+               "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts")
+
+
+class _PlainLoader(yaml.SafeLoader):
+    """``yaml.safe_load``'s loader, reading ``1e-3`` as a number (YAML 1.1 wants ``1.0e-3``)."""
+
+
+_PlainLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"))
+
+
+def _check_value(where: str, key: str, value: Any) -> None:
+    def number(v: Any) -> bool:
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+    if key in INT_KEYS and not (isinstance(value, int) and not isinstance(value, bool)
+                                and value >= 1):
+        raise ValueError(f"{where}: {key}={value!r} must be an integer >= 1")
+    if key in NUMBER_KEYS and not number(value):
+        raise ValueError(f"{where}: {key}={value!r} must be a plain, finite number")
+    if key == "net_arch" and not (isinstance(value, list) and value and all(
+            isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in value)):
+        raise ValueError(f"{where}: net_arch={value!r} must be a list of layer widths >= 1")
+    if key == "area_scale" and value is not None and not (
+            isinstance(value, list) and len(value) == 2 and all(number(v) for v in value)):
+        raise ValueError(f"{where}: area_scale={value!r} must be a pair [lo, hi] of numbers")
+    if key == "normalize_reward" and not isinstance(value, bool):
+        raise ValueError(f"{where}: normalize_reward={value!r} must be true or false")
+    if key == "train_env" and not isinstance(value, dict):
+        raise ValueError(f"{where}: train_env must be a mapping of gymnasium.make kwargs")
+    if key in ("policy", "vec_env") and not isinstance(value, str):
+        raise ValueError(f"{where}: {key}={value!r} must be a name")
+
+
 def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None = None
                      ) -> dict[str, Any]:
-    """Hyperparameters of ``algo`` for ``env_id`` (falling back to ``default``), validated."""
+    """Hyperparameters of ``algo`` for ``env_id``: the file's ``default`` section with the
+    ``env_id`` section (``VortexSawtooth-v0`` / ``VortexPulse-v0``) over it; plain YAML values,
+    each checked for its type, so that a bad file is a ``ValueError`` naming the key."""
     if algo not in ALGOS:
         raise ValueError(f"--algo {algo!r} is not one of {list(ALGOS)}")
     path = Path(path) if path else HYPERPARAMS_DIR / f"{algo}.yaml"
-    data = yaml.safe_load(path.read_text()) or {}
+    if not path.is_file():
+        raise ValueError(f"--hyperparams {str(path)!r}: no such file")
+    try:
+        data = yaml.load(path.read_text(), Loader=_PlainLoader) or {}  # noqa: S506 (safe loader)
+    except yaml.YAMLError as exc:  # a !!python tag, bad syntax: not plain values
+        raise ValueError(f"{path}: not plain YAML values: {exc}") from exc
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a mapping of env id -> hyperparameters")
-    hp = dict(data.get("default", {}))
+    from vortex_env.config import unknown_key_error
+
+    for section in data:
+        if section not in ("default", *ENV_IDS):
+            raise unknown_key_error(f"section of {path}", str(section), ["default", *ENV_IDS])
+    hp = dict(data.get("default", {}) or {})
     hp.update(data.get(env_id, {}) or {})
     allowed = set(NON_ALGO_KEYS) | set(SAC_KEYS if algo == "sac" else PPO_KEYS)
     for key, value in hp.items():
         if key not in allowed:
-            from vortex_env.config import unknown_key_error
-
             raise unknown_key_error(f"{algo} hyperparameter in {path}", key, sorted(allowed))
-        if key == "train_env":
-            if not isinstance(value, dict):
-                raise ValueError(f"{path}: train_env must be a mapping of gymnasium.make kwargs")
-            continue
         if isinstance(value, str) and key not in ("policy", "vec_env"):
             raise ValueError(f"{path}: {key}={value!r} must be a plain number, not a string")
-    if int(hp.get("n_envs", 1)) < 1:
-        raise ValueError(f"{path}: n_envs={hp['n_envs']!r} must be >= 1")
+        _check_value(str(path), key, value)
     if hp.get("vec_env", "dummy") not in VEC_ENVS:
         raise ValueError(f"{path}: vec_env={hp['vec_env']!r} must be one of {list(VEC_ENVS)}")
     return hp
+
+
+def env_id_of(scenarios: tuple[str, ...]) -> str:
+    """The env id whose hyperparameter section applies to a mix: the one id its presets share
+    (by path kind), else ``default``."""
+    from vortex_env.scenarios import SCENARIOS
+
+    kinds = {SCENARIOS[s].path for s in scenarios if s in SCENARIOS}
+    if len(kinds) != 1:
+        return "default"
+    return "VortexPulse-v0" if kinds == {"pulse"} else "VortexSawtooth-v0"
 
 
 def vec_env_class(hp: dict[str, Any]):

@@ -7,6 +7,7 @@ PID's level on the same evaluation episodes drawn in).
 
 from __future__ import annotations
 
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -48,6 +49,7 @@ def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "r
     steps = timesteps or (QUICK_TIMESTEPS if quick else FULL_TIMESTEPS)
     episodes = 1 if quick else 3
     t0 = time.time()
+    shutil.rmtree(out_dir / "ppo", ignore_errors=True)  # the main job replaces its last run
     args = TrainArgs(algo="ppo", timesteps=steps, scenarios=DEFAULT_MIX, out=str(out_dir),
                      name="ppo", eval_freq=steps // 2 if quick else 50_000,
                      checkpoint_freq=0 if quick else 50_000, eval_episodes=1)

@@ -61,7 +61,8 @@ COMPARE_COLUMNS = [
     ("ct_max_mm", "max_cross_track_scan_mm", "{:.2f}"),
     ("ct_rms_mm", "rms_cross_track_scan_mm", "{:.2f}"),
     ("head_max_rad", "max_abs_heading_scan_rad", "{:.3f}"),
-    ("time_s", "episode_time_s", "{:.1f}"),
+    ("time_s", "episode_time_s", "{:.1f}"),  # to the end, completed or not
+    ("done_s", "completion_time_s", "{:.1f}"),  # completion time, over the completed episodes
     ("coverage", "coverage", "{:.3f}"),
     ("energy_J", "energy_J", "{:.0f}"),
 ]

@@ -28,6 +28,7 @@ import numpy as np
 from train.algorithms import (
     DEFAULT_MIX,
     build_model,
+    env_id_of,
     load_hyperparams,
     make_env_fn,
     vec_env_class,
@@ -99,8 +100,36 @@ def versions() -> dict[str, Any]:
     return {"python": sys.version.split()[0], "numpy": np.__version__,
             "gymnasium": gymnasium.__version__, "pymunk": pymunk.version,
             "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
-            "platform": platform.platform(), "processor": platform.processor(),
+            "project_commit": _project_commit(),
+            "platform": platform.platform(), "processor": _processor(),
             "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads()}
+
+
+def _processor() -> str:
+    """The CPU's model name (``platform.processor()`` is empty on many Linux systems)."""
+    name = platform.processor()
+    cpuinfo = Path("/proc/cpuinfo")
+    if not name and cpuinfo.is_file():
+        for line in cpuinfo.read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    return name
+
+
+def _project_commit() -> str | None:
+    """The git commit of this checkout (``+dirty`` with uncommitted changes), None outside git."""
+    import subprocess
+
+    root = Path(__file__).resolve().parent.parent
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
+                              text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain",
+                                "--untracked-files=no"], capture_output=True, text=True,
+                               timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return head + ("+dirty" if dirty else "")
 
 
 def atomic_save(save, path: Path) -> None:
@@ -125,7 +154,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
 
         def _on_step(self) -> bool:
             if self.freq and self.num_timesteps % self.freq < self.training_env.num_envs:
-                save_checkpoint(self.model, run)
+                save_checkpoint(self.model, run, model_record(args, hp, self.model))
             return not self.stop_requested
 
     class SaveBestSidecars(BaseCallback):
@@ -162,6 +191,12 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
         best = run / f"{BEST_NAME}.json"
         if args.resume and best.is_file():  # a resumed run keeps its best so far
             evaluation.best_mean_reward = json.loads(best.read_text())["best_mean_reward"]
+        earlier = run / "evaluations.npz"
+        if args.resume and earlier.is_file():  # ... and its learning curve, extended
+            with np.load(earlier) as e:
+                evaluation.evaluations_timesteps = [int(t) for t in e["timesteps"]]
+                evaluation.evaluations_results = [list(r) for r in e["results"]]
+                evaluation.evaluations_length = [list(n) for n in e["ep_lengths"]]
         cbs.append(evaluation)
     return CallbackList(cbs), ckpt
 
@@ -179,14 +214,17 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
             "env_kwargs": dict(args.env_kwargs)}  # train --env: the env the model acts in
 
 
-def save_checkpoint(model, run: Path) -> None:
-    """Atomically write ``checkpoints/last.zip`` and its VecNormalize statistics."""
+def save_checkpoint(model, run: Path, record: dict[str, Any]) -> None:
+    """Atomically write ``checkpoints/last.zip``, its VecNormalize statistics and its record
+    (``model_record``: so that the checkpoint loads as what it is, e.g. a residual policy)."""
     d = run / "checkpoints"
     d.mkdir(parents=True, exist_ok=True)
     atomic_save(lambda p: model.save(str(p)), d / f"{CHECKPOINT_NAME}.zip")
     venv = model.get_env()
     if hasattr(venv, "obs_rms"):
         atomic_save(lambda p: venv.save(str(p)), d / f"{CHECKPOINT_NAME}.vecnormalize.pkl")
+    atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
+                d / f"{CHECKPOINT_NAME}.json")
 
 
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
@@ -199,6 +237,8 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     torch.set_num_threads(max(1, args.torch_threads))
     resume = Path(args.resume) if args.resume else None
     if resume is not None:
+        if not (resume / "config.json").is_file():
+            raise ValueError(f"--resume {str(resume)!r}: not a run folder (no config.json)")
         saved = json.loads((resume / "config.json").read_text())
         prev = saved["args"]
         args = TrainArgs(**{**prev, "scenarios": tuple(prev["scenarios"]),
@@ -208,8 +248,17 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     else:
         name = args.name or f"{args.algo}-s{args.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
         run = Path(args.out) / name
-        run.mkdir(parents=True, exist_ok=True)
-    hp = load_hyperparams(args.algo, "default", args.hyperparams)
+        if run.is_dir() and any(run.iterdir()):  # its files would mix with this run's
+            raise ValueError(f"run folder {str(run)!r} exists; choose another --name, or "
+                             f"--resume it")
+    hp = load_hyperparams(args.algo, env_id_of(args.scenarios), args.hyperparams)
+    if args.tensorboard:
+        try:
+            import tensorboard  # noqa: F401  (SB3's logger needs it)
+        except ImportError as exc:
+            raise ValueError("--tensorboard needs the tensorboard package: pip install "
+                             "tensorboard") from exc
+    run.mkdir(parents=True, exist_ok=True)  # after the checks: a bad run leaves no folder
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), overridden
     # by TrainArgs.env_kwargs; evaluation envs get env_kwargs only
@@ -226,10 +275,10 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
     ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
     init_norm = sidecars(Path(args.init_from))[0] if args.init_from and resume is None else None
-    if args.algo != "sac" or hp.get("normalize_reward"):
-        if resume is not None and ckpt_norm.is_file():
-            venv = VecNormalize.load(str(ckpt_norm), venv)
-        elif init_norm is not None and init_norm.is_file():  # the model's statistics, updated on
+    if resume is not None and ckpt_norm.is_file():  # any algorithm: the run's statistics
+        venv = VecNormalize.load(str(ckpt_norm), venv)
+    elif args.algo != "sac" or hp.get("normalize_reward"):
+        if init_norm is not None and init_norm.is_file():  # the model's statistics, updated on
             venv = VecNormalize.load(str(init_norm), venv)  # the new run's envs from there on
             venv.training = True  # ... with this run's return normalisation, not the model's
             venv.norm_reward = bool(hp.get("normalize_reward", True))
@@ -254,10 +303,14 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
                 raise ValueError(f"--init-from {args.init_from!r} does not fit this run's "
                                  f"observation/action spaces or network: {exc}") from exc
     cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
-    (run / "command.txt").write_text(cmd + "\n")
+    # command.txt: the run's command, then one line per --resume session
+    commands = ((run / "command.txt").read_text().splitlines() if resume is not None
+                and (run / "command.txt").is_file() else []) + [cmd]
+    (run / "command.txt").write_text("\n".join(commands) + "\n")
     record = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
               "n_envs": n_envs, "versions": versions()}
-    (run / "config.json").write_text(json.dumps(record, indent=1))
+    if resume is None:  # a resumed run keeps the config it was started with
+        (run / "config.json").write_text(json.dumps(record, indent=1))
     callbacks, ckpt = _callbacks(args, run, hp, venv)
     previous = signal.getsignal(signal.SIGINT)
 
@@ -277,13 +330,14 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     previous_wall = 0.0
     if resume is not None and (run / "model.json").is_file():
         previous_wall = float(json.loads((run / "model.json").read_text()).get("wall_time_s", 0.0))
-    save_checkpoint(model, run)
+    save_checkpoint(model, run, model_record(args, hp, model))
     atomic_save(lambda p: model.save(str(p)), run / "model.zip")
     atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
     summary = {**model_record(args, hp, model),
                "wall_time_s": wall + previous_wall,  # all sessions of this run
                "fps": (model.num_timesteps - start_steps) / max(wall, 1e-9),  # this session
-               "command": cmd, "interrupted": ckpt.stop_requested}
+               "command": commands[0], "resumed_with": commands[1:],
+               "interrupted": ckpt.stop_requested}
     (run / "model.json").write_text(json.dumps({**record, **summary}, indent=1))
     venv.close()
     return run

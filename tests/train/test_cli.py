@@ -101,14 +101,61 @@ def test_train_smoke_then_save_load_same_actions(tmp_path, tiny_hp, algo):
 
 
 def test_resume_continues_the_timestep_count(tmp_path, tiny_hp):
+    run = tmp_path / "run"
     base = ["train", "--algo", "ppo", "--hyperparams", tiny_hp("ppo"), "--out", str(tmp_path),
-            "--name", "run", "--eval-freq", "0", "--checkpoint-freq", "64", "--no-progress",
-            "--scenario", "paper-pulse-floor"]
+            "--name", "run", "--eval-freq", "64", "--checkpoint-freq",
+            "64", "--no-progress", "--scenario", "paper-pulse-floor"]
     main(base + ["--timesteps", "128"])
-    first = json.loads((tmp_path / "run" / "model.json").read_text())["timesteps"]
-    main(["train", "--resume", str(tmp_path / "run"), "--timesteps", "256", "--no-progress"])
-    second = json.loads((tmp_path / "run" / "model.json").read_text())["timesteps"]
-    assert first == 128 and second == 256
+    first = json.loads((run / "model.json").read_text())["timesteps"]
+    config = (run / "config.json").read_text()
+    main(["train", "--resume", str(run), "--timesteps", "256", "--no-progress"])
+    record = json.loads((run / "model.json").read_text())
+    assert first == 128 and record["timesteps"] == 256
+    # the learning curve goes on from the first session's points
+    assert list(np.load(run / "evaluations.npz")["timesteps"]) == [64, 128, 192, 256]
+    # the run's own command and config stay; the resume is added
+    commands = (run / "command.txt").read_text().splitlines()
+    assert len(commands) == 2 and "--name run" in commands[0] and "--resume" in commands[1]
+    assert record["command"] == commands[0] and record["resumed_with"] == commands[1:]
+    assert (run / "config.json").read_text() == config
+    with pytest.raises(SystemExit):  # a fresh run into it would mix their files
+        main(base + ["--timesteps", "64"])
+
+
+def test_checkpoints_have_a_record_and_load_as_what_they_are(tmp_path, tiny_hp):
+    main(["train", "--algo", "residual", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
+          "--out", str(tmp_path), "--name", "res", "--eval-freq", "0", "--checkpoint-freq",
+          "64", "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
+    record = json.loads((tmp_path / "res" / "checkpoints" / "last.json").read_text())
+    assert record["algo"] == "residual" and record["residual"] is True
+    policy = load_model(tmp_path / "res" / "checkpoints" / "last.zip",
+                        make_env("paper-sawtooth-ceiling"))
+    assert policy.residual is not None  # the PID plus the correction, not a bare network
+
+
+def test_compare_tells_models_of_the_same_file_name_apart():
+    from train.__main__ import policy_names
+
+    names = [n for n, _ in policy_names(["runs/a/model.zip", "runs/b/model.zip", "pid"])]
+    assert names == ["a/model", "b/model", "pid"]
+
+
+def test_render_flag_opens_a_human_window():
+    from train.__main__ import _env_kwargs_for, build_parser
+
+    a = build_parser().parse_args(["evaluate", "--policy", "pid", "--render"])
+    assert _env_kwargs_for("pid", a)["render_mode"] == "human"
+
+
+def test_tensorboard_missing_is_a_usage_error(tmp_path, tiny_hp, monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "tensorboard", None)  # import tensorboard -> ImportError
+    with pytest.raises(SystemExit):
+        main(["train", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"), "--out",
+              str(tmp_path), "--name", "tb", "--tensorboard", "--no-progress"])
+    assert "pip install tensorboard" in capsys.readouterr().err
+    assert not (tmp_path / "tb").exists()  # no half-made run folder
 
 
 def test_env_kwargs_of_training_are_recorded_and_used_by_evaluate(tmp_path, tiny_hp, capsys):

@@ -77,3 +77,34 @@ def test_every_shipped_hyperparameter_file_is_valid_and_its_train_env_builds():
             assert getattr(reward, key) == value, (f.name, key)
     precise = load_hyperparams("ppo", "default", HYPERPARAMS_DIR / "ppo_precise.yaml")
     assert precise["train_env"]["reward"]["cross_track_scale"] < 0.01  # sharper than the env's
+
+
+def test_hyperparams_are_plain_typed_values(tmp_path):
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  learning_rate: 1e-3\n  n_steps: 64\n")
+    assert load_hyperparams("ppo", path=f)["learning_rate"] == 0.001  # a number, as written
+    for text, match in (
+            ("default:\n  learning_rate: !!python/object/apply:os.system ['true']\n",
+             "not plain YAML"),
+            ("default:\n  learning_rate: true\n", "learning_rate=True must be a plain"),
+            ("default:\n  n_steps: 2.5\n", "n_steps=2.5 must be an integer"),
+            ("default:\n  net_arch: [lambda, 64]\n", "net_arch=.* must be a list of layer"),
+            ("default:\n  learning_rate: [1, 2]\n", "learning_rate=.* must be a plain"),
+            ("VortexSawtoth-v0:\n  n_steps: 64\n", "VortexSawtooth-v0"),  # a typo'd section
+    ):
+        f.write_text(text)
+        with pytest.raises(ValueError, match=match):
+            load_hyperparams("ppo", path=f)
+    with pytest.raises(ValueError, match="no such file"):
+        load_hyperparams("ppo", path=tmp_path / "missing.yaml")
+
+
+def test_an_env_id_section_applies_to_a_mix_of_that_id(tmp_path):
+    from train.algorithms import env_id_of
+
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  n_steps: 64\nVortexPulse-v0:\n  n_steps: 32\n")
+    assert env_id_of(("paper-pulse-floor", "wall-pulse")) == "VortexPulse-v0"
+    assert env_id_of(DEFAULT_MIX) == "default"  # both ids: the default section alone
+    assert load_hyperparams("ppo", env_id_of(("wall-pulse",)), f)["n_steps"] == 32
+    assert load_hyperparams("ppo", env_id_of(DEFAULT_MIX), f)["n_steps"] == 64

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -97,6 +98,8 @@ def train_trial(t: dict, report: Callable[[dict], None] | None = None,
     if _trained(run, t["key"]["timesteps"]):
         return run
     run.parent.mkdir(parents=True, exist_ok=True)
+    if run.is_dir() and not (run / "checkpoints" / "last.zip").is_file():
+        shutil.rmtree(run)  # a trial that stopped before its first checkpoint starts afresh
     hp_file = run.parent / f"{run.name}.hyperparams.yaml"
     hp_file.write_text(yaml.safe_dump({"default": t["hyperparams"]}, sort_keys=True))
     key = t["key"]
