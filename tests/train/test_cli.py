@@ -244,3 +244,15 @@ def test_pursuit_is_a_named_policy(tmp_path):
           "--out", str(tmp_path)])
     rec = json.loads((tmp_path / "results.json").read_text())
     assert rec[0]["policy"] == "pursuit" and rec[0]["metrics"]["success"] is True
+
+
+def test_sac_resume_keeps_its_normalisation_statistics(tmp_path, tiny_hp):
+    run = tmp_path / "sac"
+    main(["train", "--algo", "sac", "--timesteps", "100", "--hyperparams", tiny_hp("sac"),
+          "--out", str(tmp_path), "--name", "sac", "--eval-freq", "0", "--checkpoint-freq", "100",
+          "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
+    count = pickle.loads((run / "model.vecnormalize.pkl").read_bytes()).obs_rms.count
+    main(["train", "--resume", str(run), "--timesteps", "150", "--no-progress"])
+    after = pickle.loads((run / "model.vecnormalize.pkl").read_bytes()).obs_rms.count
+    # 50 more steps and the new session's first observation; restarted statistics would be at 51
+    assert after == pytest.approx(count + 51) and count > 100
