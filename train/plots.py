@@ -55,7 +55,7 @@ def learning_curve(timesteps: np.ndarray, returns: np.ndarray, pid_level: float 
     ax.set_xlabel("environment steps")
     ax.set_ylabel("episode return")
     ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 4))
-    ax.legend(loc="lower right", fontsize=9)
+    ax.legend(loc="best", fontsize=9)
     ax.grid(alpha=0.3)
     return _save(fig, path, dpi)
 
@@ -83,7 +83,7 @@ def paper_figure(traces: Mapping[str, object], scenario: str, path: str | Path,
                  dpi: int = 100) -> Path:
     """Fig. 7/8 layout: path in x-y (reference vs actual), and the time responses of heading
     error, speed with v_ref, F_VA with F_ref, and throttle. ``traces``: policy name -> Trace
-    (several policies are overlaid). Scan intervals (of the first trace) are shaded."""
+    (several policies are overlaid). Scan intervals (of the longest trace) are shaded."""
     plt = _plt()
     fig = plt.figure(figsize=PAPER_FIGSIZE, layout="constrained")
     gs = fig.add_gridspec(3, 2, height_ratios=(1.15, 1.0, 1.0))
@@ -95,10 +95,14 @@ def paper_figure(traces: Mapping[str, object], scenario: str, path: str | Path,
     times = [ax_e, ax_v, ax_f, ax_t]
     several = len(traces) > 1
     lw = 0.8 if several else 0.9
+    # the reference and scan shading from the longest episode (one that ended early has only
+    # the start of them); later policies dashed/dotted, so that an overlaid curve stays visible
+    longest = max(traces, key=lambda n: len(traces[n].array("time")))
+    styles = ("-", "--", ":", "-.")
     for k, (name, tr) in enumerate(traces.items()):
-        colour = f"C{k}"
+        colour, ls = f"C{k}", styles[k % len(styles)]
         t = tr.array("time")
-        if k == 0:
+        if name == longest:
             for a, b in _scan_spans(t, tr.array("scan")):
                 for ax in times:
                     ax.axvspan(a, b, color=SCAN_SHADE, lw=0, zorder=0)
@@ -110,12 +114,13 @@ def paper_figure(traces: Mapping[str, object], scenario: str, path: str | Path,
             ax_f.plot(t, tr.array("adhesion_ref"), color=REF_COLOUR, lw=0.7, label="F_ref",
                       zorder=1)
         label = f"{name} ({_summary(tr)})"
-        ax_xy.plot(tr.array("x"), tr.array("y"), color=colour, lw=1.3, label=label, zorder=2)
-        ax_e.plot(t, tr.array("heading_error"), color=colour, lw=lw, label=name)
-        ax_v.plot(t, np.abs(tr.array("speed")), color=colour, lw=lw, label=f"|v| {name}")
-        ax_f.plot(t, tr.array("adhesion_force"), color=colour, lw=0.7, alpha=0.8,
+        ax_xy.plot(tr.array("x"), tr.array("y"), color=colour, lw=1.3, ls=ls, label=label,
+                   zorder=2)
+        ax_e.plot(t, tr.array("heading_error"), color=colour, lw=lw, ls=ls, label=name)
+        ax_v.plot(t, np.abs(tr.array("speed")), color=colour, lw=lw, ls=ls, label=f"|v| {name}")
+        ax_f.plot(t, tr.array("adhesion_force"), color=colour, lw=0.7, ls=ls, alpha=0.8,
                   label=f"F_VA {name}", zorder=2)
-        ax_t.plot(t, tr.array("throttle"), color=colour, lw=lw, label=name)
+        ax_t.plot(t, tr.array("throttle"), color=colour, lw=lw, ls=ls, label=name)
     _xy_limits(ax_xy, traces)
     ax_xy.set_xlabel("x [m]")
     ax_xy.set_ylabel("y [m]")
@@ -144,16 +149,22 @@ def _xy_limits(ax, traces: Mapping[str, object]) -> None:
     ys = np.concatenate([np.r_[tr.array("y"), tr.array("ref_y")] for tr in traces.values()])
     x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
     dx, dy = max(x1 - x0, 1e-6), max(y1 - y0, 1e-6)
-    if dy / dx >= MIN_EQUAL_ASPECT:
+    if MIN_EQUAL_ASPECT <= dy / dx <= 1.0 / MIN_EQUAL_ASPECT:
         ax.set_aspect("equal", adjustable="box")
         ax.set_xlim(x0 - 0.04 * dx, x1 + 0.04 * dx)
         ax.set_ylim(y0 - 0.08 * dy, y1 + 0.08 * dy)
-    else:
+        return
+    if dy < dx:  # a wide, thin strip: y stretched
         pad = 0.35 * dy + 0.005
         ax.set_xlim(x0 - 0.03 * dx, x1 + 0.03 * dx)
         ax.set_ylim(y0 - pad, y1 + pad)
-        ax.text(0.005, 0.03, "y axis stretched (not to scale)", transform=ax.transAxes,
-                fontsize=7, color="0.4")
+        note = "y axis stretched (not to scale)"
+    else:  # a tall, thin one (e.g. a rotated area): x stretched
+        pad = 0.35 * dx + 0.005
+        ax.set_xlim(x0 - pad, x1 + pad)
+        ax.set_ylim(y0 - 0.03 * dy, y1 + 0.03 * dy)
+        note = "x axis stretched (not to scale)"
+    ax.text(0.005, 0.03, note, transform=ax.transAxes, fontsize=7, color="0.4")
 
 
 def paper_figures(all_traces: Mapping[tuple[str, str], Sequence], out: str | Path,

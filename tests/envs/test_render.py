@@ -111,3 +111,23 @@ def test_human_mode_runs_headless(monkeypatch):
     env.close()
     assert env.unwrapped._renderer is None
     assert not pygame.display.get_init()
+
+
+def test_header_shows_integer_overrides_and_the_last_frame_says_how_it_ended():
+    from vortex_env.envs.render.hud import scenario_name
+
+    env = gym.make("vortex_env:VortexSawtooth-v0", area_yaw_deg=30, render_mode="rgb_array")
+    assert scenario_name(env.unwrapped) == "paper-sawtooth-ceiling (area_yaw_deg=30)"
+    frames = []
+    for limit in (None, 1):  # the same first step, going on / truncated there
+        env.reset(seed=0)
+        if limit:
+            env.unwrapped.max_steps = limit
+        env.step(np.zeros(2, dtype=np.float32))
+        frames.append(env.render())
+    assert env.unwrapped._end_reason == "truncated"
+    differ = np.any(frames[0] != frames[1], axis=2)
+    rows = np.flatnonzero(differ.any(axis=1))
+    from vortex_env.envs.render.layout import INFO_TOP
+
+    assert rows.size and rows.min() >= INFO_TOP  # only the text panel: "ENDED: truncated"

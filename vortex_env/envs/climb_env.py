@@ -174,7 +174,8 @@ class VortexClimbEnv(gym.Env):
         self._lookahead = tuple(int(k) for k in self.task_cfg.lookahead_steps[: O.N_LOOKAHEAD])
         self._renderer = None
         self.world: World | None = None
-        self._ended = False  # the episode has ended: step() needs a reset() first
+        self._end_reason: str | None = None  # why the episode ended ("truncated" at the time
+        # limit); set: step() needs a reset() first
         # frames at the control rate (human-mode clock, RecordVideo) [1/s]
         self.metadata = {**self.metadata,
                          "render_fps": round(1.0 / self.physics_cfg.sim.control_dt)}
@@ -225,7 +226,7 @@ class VortexClimbEnv(gym.Env):
         self.task.reset()
         self.yaw0 = yaw0
         self.steps = 0
-        self._ended = False
+        self._end_reason = None
         self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
         # per-episode constants of the step
         self._agent_throttle = sc.adhesion == "agent"
@@ -280,7 +281,7 @@ class VortexClimbEnv(gym.Env):
         world = self.world
         if world is None:
             raise RuntimeError("call reset() before step()")
-        if self._ended:
+        if self._end_reason is not None:
             raise RuntimeError("step() after the episode ended (terminated or truncated); "
                                "call reset() first")
         task = self.task
@@ -324,7 +325,8 @@ class VortexClimbEnv(gym.Env):
         # rounded to float32 as prev_action is (float32 actions, clipped or not, already are)
         self._prev_action = act if a.dtype is _FLOAT32 else array("f", act).tolist()
         truncated = reason is None and self.steps >= self.max_steps
-        self._ended = truncated or reason is not None
+        if reason is not None or truncated:
+            self._end_reason = reason or "truncated"
         info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
                          self.f_ref, twist, self.steps, terms, reason)
         if self.render_mode == "human":

@@ -73,9 +73,15 @@ def scenario_name(env) -> str:
             best, best_diff = name, diff
     if not best_diff:
         return best
-    shown = ", ".join(f"{f}={getattr(sc, f):g}" if isinstance(getattr(sc, f), float)
-                      else f"{f}={getattr(sc, f)}" if isinstance(getattr(sc, f), (str, bool))
-                      else f for f in best_diff[:2])
+    def value(f: str) -> str:
+        v = getattr(sc, f)
+        if isinstance(v, bool) or isinstance(v, str):
+            return f"{f}={v}"
+        if isinstance(v, (int, float)):  # 30 and 30.0 alike
+            return f"{f}={v:g}"
+        return f  # tuples, obstacles: the name alone
+
+    shown = ", ".join(value(f) for f in best_diff[:2])
     more = f" +{len(best_diff) - 2}" if len(best_diff) > 2 else ""
     return f"{best} ({shown}{more})"
 
@@ -134,6 +140,9 @@ def draw_info(pg, fonts: Fonts, c, env) -> None:
         kind = KIND_NAMES[int(task.kind[task.idx])]
         label = str(task.labels[task.idx])
         seg = kind if label == kind else f"{kind} ({label})"
+        ended = getattr(env, "_end_reason", None)
+        if ended is not None:  # the last frame of an episode says how it ended
+            seg = f"ENDED: {ended}"
         t_end = task.n * float(task.trajectory.ts)
         n_lifted = sum(lifted(world))
         cols = [

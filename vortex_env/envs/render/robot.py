@@ -83,7 +83,10 @@ def draw_robot(pg, c, view, env) -> None:
 
 
 def draw_reference(pg, c, view, env) -> None:
-    """p_ref: a red dot with a white rim (drawn last: it stays visible over the robot)."""
+    """p_ref: a red ring with a white rim (drawn last: visible over the robot, which shows
+    through it; its radius at most a third of the robot's length on screen)."""
     ref = view.px(*env.task.reference())
-    pg.draw.circle(c, (255, 255, 255), ref, REF_RADIUS + 2)
-    pg.draw.circle(c, C["ref"], ref, REF_RADIUS)
+    robot_px = view.scale * env.physics_cfg.robot.length
+    r = max(3, min(REF_RADIUS, int(robot_px / 3)))
+    pg.draw.circle(c, (255, 255, 255), ref, r + 2, width=2)
+    pg.draw.circle(c, C["ref"], ref, r, width=max(2, r // 2))
