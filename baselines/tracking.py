@@ -253,10 +253,17 @@ class PIDPolicy:
 
 def as_observations(observation: Any) -> np.ndarray:
     """``observation`` as float64, checked to be one vortex_env observation or a batch of them."""
-    obs = np.asarray(observation, dtype=np.float64)
+    try:
+        obs = np.asarray(observation, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"observation {observation!r:.60} is not an array of numbers") from exc
     if obs.ndim not in (1, 2) or obs.shape[-1] != O.SIZE:
         raise ValueError(f"observation of shape {obs.shape}; expected ({O.SIZE},) or "
                          f"(n, {O.SIZE}) (vortex_env's observation)")
+    if not np.isfinite(obs).all():  # before any loop sees it: a NaN would stay in the integrators
+        bad = np.flatnonzero(~np.isfinite(obs.reshape(-1, O.SIZE)).all(axis=0)).tolist()
+        raise ValueError(f"observation has non-finite entries (indices {bad}); the controller's "
+                         "state is unchanged")
     return obs
 
 

@@ -183,8 +183,18 @@ def policy_names(policies: list[str]) -> list[tuple[str, object]]:
 
 def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bool) -> list[dict]:
     from train.evaluate import evaluate, write_results
+
+    # what would fail after the episodes, checked before them: no finished work is thrown away
+    from train.policies import BUILTIN_POLICIES
     from train.report import compare_table, paper_table, write_csv
 
+    for spec in policies:
+        if spec not in BUILTIN_POLICIES and not Path(spec).is_file():
+            raise ValueError(f"--policy {spec!r}: no such model file (or one of "
+                             f"{', '.join(BUILTIN_POLICIES)})")
+    for flag, folder in (("--out", a.out), ("--plot", a.plot), ("--video", a.video)):
+        if folder and Path(folder).exists() and not Path(folder).is_dir():
+            raise ValueError(f"{flag} {folder!r} is a file; give a folder")
     records, all_traces = [], {}
     named = policy_names(policies)
     for spec, (name, factory) in zip(policies, named):

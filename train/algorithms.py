@@ -47,6 +47,18 @@ NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts")
 
 
+#: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
+#: reject with an error that names neither the key nor the file
+RANGES: dict[str, tuple[float, float, bool]] = {
+    "learning_rate": (0.0, 1.0, True), "gamma": (0.0, 1.0, True), "gae_lambda": (0.0, 1.0, False),
+    "clip_range": (0.0, 1.0, True), "ent_coef": (0.0, 1.0, False), "vf_coef": (0.0, 10.0, False),
+    "max_grad_norm": (0.0, 1e3, True), "log_std_init": (-20.0, 2.0, False),
+    "tau": (0.0, 1.0, True), "residual_scale": (0.0, 1.0, True), "n_steps": (2, 1e7, False),
+    "n_envs": (1, 256, False), "batch_size": (1, 1e7, False), "n_epochs": (1, 1e4, False),
+    "learning_starts": (0, 1e9, False),
+}
+
+
 class _PlainLoader(yaml.SafeLoader):
     """``yaml.safe_load``'s loader, reading ``1e-3`` as a number (YAML 1.1 wants ``1.0e-3``)."""
 
@@ -66,6 +78,11 @@ def _check_value(where: str, key: str, value: Any) -> None:
         raise ValueError(f"{where}: {key}={value!r} must be an integer >= 1")
     if key in NUMBER_KEYS and not number(value):
         raise ValueError(f"{where}: {key}={value!r} must be a plain, finite number")
+    if key in RANGES:
+        lo, hi, lo_open = RANGES[key]
+        if not ((lo < value if lo_open else lo <= value) and value <= hi):
+            raise ValueError(f"{where}: {key}={value!r} is out of range; allowed "
+                             f"{'(' if lo_open else '['}{lo:g}, {hi:g}]")
     if key == "net_arch" and not (isinstance(value, list) and value and all(
             isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in value)):
         raise ValueError(f"{where}: net_arch={value!r} must be a list of layer widths >= 1")

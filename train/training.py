@@ -16,6 +16,7 @@ import json
 import os
 import platform
 import shlex
+import shutil
 import signal
 import sys
 import time
@@ -230,8 +231,6 @@ def save_checkpoint(model, run: Path, record: dict[str, Any]) -> None:
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     """Train; return the run folder. SIGINT stops cleanly after saving a checkpoint."""
     import torch
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import VecNormalize
 
     args.validate()
     torch.set_num_threads(max(1, args.torch_threads))
@@ -258,7 +257,24 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
         except ImportError as exc:
             raise ValueError("--tensorboard needs the tensorboard package: pip install "
                              "tensorboard") from exc
+    made = not run.exists()
     run.mkdir(parents=True, exist_ok=True)  # after the checks: a bad run leaves no folder
+    progress = {"learning": False}
+    try:
+        return _train_in(args, argv, run, resume, hp, progress)
+    except Exception:
+        if made and not progress["learning"]:  # failed while setting up (a bad --env, a
+            shutil.rmtree(run, ignore_errors=True)  # mismatched --init-from): nothing to keep
+        raise
+
+
+def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path | None,
+              hp: dict[str, Any], progress: dict[str, bool]) -> Path:
+    """The body of ``train`` once the run folder exists; ``progress["learning"]`` is set when
+    training starts (from then on a failure keeps the folder: checkpoints, logs)."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     # the training envs: the hyperparameters' train_env kwargs (e.g. reward weights), overridden
     # by TrainArgs.env_kwargs; evaluation envs get env_kwargs only
@@ -322,6 +338,7 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     try:
         start_steps = model.num_timesteps
         remaining = max(0, args.timesteps - start_steps)
+        progress["learning"] = True
         model.learn(total_timesteps=remaining, callback=callbacks,
                     reset_num_timesteps=resume is None, progress_bar=args.progress_bar)
     finally:

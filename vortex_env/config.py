@@ -255,7 +255,7 @@ class SimConfig:
             )
         check_int("sim.solver_iterations", self.solver_iterations, 1, 200)
         check_int("sim.start_iterations", self.start_iterations, 1, 1000)
-        check_range("sim.gravity", self.gravity, 0, 100)
+        check_range("sim.gravity", self.gravity, 0.1, 100)  # g = 0: F_ref = 0, nothing holds
 
     @property
     def substeps(self) -> int:

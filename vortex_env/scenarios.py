@@ -23,6 +23,11 @@ TETHER_KINDS = ("none", "lumped", "chain")
 REFERENCE_MODES = ("time", "progress")
 
 
+#: smallest sensor swath / line spacing [m] and reference speed [m/s]: below them the path's
+#: line count or the trajectory's point count runs into the millions
+MIN_ZETA = 0.005
+MIN_SPEED = 0.001
+
 @dataclass(frozen=True)
 class ScenarioConfig:
     """One experiment: surface, scan area, path parameters and task options."""
@@ -53,7 +58,7 @@ class ScenarioConfig:
         check_range("inclination_deg", self.inclination_deg, 0.0, 180.0)
         check_range("area_length", self.area_length, 0.0, 1000.0, lo_open=True)
         check_range("area_width", self.area_width, 0.0, 1000.0, lo_open=True)
-        check_range("zeta", self.zeta, 0.0, self.area_width, lo_open=True)
+        check_range("zeta", self.zeta, MIN_ZETA, self.area_width)
         if len(self.area_origin) != 2:
             raise ValueError(f"area_origin={self.area_origin!r} must be an (x, y) pair [m]")
         for v in self.area_origin:
@@ -62,8 +67,8 @@ class ScenarioConfig:
         check_range("p_offset", self.p_offset, 0.0, 100.0)
         check_range("s_offset", self.s_offset, 0.0, 100.0)
         check_range("pause", self.pause, 0.0, 60.0)
-        check_range("v_scan", self.v_scan, 0.0, 1.0, lo_open=True)
-        check_range("v_transit", self.v_transit, 0.0, 1.0, lo_open=True)
+        check_range("v_scan", self.v_scan, MIN_SPEED, 1.0)
+        check_range("v_transit", self.v_transit, MIN_SPEED, 1.0)
         check_range("k_comp", self.k_comp, 0.0, 1.0)
         check_choice("adhesion", self.adhesion, ADHESION_MODES)
         check_choice("tether", self.tether, TETHER_KINDS)

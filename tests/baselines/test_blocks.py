@@ -169,3 +169,13 @@ def test_gain_schedule_does_not_chatter_on_imu_noise_at_its_threshold():
     obs[O.COS_ALPHA] = 0.79  # inside the band on the other side: kept
     ctrl(obs)
     assert ctrl._gains is cfg.floor_gains
+
+
+def test_a_non_finite_observation_is_refused_and_changes_nothing():
+    pol, ob = PIDPolicy(PhysicsConfig()), _obs(0.02, 0.0)
+    fresh, _ = PIDPolicy(PhysicsConfig()).predict(ob)
+    bad = ob.copy()
+    bad[O.SPEED] = np.nan
+    with pytest.raises(ValueError, match=rf"non-finite entries \(indices \[{O.SPEED}\]\)"):
+        pol.predict(bad)  # a NaN in the integrators would have stayed there for good
+    assert np.array_equal(pol.predict(ob)[0], fresh)

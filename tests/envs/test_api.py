@@ -191,3 +191,30 @@ def test_random_actions_stay_in_the_observation_space():
         assert env.observation_space.contains(obs) and np.isfinite(r)
         if term or trunc:
             obs, _ = env.reset()
+
+
+def test_a_rejected_seed_changes_nothing_and_numpy_seeds_work():
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    first = env.reset(seed=0)[0]
+    for bad in (-5, "a", 1.5):
+        with pytest.raises(ValueError, match="seed=.* must be an int >= 0"):
+            env.reset(seed=bad, options={"scenario": "paper-pulse-floor"})
+    assert env.unwrapped.scenario.path == "sawtooth"  # the options were not applied
+    assert np.array_equal(env.reset(seed=np.int64(0))[0], first)
+
+
+def test_degenerate_settings_are_range_errors():
+    for kw, match in (({"zeta": 1e-7}, r"zeta=1e-07 is out of range; allowed \[0.005"),
+                      ({"v_scan": 1e-9}, r"v_scan=1e-09 is out of range; allowed \[0.001"),
+                      ({"physics": {"sim": {"gravity": 0}}}, "sim.gravity=0 is out of range"),
+                      ({"physics": {"tether": {"length": 0.931}}},
+                       "plus 0.1 m to the attachment point")):
+        with pytest.raises(ValueError, match=match):
+            gym.make("vortex_env:VortexSawtooth-v0", **kw)
+
+
+def test_randomized_mass_keeps_the_robot_valid():
+    env = gym.make("vortex_env:VortexSawtooth-v0", randomize=True, randomization={"mass": 0.9})
+    for seed in range(60):  # a light draw used to break edf_mass < mass in some resets
+        _, info = env.reset(seed=seed)
+        assert 0.1 * 2.21 <= info["randomized"]["mass"] <= 1.9 * 2.21

@@ -88,3 +88,14 @@ def test_cross_track_term_and_segment_direction():
         if term or trunc:
             break
     assert seen_scan and seen_other and saturated
+
+
+def test_reward_terms_stay_finite_on_non_finite_errors():
+    from vortex_env.config import RewardConfig
+    from vortex_env.envs.reward import step_reward
+
+    reward, terms = step_reward(math.nan, math.nan, math.nan, True, 0.0, 0.0, [0.0, 0.0],
+                                [0.0, 0.0], 0.5, 1.5, "numerical", RewardConfig())
+    # a numerical end: every error term at its worst value, not NaN
+    assert (terms["tracking"], terms["heading"], terms["cross_track"]) == (0.0, -1.0, -1.0)
+    assert math.isfinite(reward)

@@ -140,3 +140,13 @@ def test_build_trajectory_directly():
     with pytest.raises(ValueError, match="coincide"):
         build_trajectory(np.zeros((2, 2)), kinds=("scan",), scan=[True],
                          pause_points=[False, False], ts=0.1, v_scan=0.1)
+
+
+def test_point_count_is_bounded_and_every_segment_has_a_step(paper_sawtooth):
+    with pytest.raises(ValueError, match=r"8.3e\+13 points \(ts=1e-12 s"):
+        paper_sawtooth.trajectory(1e-12, v_scan=0.06)  # it tried to allocate 546 TiB
+    with pytest.raises(ValueError, match="allowed <= 1e\\+07"):
+        paper_sawtooth.trajectory(0.02, v_scan=0.06, pause=1e6)
+    fast = paper_sawtooth.trajectory(0.02, v_scan=1e300)  # each segment in one step
+    # the start point, one step per segment (11), and 4 pauses of 1 s (400 points)
+    assert len(fast.points) == 1 + (len(paper_sawtooth.waypoints) - 1) + 400

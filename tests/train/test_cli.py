@@ -256,3 +256,25 @@ def test_sac_resume_keeps_its_normalisation_statistics(tmp_path, tiny_hp):
     after = pickle.loads((run / "model.vecnormalize.pkl").read_bytes()).obs_rms.count
     # 50 more steps and the new session's first observation; restarted statistics would be at 51
     assert after == pytest.approx(count + 51) and count > 100
+
+
+def test_evaluation_arguments_are_checked_before_any_episode(tmp_path, capsys):
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    for argv, text in ((["compare", "--policies", "pid", str(tmp_path / "nope.zip")],
+                        "nope.zip'"),
+                       (["evaluate", "--policy", "pid", "--out", str(afile)], "is a file")):
+        with pytest.raises(SystemExit):
+            main(argv + ["--episodes", "1"])
+        err = capsys.readouterr().err
+        assert text in err and "evaluated" not in err  # no episode was run first
+
+
+def test_a_run_that_fails_while_setting_up_leaves_no_folder(tmp_path, tiny_hp, capsys):
+    argv = ["train", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"), "--out",
+            str(tmp_path), "--name", "eu", "--env", "foo=1", "--no-progress"]
+    for _ in range(2):  # the second attempt fails the same way, not on "run folder exists"
+        with pytest.raises((SystemExit, ValueError)):
+            main(argv)
+        assert not (tmp_path / "eu").exists()
+    assert "exists" not in capsys.readouterr().err

@@ -108,3 +108,14 @@ def test_an_env_id_section_applies_to_a_mix_of_that_id(tmp_path):
     assert env_id_of(DEFAULT_MIX) == "default"  # both ids: the default section alone
     assert load_hyperparams("ppo", env_id_of(("wall-pulse",)), f)["n_steps"] == 32
     assert load_hyperparams("ppo", env_id_of(DEFAULT_MIX), f)["n_steps"] == 64
+
+
+def test_hyperparams_out_of_range_are_named(tmp_path):
+    f = tmp_path / "hp.yaml"
+    for text, match in (("gamma: 5", r"gamma=5 is out of range; allowed \(0, 1\]"),
+                        ("clip_range: -3", "clip_range=-3 is out of range"),
+                        ("learning_rate: -1.0", "learning_rate=-1.0 is out of range"),
+                        ("n_steps: 1", r"n_steps=1 is out of range; allowed \[2, ")):
+        f.write_text(f"default:\n  {text}\n")
+        with pytest.raises(ValueError, match=match):
+            load_hyperparams("ppo", path=f)

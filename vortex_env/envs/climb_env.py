@@ -140,7 +140,11 @@ class VortexClimbEnv(gym.Env):
       held from rest at 1.0-1.15 F_c on a wall slid off; episodes shift slightly, e.g. the
       PID's mean RMS cross-track over the presets 0.141 -> 0.145 mm); a wall robot with the fan
       off is ``"detached"``. Coverage is credited only while p_ref is on a scan line or its
-      straight continuation (a sawtooth's return credited the line it left).
+      straight continuation (a sawtooth's return credited the line it left). Bad input:
+      a rejected seed changes nothing (options were applied first); ``zeta`` >= 5 mm, speeds
+      >= 1 mm/s, trajectories <= 10 M points and gravity >= 0.1 m/s^2 (they hung, tried to
+      allocate TiB, or detached at once); the tether must reach every waypoint's attachment
+      point; a randomized mass scales the robot's parts; reward terms are finite on a NaN.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -193,7 +197,12 @@ class VortexClimbEnv(gym.Env):
 
     # ------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        if options:  # first: rejected options change nothing, not even the seed
+        if seed is not None:  # checked first: a rejected reset changes nothing
+            if isinstance(seed, np.integer):
+                seed = int(seed)
+            if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+                raise ValueError(f"seed={seed!r} must be an int >= 0 (or None)")
+        if options:  # before reseeding: rejected options change nothing, not even the seed
             self._apply_options(options)
         super().reset(seed=seed)
         sc = self.scenario

@@ -47,13 +47,17 @@ def plan_layout(sc: ScenarioConfig, physics: PhysicsConfig, task_cfg: TaskConfig
     tc = physics.tether
     anchor = tc.anchor if tc.anchor is not None else (
         0.5 * (lo[0] + hi[0]), hi[1] + tc.anchor_margin)
-    far = float(np.max(np.hypot(wps[:, 0] - anchor[0], wps[:, 1] - anchor[1])))
+    dist = np.hypot(wps[:, 0] - anchor[0], wps[:, 1] - anchor[1])
+    far = float(np.max(dist))
     length = tc.length if tc.length is not None else far + tc.slack  # [m]
-    reach = math.hypot(wps[0, 0] - anchor[0], wps[0, 1] - anchor[1])
-    if sc.tether != "none" and length < reach:
-        raise ValueError(f"tether.length={length!r} m does not reach the start "
-                         f"{path.names[0]} ({reach:.3g} m from the anchor); allowed >= "
-                         f"{reach:.3g} m")
+    # the cable ends at the attachment point, |attach_x| from the robot centre: it must reach
+    # every waypoint with the robot facing either way
+    need = dist + abs(tc.attach_x)
+    k = int(np.argmax(need))
+    if sc.tether != "none" and length < need[k]:
+        raise ValueError(f"tether.length={length!r} m does not reach waypoint {path.names[k]} "
+                         f"({dist[k]:.3g} m from the anchor, plus {abs(tc.attach_x):g} m to the "
+                         f"attachment point); allowed >= {need[k]:.3g} m")
     task = CoverageTask(path, trajectory, task_cfg, sc.reference, sc.zeta)
     m = task_cfg.panel_margin
     d0 = wps[1] - wps[0]

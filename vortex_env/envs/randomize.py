@@ -19,6 +19,8 @@ def sample_physics(cfg: PhysicsConfig, r: RandomizationConfig, rng: np.random.Ge
     k_mu, k_m = scale(r.mu), scale(r.mass)
     robot = replace(cfg.robot, mu_static=cfg.robot.mu_static * k_mu,
                     mu_kinetic=cfg.robot.mu_kinetic * k_mu, mass=cfg.robot.mass * k_m,
+                    # its parts scale with it (else a light draw breaks edf_mass < mass)
+                    edf_mass=cfg.robot.edf_mass * k_m, wheel_mass=cfg.robot.wheel_mass * k_m,
                     servo_tau=cfg.robot.servo_tau * scale(r.servo_tau))
     edf = replace(cfg.edf, f_max=cfg.edf.f_max * scale(r.f_max), tau=cfg.edf.tau * scale(r.edf_tau))
     tether = replace(cfg.tether, mass_per_length=cfg.tether.mass_per_length * scale(r.tether_mass))

@@ -52,12 +52,14 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
     pa = prev_action.tolist() if isinstance(prev_action, np.ndarray) else prev_action
     n = len(a)
     # min(x, 1.0) written out below: the same result, NaN included, without the builtin
+    # "not e <= 1": min(e, 1) that also maps a NaN (a numerical end) to the worst value
     e = tracking_error / cfg.tracking_scale
-    tracking = 1.0 - (1.0 if e > 1.0 else e)
+    tracking = 1.0 - (e if e <= 1.0 else 1.0)
     if scan:
-        heading = -abs(heading_error) / (0.5 * math.pi)
+        h = abs(heading_error) / (0.5 * math.pi)
+        heading = -(h if h <= 1.0 else 1.0)
         e = cross_track_error / cfg.cross_track_scale
-        cross = -(1.0 if e > 1.0 else e)
+        cross = -(e if e <= 1.0 else 1.0)
     else:
         heading = cross = 0.0
     if n == 2:  # the sums of lists as below, without building them in comprehensions

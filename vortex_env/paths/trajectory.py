@@ -26,6 +26,9 @@ LABEL_PAUSE = "pause"
 KIND_PAUSE = "pause"
 
 
+#: most points a trajectory may have (10 M: 2.3 days of reference at the 20 ms control step) [-]
+MAX_POINTS = 10_000_000
+
 @dataclass(frozen=True, eq=False)
 class Trajectory:
     """A reference trajectory, one point per control period ``ts``.
@@ -119,7 +122,14 @@ def build_trajectory(
     ratio = length / step
     whole = np.round(ratio)
     near = np.abs(ratio - whole) <= MULTIPLE_RTOL * np.maximum(1.0, ratio)
-    n_steps = np.where(near, whole, np.ceil(ratio)).astype(np.int64)
+    total = (float(np.sum(np.maximum(np.where(near, whole, np.ceil(ratio)), 1)))
+             + repeats * float(pauses.sum()))
+    if not total <= MAX_POINTS:  # also catches inf / NaN from extreme speeds and steps
+        raise ValueError(f"the trajectory would have {total:.3g} points (ts={ts!r} s, "
+                         f"v_scan={v_scan!r}, v_transit={v_transit!r} m/s, pause={pause!r} s); "
+                         f"allowed <= {MAX_POINTS:.0e}: a larger ts or speed, or a shorter pause")
+    # at least one step per segment (one shorter than a step is covered in one)
+    n_steps = np.maximum(np.where(near, whole, np.ceil(ratio)), 1).astype(np.int64)
 
     seg = np.repeat(np.arange(n_seg), n_steps)
     first = np.cumsum(n_steps) - n_steps
