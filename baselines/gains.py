@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
+import numpy as np
+
 from vortex_env.config import check_choice, check_range, replace
 
 DIRECTION_MODES = ("paper", "hysteresis", "segment", "forward_only")
@@ -75,8 +77,10 @@ class ControllerConfig:
                 raise ValueError(f"{name}={getattr(self, name)!r} must be a LoopGains")
         for name in ("los_guidance", "reset_integrator_at_pause", "velocity_feedforward",
                      "heading_rate_from_gyro", "gain_scheduling"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name}={getattr(self, name)!r} must be True or False")
+            value = getattr(self, name)
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError(f"{name}={value!r} must be True or False")
+            object.__setattr__(self, name, bool(value))  # numpy's bool stored as Python's
 
     @classmethod
     def paper(cls, **changes) -> ControllerConfig:

@@ -79,7 +79,10 @@ class PursuitPolicy:
 
     def __init__(self, env: Any = None, config: PursuitConfig | None = None) -> None:
         self.adhesion_agent = physics_of(env)[1]
-        self.config = config or PursuitConfig()
+        if config is not None and not isinstance(config, PursuitConfig):
+            raise ValueError(f"config={config!r} must be a baselines.PursuitConfig (or None: "
+                             "the defaults)")
+        self.config = config if config is not None else PursuitConfig()
 
     def reset(self) -> None:
         """Nothing to forget: the controller has no state."""

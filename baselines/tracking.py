@@ -201,8 +201,9 @@ class PIDPolicy:
                  adhesion_agent: bool | None = None) -> None:
         physics, agent = physics_of(env)
         self.physics = physics
-        if adhesion_agent is not None and not isinstance(adhesion_agent, bool):
+        if adhesion_agent is not None and not isinstance(adhesion_agent, (bool, np.bool_)):
             raise ValueError(f"adhesion_agent={adhesion_agent!r} must be True, False or None")
+        adhesion_agent = None if adhesion_agent is None else bool(adhesion_agent)
         self.adhesion_agent = agent if adhesion_agent is None else adhesion_agent
         if config is None:
             from baselines.tuned import TUNED

@@ -134,6 +134,8 @@ def evaluate(policy_name: str, make_policy, scenario: str, episodes: int, seed: 
 
     ``make_policy(env)`` builds the policy for the env.
     """
+    if "scenario" in (env_kwargs or {}):
+        raise ValueError("--env scenario=...: give the preset with --scenario instead")
     env = make_env(scenario, **(env_kwargs or {}))
     policy = make_policy(env)
     records, traces = [], []

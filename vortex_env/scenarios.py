@@ -147,6 +147,9 @@ def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | 
     """
     if isinstance(name, ScenarioConfig):
         base = name
+    elif not isinstance(name, str):
+        raise ValueError(f"scenario={name!r} must be a preset name or a ScenarioConfig; presets: "
+                         f"{list(SCENARIOS)}")
     elif name in SCENARIOS:
         base = SCENARIOS[name]
     else:
@@ -162,7 +165,7 @@ def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | 
     data.update(overrides)
     if isinstance(data.get("area_origin"), list):
         data["area_origin"] = tuple(data["area_origin"])
-    if "obstacles" in overrides and overrides["obstacles"] is not None:
+    if isinstance(overrides.get("obstacles"), (list, tuple)):  # else ScenarioConfig says why
         data["obstacles"] = tuple(dict(o) if isinstance(o, Mapping) else o
                                   for o in overrides["obstacles"])
     return ScenarioConfig(**data)

@@ -179,3 +179,13 @@ def test_a_non_finite_observation_is_refused_and_changes_nothing():
     with pytest.raises(ValueError, match=rf"non-finite entries \(indices \[{O.SPEED}\]\)"):
         pol.predict(bad)  # a NaN in the integrators would have stayed there for good
     assert np.array_equal(pol.predict(ob)[0], fresh)
+
+
+def test_numpy_bools_are_switches_and_pursuit_checks_its_config():
+    from baselines import PursuitPolicy
+
+    cfg = ControllerConfig(los_guidance=np.False_)
+    assert cfg.los_guidance is False
+    assert PIDPolicy(PhysicsConfig(), adhesion_agent=np.True_).adhesion_agent is True
+    with pytest.raises(ValueError, match="config='x' must be a baselines.PursuitConfig"):
+        PursuitPolicy(None, config="x")

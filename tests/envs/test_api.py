@@ -218,3 +218,11 @@ def test_randomized_mass_keeps_the_robot_valid():
     for seed in range(60):  # a light draw used to break edf_mass < mass in some resets
         _, info = env.reset(seed=seed)
         assert 0.1 * 2.21 <= info["randomized"]["mass"] <= 1.9 * 2.21
+
+
+def test_wrong_types_of_make_arguments_are_named():
+    for kw, match in (({"scenario": ["wall-pulse"]}, "scenario=.* must be a preset name"),
+                      ({"obstacles": 5}, "obstacles=5 must be a sequence of dicts"),
+                      ({"path_kind": "zigzag"}, "path_kind='zigzag'; choose one of")):
+        with pytest.raises(ValueError, match=match):
+            vortex_env.envs.VortexClimbEnv(**kw)

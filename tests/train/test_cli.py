@@ -263,7 +263,9 @@ def test_evaluation_arguments_are_checked_before_any_episode(tmp_path, capsys):
     afile.write_text("")
     for argv, text in ((["compare", "--policies", "pid", str(tmp_path / "nope.zip")],
                         "nope.zip'"),
-                       (["evaluate", "--policy", "pid", "--out", str(afile)], "is a file")):
+                       (["evaluate", "--policy", "pid", "--out", str(afile)], "is a file"),
+                       (["evaluate", "--policy", "pid", "--env", "scenario=wall-pulse"],
+                        "give the preset with --scenario")):
         with pytest.raises(SystemExit):
             main(argv + ["--episodes", "1"])
         err = capsys.readouterr().err

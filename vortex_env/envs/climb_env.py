@@ -166,6 +166,8 @@ class VortexClimbEnv(gym.Env):
         self.task_cfg = as_config(TaskConfig, task)
         self.reward_cfg = as_config(RewardConfig, reward)
         self.randomization_cfg = as_config(RandomizationConfig, randomization)
+        if path_kind not in DEFAULT_SCENARIO:
+            raise ValueError(f"path_kind={path_kind!r}; choose one of {list(DEFAULT_SCENARIO)}")
         name = scenario if scenario is not None else DEFAULT_SCENARIO[path_kind]
         self.scenario = resolve_scenario(name, overrides, also_valid=ENV_KEYWORDS)
         self._make_overrides = dict(overrides)  # kept when reset options switch the preset
