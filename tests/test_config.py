@@ -86,3 +86,22 @@ def test_files_load_with_the_same_validation(tmp_path):
     txt.write_text("robot: {}")
     with pytest.raises(ValueError, match="suffix"):
         PhysicsConfig.from_file(txt)
+
+
+def test_nested_config_types_are_named():
+    import gymnasium as gym
+
+    from vortex_env.config import AdhesionControlConfig, PhysicsConfig, RobotConfig
+
+    for kw, match in (({"physics": {"robot": 5}}, "robot"),
+                      ({"physics": {"tether": {"anchor": ("a", "b")}}}, "tether.anchor entry"),
+                      ({"physics": {"tether": {"anchor": {"x": 1}}}}, "tether.anchor=.* pair"),
+                      ({"physics": {"tether": {"anchor": 5}}}, "tether.anchor=5 must be")):
+        with pytest.raises(ValueError, match=match):
+            gym.make("vortex_env:VortexSawtooth-v0", **kw)
+    with pytest.raises(ValueError, match=r"physics.sim=.* must be a SimConfig"):
+        PhysicsConfig(sim=RobotConfig())
+    with pytest.raises(ValueError, match="feedforward='false' must be true or false"):
+        AdhesionControlConfig(feedforward="false")
+    sc = gym.make("vortex_env:VortexSawtooth-v0", area_origin=np.array([0, 0])).unwrapped.scenario
+    assert sc.area_origin == (0.0, 0.0) and hash(sc)  # stored as a tuple of floats

@@ -24,16 +24,18 @@ PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
 EVAL_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 
 
-def _at_least(name: str, lo: int):
-    """An argparse type: an integer >= ``lo``, else an error naming the flag and the range."""
+def _at_least(name: str, lo: int, hi: int | None = None):
+    """An argparse type: an integer >= ``lo`` (and <= ``hi``), else an error naming the flag and
+    the range."""
 
     def parse(text: str) -> int:
         try:
             v = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if v < lo:
-            raise argparse.ArgumentTypeError(f"{name}={v} is out of range; allowed >= {lo}")
+        if v < lo or (hi is not None and v > hi):
+            allowed = f">= {lo}" if hi is None else f"[{lo}, {hi}]"
+            raise argparse.ArgumentTypeError(f"{name}={v} is out of range; allowed {allowed}")
         return v
 
     return parse
@@ -88,7 +90,8 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
     p.add_argument("--video", metavar="DIR", help="record the first episode as MP4 here")
     p.add_argument("--render", action="store_true",
                    help="watch the episodes in a pygame window (render_mode='human', real time)")
-    p.add_argument("--dpi", type=_positive("--dpi"), default=100, help="figure resolution")
+    p.add_argument("--dpi", type=_at_least("--dpi", 10, 1000), default=100,
+                   help="figure resolution")
 
 
 def build_parser() -> argparse.ArgumentParser:

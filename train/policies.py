@@ -79,9 +79,23 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     path = Path(spec)
     if spec in BUILTIN_POLICIES or not path.is_file():
         return {}
-    record_path = sidecars(path)[1]
-    record = json.loads(record_path.read_text()) if record_path.is_file() else {}
-    return dict(record.get("env_kwargs") or {})
+    return dict(read_record(sidecars(path)[1]).get("env_kwargs") or {})
+
+
+def read_record(path: Path) -> dict[str, Any]:
+    """A model's run record (``{}`` if there is none); a ``ValueError`` naming the file if it
+    is not a JSON object with a mapping ``env_kwargs`` and a numeric ``residual_scale``."""
+    if not path.is_file():
+        return {}
+    try:
+        record = json.loads(path.read_text())
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise ValueError(f"run record {str(path)!r} is not valid JSON: {exc}") from exc
+    if not isinstance(record, dict) or not isinstance(record.get("env_kwargs") or {}, dict) \
+            or not isinstance(record.get("residual_scale", RESIDUAL_SCALE), (int, float)):
+        raise ValueError(f"run record {str(path)!r}: expected an object with a mapping "
+                         "'env_kwargs' and a number 'residual_scale'")
+    return record
 
 
 def load_model(path: str | Path, env: Any) -> LearnedPolicy:
@@ -93,7 +107,7 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
         raise ValueError(f"--policy {str(path)!r}: no such model file "
                          f"(or one of {', '.join(BUILTIN_POLICIES)})")
     norm_path, record_path = sidecars(path)
-    record = json.loads(record_path.read_text()) if record_path.is_file() else {}
+    record = read_record(record_path)
     algo = record.get("algo") or ("sac" if "sac" in path.name else "ppo")
     residual = record.get("residual", "residual" in path.name)
     cls = SAC if algo == "sac" else PPO
@@ -111,8 +125,12 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     obs_rms = clip = None
     if norm_path.is_file():
         with norm_path.open("rb") as f:
-            vn = pickle.load(f)
-        obs_rms, clip = vn.obs_rms, vn.clip_obs
+            try:
+                vn = pickle.load(f)
+                obs_rms, clip = vn.obs_rms, vn.clip_obs
+            except Exception as exc:  # any unpickling failure: not usable statistics
+                raise ValueError(f"cannot read the normalisation statistics "
+                                 f"{str(norm_path)!r}: {exc}") from exc
     composer = (ResidualComposer(PIDPolicy(env), record.get("residual_scale", RESIDUAL_SCALE))
                 if residual else None)
     return LearnedPolicy(model, obs_rms, clip if clip is not None else 10.0, residual=composer)

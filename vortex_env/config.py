@@ -106,7 +106,10 @@ def load_file(path: str | Path) -> dict[str, Any]:
     if path.suffix in (".yaml", ".yml"):
         import yaml
 
-        data = yaml.safe_load(text)
+        try:
+            data = yaml.safe_load(text)
+        except yaml.YAMLError as exc:  # a !!python tag, bad syntax: not plain values
+            raise ValueError(f"config file {str(path)!r}: not plain YAML values: {exc}") from exc
     elif path.suffix == ".json":
         data = json.loads(text)
     else:
@@ -212,6 +215,9 @@ class AdhesionControlConfig:
     feedforward: bool = True  # add the steady-state throttle of F_ref to the PI output
 
     def __post_init__(self) -> None:
+        if not isinstance(self.feedforward, bool):
+            raise ValueError(f"adhesion_control.feedforward={self.feedforward!r} must be true "
+                             "or false")
         check_range("adhesion_control.kp", self.kp, 0, 1)
         check_range("adhesion_control.ki", self.ki, 0, 10)
 
@@ -288,8 +294,14 @@ class TetherConfig:
     chain_radius: float = 0.005  # chain model: link collision radius = cable radius [m] (assumed)
 
     def __post_init__(self) -> None:
-        if self.anchor is not None and len(self.anchor) != 2:
-            raise ValueError(f"tether.anchor={self.anchor!r} must be an (x, y) pair [m]")
+        if self.anchor is not None:
+            if isinstance(self.anchor, (str, bytes, Mapping)) or not hasattr(self.anchor,
+                                                                            "__len__") \
+                    or len(self.anchor) != 2:
+                raise ValueError(f"tether.anchor={self.anchor!r} must be an (x, y) pair [m]")
+            for v in self.anchor:
+                check_range("tether.anchor entry", v, -1e4, 1e4)  # [m]
+            object.__setattr__(self, "anchor", tuple(float(v) for v in self.anchor))
         check_range("tether.anchor_margin", self.anchor_margin, 0, 100)
         if self.length is not None:
             check_range("tether.length", self.length, 0, 1000, lo_open=True)
@@ -369,6 +381,13 @@ class PhysicsConfig:
     sensors: SensorConfig = field(default_factory=SensorConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     tether: TetherConfig = field(default_factory=TetherConfig)
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value, kind = getattr(self, f.name), f.default_factory
+            if not isinstance(value, kind):
+                raise ValueError(f"physics.{f.name}={value!r:.60} must be a {kind.__name__} "
+                                 "(or a mapping of its fields)")
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any] | None) -> PhysicsConfig:

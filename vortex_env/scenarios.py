@@ -59,10 +59,12 @@ class ScenarioConfig:
         check_range("area_length", self.area_length, 0.0, 1000.0, lo_open=True)
         check_range("area_width", self.area_width, 0.0, 1000.0, lo_open=True)
         check_range("zeta", self.zeta, MIN_ZETA, self.area_width)
-        if len(self.area_origin) != 2:
+        if isinstance(self.area_origin, (str, bytes)) or not hasattr(self.area_origin, "__len__") \
+                or len(self.area_origin) != 2:
             raise ValueError(f"area_origin={self.area_origin!r} must be an (x, y) pair [m]")
         for v in self.area_origin:
             check_range("area_origin", v, -1e4, 1e4)
+        object.__setattr__(self, "area_origin", tuple(float(v) for v in self.area_origin))
         check_range("area_yaw_deg", self.area_yaw_deg, -1e6, 1e6)
         check_range("p_offset", self.p_offset, 0.0, 100.0)
         check_range("s_offset", self.s_offset, 0.0, 100.0)

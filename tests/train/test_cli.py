@@ -280,3 +280,23 @@ def test_a_run_that_fails_while_setting_up_leaves_no_folder(tmp_path, tiny_hp, c
             main(argv)
         assert not (tmp_path / "eu").exists()
     assert "exists" not in capsys.readouterr().err
+
+
+def test_corrupt_sidecar_files_are_named(tmp_path, tiny_hp, capsys):
+    import shutil
+
+    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
+          "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
+          "--scenario", "paper-sawtooth-ceiling"])
+    env = make_env("paper-sawtooth-ceiling")
+    for suffix, text, match in ((".json", "{not json", "run record .* is not valid JSON"),
+                                (".json", '{"env_kwargs": "x"}', "expected an object"),
+                                (".vecnormalize.pkl", "garbage", "cannot read the normalis")):
+        model = tmp_path / f"m{len(suffix)}{len(text)}.zip"
+        shutil.copy(tmp_path / "run" / "model.zip", model)
+        model.with_suffix("").with_name(model.stem + suffix).write_text(text)
+        with pytest.raises(ValueError, match=match):
+            load_model(model, env)
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--policy", "pid", "--dpi", "100000"])
+    assert "--dpi=100000 is out of range; allowed [10, 1000]" in capsys.readouterr().err
