@@ -220,3 +220,16 @@ def test_tiny_sweep_on_local_ray(tmp_path, capsys):
     assert again["executed"] == 0 and again["done_before"] == 5
     assert {p: p.stat().st_mtime_ns for p in (out / "cells").glob("*.json")} == cells
     assert "all 5 cells are done" in capsys.readouterr().err
+
+
+def test_negative_seeds_and_cpus_are_refused_up_front():
+    from train.sweep.grid import _seeds
+
+    with pytest.raises(ValueError, match=r"start=-5 must be an integer >= 0"):
+        _seeds({"start": -5, "count": 1}, "seeds")
+    with pytest.raises(ValueError, match="seed -1 must be an integer >= 0"):
+        _seeds([0, -1], "seeds")
+    from train.sweep import _positive_int
+
+    with pytest.raises(Exception, match=r"--num-cpus=-1 is out of range; allowed >= 1"):
+        _positive_int("-1")

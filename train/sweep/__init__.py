@@ -60,6 +60,18 @@ from train.sweep.report import (  # noqa: F401
 )
 from train.sweep.run import init_ray, run_sweep, train_trial  # noqa: F401
 
+
+def _positive_int(text: str) -> int:
+    """``--num-cpus``: an integer >= 1, else an error naming the flag (before Ray starts)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--num-cpus must be an integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"--num-cpus={v} is out of range; allowed >= 1")
+    return v
+
+
 # ====================================================================== command line
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -70,7 +82,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                                  "runs/sweeps/<name>)")
     p.add_argument("--address", help="Ray cluster to join, e.g. HEAD:6379 or auto "
                                      "(default: $RAY_ADDRESS, else a local instance)")
-    p.add_argument("--num-cpus", type=int, default=None,
+    p.add_argument("--num-cpus", type=_positive_int, default=None,
                    help="CPUs of the local instance (default: all)")
     p.add_argument("--learned", choices=LEARNED_MODES, default=None,
                    help="model: evaluate the grid's model files; train: train them with the "

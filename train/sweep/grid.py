@@ -123,15 +123,15 @@ def _seeds(value: Any, where: str) -> list[int]:
     if isinstance(value, Mapping):
         _check_keys(value, ("start", "count"), f"{where} key")
         start, count = value.get("start", 0), value.get("count")
-        if not isinstance(start, int) or isinstance(start, bool):
-            raise ValueError(f"{where}.start={start!r} must be an integer")
+        if not isinstance(start, int) or isinstance(start, bool) or start < 0:
+            raise ValueError(f"{where}.start={start!r} must be an integer >= 0")
         if not isinstance(count, int) or isinstance(count, bool) or count < 1:
             raise ValueError(f"{where}.count={count!r} must be an integer >= 1")
         return list(range(start, start + count))
     seeds = _as_list(value, where)
     for s in seeds:
-        if not isinstance(s, int) or isinstance(s, bool):
-            raise ValueError(f"{where}: seed {s!r} must be an integer")
+        if not isinstance(s, int) or isinstance(s, bool) or s < 0:
+            raise ValueError(f"{where}: seed {s!r} must be an integer >= 0")
     if len(set(seeds)) != len(seeds):
         raise ValueError(f"{where}: repeated seeds in {seeds}")
     return seeds
