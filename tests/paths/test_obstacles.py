@@ -61,3 +61,11 @@ def test_obstacles_must_be_a_sequence():
     with pytest.raises(ValueError, match="sequence"):
         parse_obstacles({"type": "circle", "center": (0, 0), "radius": 1})
     assert parse_obstacles(None) == ()
+
+
+def test_a_small_polygon_far_from_the_origin_has_its_area():
+    from vortex_env.paths.obstacles import parse_obstacle
+
+    tri = [(1e8, 1e8), (1e8 + 1.0, 1e8), (1e8, 1e8 + 1.0)]  # 0.5 m^2 at 100,000 km
+    shape = parse_obstacle({"type": "polygon", "points": tri})
+    assert shape.distance(np.array([[1e8 + 0.2, 1e8 + 0.2]]))[0] <= 0.0  # inside it

@@ -203,7 +203,8 @@ def parse_obstacle(spec: Mapping[str, Any], index: int = 0) -> Shape:
     pts = _vector(f"{where}.points", spec["points"], n=-1)
     if pts.shape[0] < 3:
         raise ValueError(f"{where}.points has {pts.shape[0]} vertices; allowed >= 3")
-    area = 0.5 * float(np.sum(_cross(pts, np.roll(pts, -1, axis=0))))
+    rel = pts - pts[0]  # the shoelace sum about a vertex: exact far from the origin too
+    area = 0.5 * float(np.sum(_cross(rel, np.roll(rel, -1, axis=0))))
     if area == 0.0:
         raise ValueError(f"{where}.points enclose no area")
     crossing = _self_intersection(pts)
