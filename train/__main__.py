@@ -195,8 +195,6 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
         if spec not in BUILTIN_POLICIES and not Path(spec).is_file():
             raise ValueError(f"--policy {spec!r}: no such model file (or one of "
                              f"{', '.join(BUILTIN_POLICIES)})")
-    if "scenario" in dict(a.env):
-        raise ValueError("--env scenario=...: give the preset with --scenario instead")
     for flag, folder in (("--out", a.out), ("--plot", a.plot), ("--video", a.video)):
         if folder and Path(folder).exists() and not Path(folder).is_dir():
             raise ValueError(f"{flag} {folder!r} is a file; give a folder")

@@ -122,14 +122,14 @@ def build_trajectory(
     ratio = length / step
     whole = np.round(ratio)
     near = np.abs(ratio - whole) <= MULTIPLE_RTOL * np.maximum(1.0, ratio)
-    total = (float(np.sum(np.maximum(np.where(near, whole, np.ceil(ratio)), 1)))
-             + repeats * float(pauses.sum()))
+    # at least one step per segment (one shorter than a step is covered in one)
+    steps_f = np.maximum(np.where(near, whole, np.ceil(ratio)), 1)
+    total = float(np.sum(steps_f)) + repeats * float(pauses.sum())
     if not total <= MAX_POINTS:  # also catches inf / NaN from extreme speeds and steps
         raise ValueError(f"the trajectory would have {total:.3g} points (ts={ts!r} s, "
                          f"v_scan={v_scan!r}, v_transit={v_transit!r} m/s, pause={pause!r} s); "
                          f"allowed <= {MAX_POINTS:.0e}: a larger ts or speed, or a shorter pause")
-    # at least one step per segment (one shorter than a step is covered in one)
-    n_steps = np.maximum(np.where(near, whole, np.ceil(ratio)), 1).astype(np.int64)
+    n_steps = steps_f.astype(np.int64)
 
     seg = np.repeat(np.arange(n_seg), n_steps)
     first = np.cumsum(n_steps) - n_steps
