@@ -21,6 +21,19 @@ from train.policies import BUILTIN_POLICIES
 from vortex_env.scenarios import SCENARIOS
 
 PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
+
+
+class HELP_FORMAT(argparse.HelpFormatter):  # noqa: N801  (used as a formatter_class constant)
+    """Help that shows each option's default, unless it is empty (None, False, []) or the help
+    text already says it."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        empty = default is None or default is False or default == [] or default is argparse.SUPPRESS
+        if empty or "default" in text or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)"
 EVAL_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 
 
@@ -95,20 +108,27 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m train", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m train", description=__doc__.splitlines()[0],
+                                formatter_class=HELP_FORMAT)
     p.add_argument("--quick", action="store_true", help="the whole pipeline in about a minute")
     p.add_argument("--timesteps", type=_positive("--timesteps"), default=None,
-                   help="training budget of the main job")
+                   help="training budget of the main job (default: 2,500,000 steps; with "
+                        "--quick 4,096)")
     p.add_argument("--out", default="runs/main", help="folder of the main job's outputs")
     sub = p.add_subparsers(dest="command")
 
-    t = sub.add_parser("train", help="train one policy")
-    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default="ppo")
-    t.add_argument("--timesteps", type=_positive("--timesteps"), default=200_000)
+    t = sub.add_parser("train", help="train one policy",
+                                   formatter_class=HELP_FORMAT)
+    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default="ppo",
+                   help="residual: PPO on a bounded correction of the PID's action")
+    t.add_argument("--timesteps", type=_positive("--timesteps"), default=200_000,
+                   help="environment steps to train for")
     t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(EVAL_MIX), help="training mix")
-    t.add_argument("--n-envs", type=_positive("--n-envs"), default=None)
-    t.add_argument("--seed", type=_at_least("--seed", 0), default=0)
+    t.add_argument("--n-envs", type=_positive("--n-envs"), default=None,
+                   help="parallel training envs (None: the hyperparameter file's n_envs)")
+    t.add_argument("--seed", type=_at_least("--seed", 0), default=0,
+                   help="seed of the model and of the training envs")
     t.add_argument("--hyperparams", metavar="FILE", help="YAML hyperparameters")
     t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
     t.add_argument("--init-from", metavar="MODEL",
@@ -123,39 +143,48 @@ def build_parser() -> argparse.ArgumentParser:
                    help="steps between periodic evaluations (0: none)")
     t.add_argument("--checkpoint-freq", type=_at_least("--checkpoint-freq", 0), default=20_000,
                    help="steps between checkpoints (0: none)")
-    t.add_argument("--tensorboard", action="store_true")
+    t.add_argument("--tensorboard", action="store_true",
+                   help="TensorBoard logs in the run folder (needs tensorboard)")
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
-    m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)")
+    m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
+                                   formatter_class=HELP_FORMAT)
     m.add_argument("--expert", default="pursuit", help=f"{_NAMED} or a model .zip")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=["wall-pulse"], help="presets drawn at every reset")
     m.add_argument("--rounds", type=_at_least("--rounds", 0), default=8,
                    help="DAgger rounds after the expert's own")
-    m.add_argument("--expert-episodes", type=_positive("--expert-episodes"), default=8)
+    m.add_argument("--expert-episodes", type=_positive("--expert-episodes"), default=8,
+                   help="the expert's own episodes (round 0)")
     m.add_argument("--episodes", type=_positive("--episodes"), default=6,
                    help="the network's episodes per round")
-    m.add_argument("--epochs-first", type=_positive("--epochs-first"), default=200)
-    m.add_argument("--epochs", type=_positive("--epochs"), default=40)
-    m.add_argument("--net-arch", type=_positive("--net-arch"), nargs="+", default=[256, 256])
-    m.add_argument("--seed", type=_at_least("--seed", 0), default=0)
+    m.add_argument("--epochs-first", type=_positive("--epochs-first"), default=200,
+                   help="fitting epochs on the expert's data")
+    m.add_argument("--epochs", type=_positive("--epochs"), default=40,
+                   help="fitting epochs per later round")
+    m.add_argument("--net-arch", type=_positive("--net-arch"), nargs="+", default=[256, 256],
+                   help="hidden layer widths of the network")
+    m.add_argument("--seed", type=_at_least("--seed", 0), default=0, help="first seed")
     m.add_argument("--hyperparams", metavar="FILE", help="PPO YAML of the model built")
     m.add_argument("--out", default="runs", help="parent folder of run folders")
     m.add_argument("--name", help="run folder name")
     m.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
                    metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. adhesion=agent")
 
-    e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes")
+    e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes",
+                                   formatter_class=HELP_FORMAT)
     e.add_argument("--policy", required=True, help=f"{_NAMED} or a model .zip")
     _add_eval_args(e, many=False)
 
-    c = sub.add_parser("compare", help="several policies on the same seeds, one table")
+    c = sub.add_parser("compare", help="several policies on the same seeds, one table",
+                                   formatter_class=HELP_FORMAT)
     c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments
 
-    add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray"))
+    add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray",
+                                   formatter_class=HELP_FORMAT))
     return p
 
 
@@ -198,6 +227,13 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     for flag, folder in (("--out", a.out), ("--plot", a.plot), ("--video", a.video)):
         if folder and Path(folder).exists() and not Path(folder).is_dir():
             raise ValueError(f"{flag} {folder!r} is a file; give a folder")
+    if a.video:
+        from train.video import require_moviepy
+
+        try:
+            require_moviepy()
+        except ImportError as exc:
+            raise ValueError(f"--video: {exc}") from None
     records, all_traces = [], {}
     named = policy_names(policies)
     for spec, (name, factory) in zip(policies, named):
@@ -238,8 +274,9 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
         for sc in a.scenarios:
             print(f"video: {record_video(factory, sc, a.seed, a.video, env_kwargs)}",
                   file=sys.stderr)
-    print(f"\nwrote {path}" + ("" if ok or not paper_tables else "  (some rows not met)"),
-          file=sys.stderr)
+    note = ("  (some rows not met; 'NO (known)': a documented deviation, see docs/REPRODUCTION.md)"
+            if paper_tables and not ok else "")
+    print(f"\nwrote {path}{note}", file=sys.stderr)
     return records
 
 

@@ -40,7 +40,8 @@ PAPER_ROWS: dict[str, list[tuple[str, str, str, str, Check | None]]] = {
         ("mean F_ref [N]", "mean_adhesion_ref_N", "≈ 36", "36 ± 2", _within(36.0, 2.0)),
         ("|e_F| 95th pct after 5 s [N]", "p95_abs_force_error_N", "≈ ±1", "<= 1", _le(1.0)),
         ("mean throttle [-]", "mean_throttle", "≈ 0.64", "0.64 ± 0.04", _within(0.64, 0.04)),
-        ("first throttle peak [-]", "first_peak_throttle", "≈ 0.70", "> mean", None),
+        ("first throttle peak [-]", "first_peak_throttle", "≈ 0.70", "0.70 ± 0.03",
+         _within(0.70, 0.03)),
         ("completed [-]", "success", "yes", "all", lambda v: v >= 1.0),
     ],
     "paper-pulse-floor": [
@@ -53,6 +54,15 @@ PAPER_ROWS: dict[str, list[tuple[str, str, str, str, Check | None]]] = {
          "<= 0.1", _le(0.1)),
         ("completed [-]", "success", "yes", "all", lambda v: v >= 1.0),
     ],
+}
+
+#: rows the shipped PID is known not to meet, and why (docs/REPRODUCTION.md): their verdict
+#: reads "NO (known)", so that a new failure stands out from the documented ones
+KNOWN_DEVIATIONS: dict[str, str] = {
+    "max_tracking_error_mm": "the PID keeps p_ref lag_set (2 cm) ahead; on the pulse p_ref runs "
+                             "on during the in-place corner turns",
+    "first_peak_throttle": "episodes start with the fan at its steady state: no start-up "
+                           "overshoot",
 }
 
 #: comparison columns: (header, metric, format)
@@ -82,7 +92,8 @@ def worst(key: str, vals: np.ndarray) -> float:
 
 
 def paper_table(scenario: str, records: Sequence[dict], policy: str = "") -> tuple[str, bool]:
-    """Markdown table of the paper's figures beside the simulated mean and worst; all ok?"""
+    """Markdown table of the paper's figures beside the simulated mean and worst; all ok?
+    A row of :data:`KNOWN_DEVIATIONS` that fails reads "NO (known)" (and still counts)."""
     rows = PAPER_ROWS.get(scenario)
     if not rows:
         return "", True
@@ -93,22 +104,17 @@ def paper_table(scenario: str, records: Sequence[dict], policy: str = "") -> tup
     for label, key, paper, req, check in rows:
         vals = _values(records, key)
         mean = float(np.nanmean(vals)) if np.isfinite(vals).any() else math.nan
-        if key == "first_peak_throttle":
-            mean_thr = _values(records, "mean_throttle")
-            ok = bool(np.all(vals > mean_thr))
-            w = float(np.nanmin(vals - mean_thr))
-            worst_txt = f"peak − mean ≥ {w:.3f}"
+        if key in ("mean_speed_scan_mps", "mean_throttle", "mean_adhesion_ref_N",
+                   "first_peak_throttle") and check:
+            # the seed farthest from the mean over seeds
+            w = float(vals[np.nanargmax(np.abs(vals - np.nanmean(vals)))])
         else:
-            if key in ("mean_speed_scan_mps", "mean_throttle", "mean_adhesion_ref_N") and check:
-                # the seed farthest from the mean over seeds
-                w = float(vals[np.nanargmax(np.abs(vals - np.nanmean(vals)))])
-            else:
-                w = worst(key, vals)
-            ok = bool(all(check(v) for v in vals)) if check else True
-            worst_txt = f"{w:.3f}"
+            w = worst(key, vals)
+        ok = bool(all(check(v) for v in vals)) if check else True
+        worst_txt = f"{w:.3f}"
         all_ok &= ok
-        verdict = "—" if check is None and key != "first_peak_throttle" else (
-            "yes" if ok else "NO")
+        verdict = "—" if check is None else "yes" if ok else (
+            "NO (known)" if key in KNOWN_DEVIATIONS else "NO")
         lines.append(f"| {label} | {paper} | {req} | {mean:.3f} | {worst_txt} | {verdict} |")
     return "\n".join(lines), all_ok
 

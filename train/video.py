@@ -39,7 +39,7 @@ def frame_stride(render_fps: float, fps: float = DEFAULT_FPS,
     return max(1, int(round(speedup * render_fps / fps)))
 
 
-def _require_moviepy():
+def require_moviepy():
     try:
         import moviepy  # noqa: F401  (gymnasium's RecordVideo needs it too)
         from moviepy.video.io.ffmpeg_writer import FFMPEG_VideoWriter
@@ -53,7 +53,7 @@ def _record_video_class():
     wrapper checks for moviepy when constructed)."""
     from gymnasium.wrappers import RecordVideo
 
-    writer_cls = _require_moviepy()
+    writer_cls = require_moviepy()
 
     class StridedRecordVideo(RecordVideo):
         """Records every ``stride``-th frame of the triggered episodes, streamed to the MP4."""
@@ -123,7 +123,7 @@ def record_video(factory: Callable[[Any], Any], scenario: str, seed: int, out_di
     """
     from train.evaluate import make_env, rollout
 
-    _require_moviepy()
+    require_moviepy()
     kwargs = dict(env_kwargs or {})
     kwargs.pop("render_mode", None)
     env = make_env(scenario, render_mode="rgb_array", **kwargs)

@@ -21,6 +21,8 @@ from vortex_env.envs.render.layout import SIZE, TRAIL_STEP_PX, TRAIL_WIDTH, C
 from vortex_env.envs.render.robot import draw_reference, draw_robot, draw_tether
 from vortex_env.envs.render.scene import build_background, build_path_layer
 
+#: SDL video drivers that draw off-screen: a "human" window on them is not visible
+HEADLESS_DRIVERS = ("offscreen", "dummy")
 
 class Renderer:
     """Draws the panel, path, coverage, p_ref, robot and tether of a ``VortexClimbEnv``."""
@@ -61,6 +63,12 @@ class Renderer:
             os.environ["SDL_VIDEODRIVER"] = "dummy"
             pg.display.init()
             self.window = pg.display.set_mode((SIZE, SIZE))
+        if pg.display.get_driver() in HEADLESS_DRIVERS and "SDL_VIDEODRIVER" not in os.environ:
+            # SDL fell back to drawing off-screen by itself (no X11/Wayland display): say so
+            warnings.warn(f"vortex_env render_mode='human': no display (SDL video driver "
+                          f"{pg.display.get_driver()!r}); the window is not visible. Use "
+                          "render_mode='rgb_array' (or --video) on a headless machine",
+                          RuntimeWarning, stacklevel=4)
         pg.display.set_caption("vortex_env")
         self.clock = pg.time.Clock()
 
