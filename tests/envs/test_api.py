@@ -1,5 +1,6 @@
 """The Gymnasium and stable-baselines3 contracts of both env ids."""
 
+import math
 import pickle
 import warnings
 
@@ -42,6 +43,73 @@ def test_spaces_and_info_keys(env_id):
     assert set(info["rewards"]) >= {"tracking", "heading", "coverage", "terminal"}
 
 
+def test_info_values_at_reset_and_after_ten_steps():
+    """paper-sawtooth-ceiling: area 0.6 x 0.1 m at (0, 0), zeta 0.05 m, so line 1 is y = 0.025;
+    A1'' = A1 - (P_offset + S_offset) = (0 - 0.15 - 0.30, 0.025) = (-0.45, 0.025), the next
+    waypoint A1' = (-0.15, 0.025) is straight ahead along +x: yaw 0 (SPEC §5, §7)."""
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    u = env.unwrapped
+    _, info = env.reset(seed=0)
+    np.testing.assert_allclose(u.path.waypoints[0], (-0.45, 0.025), atol=1e-12)
+    np.testing.assert_allclose(info["position"], (-0.45, 0.025), atol=1e-12)  # true state
+    assert info["yaw"] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_array_equal(info["reference"], u.trajectory.points[0])
+    np.testing.assert_allclose(info["reference"], (-0.45, 0.025), atol=1e-12)
+    # the robot sits on p_ref: no tracking, cross-track or heading error
+    assert info["tracking_error"] == pytest.approx(0.0, abs=1e-12)
+    assert info["cross_track_error"] == pytest.approx(0.0, abs=1e-12)
+    assert info["heading_error"] == 0.0
+    assert info["speed"] == 0.0 and info["coverage"] == 0.0
+    assert info["termination_reason"] is None
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        _, _, term, trunc, info = env.step(rng.uniform(-0.3, 0.3, 2).astype(np.float32))
+        assert not (term or trunc)
+    # "time" reference: one trajectory point per control step; points 1-50 are the 1 s pause
+    # at A1'' (T_p / T_s = 1 / 0.02 = 50 repeats)
+    np.testing.assert_array_equal(info["reference"], u.trajectory.points[10])
+    np.testing.assert_allclose(info["reference"], (-0.45, 0.025), atol=1e-12)
+    assert info["segment"] == "pause" and info["scan"] is False
+    assert info["tracking_error"] == pytest.approx(
+        math.hypot(*(info["position"] - info["reference"])), abs=1e-12)
+    assert info["tracking_error"] > 0.0  # the random wheels moved it off A1''
+    assert info["time"] == pytest.approx(10 * 0.02) and info["step"] == 10
+
+
+def test_info_tether_none_and_agent_throttle():
+    env = gym.make("vortex_env:VortexSawtooth-v0", tether="none")
+    _, info = env.reset(seed=0)
+    assert info["tether_force"] == 0.0
+    for _ in range(5):
+        _, _, _, _, info = env.step(np.array([0.3, 0.1], dtype=np.float32))
+        assert info["tether_force"] == 0.0  # no cable
+    # lumped, at rest on the ceiling: no in-plane gravity (sin 180 deg = 0) and no drag; the
+    # pull is the ceiling_sag = 0.3 m of 0.06 kg/m cable hanging off: 0.3 * 0.06 * 9.81 N
+    with_cable = gym.make("vortex_env:VortexSawtooth-v0")
+    assert with_cable.reset(seed=0)[1]["tether_force"] == pytest.approx(0.17658, abs=1e-9)
+    # the third action maps [-1, 1] linearly to throttle [0, 1]: T = (a + 1) / 2
+    env = gym.make("vortex_env:VortexSawtooth-v0", adhesion="agent")
+    env.reset(seed=0)
+    for a, throttle in ((0.0, 0.5), (0.5, 0.75), (-1.0, 0.0), (1.0, 1.0), (-0.2, 0.4)):
+        obs, _, _, _, info = env.step(np.array([0.0, 0.0, a], dtype=np.float32))
+        assert info["throttle"] == pytest.approx(throttle, abs=1e-7), a
+        assert obs[19] == pytest.approx(throttle, abs=1e-7), a  # obs 19: throttle applied
+
+
+def test_rotated_area_rotates_the_start():
+    """area_yaw_deg = 90: the area turns CCW about its origin (0, 0); A1'' (-0.45, 0.025)
+    goes to (-0.025, -0.45) = (x cos 90 - y sin 90, x sin 90 + y cos 90), and the first
+    segment, +x before, points along +y: yaw pi/2."""
+    env = gym.make("vortex_env:VortexSawtooth-v0", area_yaw_deg=90)
+    _, info = env.reset(seed=0)
+    np.testing.assert_allclose(env.unwrapped.path.waypoints[0], (-0.025, -0.45), atol=1e-12)
+    np.testing.assert_allclose(info["position"], (-0.025, -0.45), atol=1e-12)
+    assert info["yaw"] == pytest.approx(math.pi / 2, abs=1e-12)
+    np.testing.assert_allclose(info["reference"], (-0.025, -0.45), atol=1e-12)
+    # A1' = (-0.15, 0.025) rotated: (-0.025, -0.15)
+    np.testing.assert_allclose(env.unwrapped.path.waypoints[1], (-0.025, -0.15), atol=1e-12)
+
+
 def test_registration_defaults_to_the_paper_scenarios():
     saw = gym.make("vortex_env:VortexSawtooth-v0").unwrapped
     pulse = gym.make("vortex_env:VortexPulse-v0").unwrapped
@@ -69,9 +137,27 @@ def test_reset_options_change_the_scenario():
     env = gym.make("vortex_env:VortexSawtooth-v0")
     _, info = env.reset(seed=0, options={"scenario": "wall-sawtooth"})
     assert env.unwrapped.scenario.inclination_deg == 90.0
-    assert info["adhesion_ref"] > 50.0  # wall: (m g / mu) * 1.66 = 60 N
+    # wall: F_ref = (m g / mu_s) (K + 1) = 2.21 * 9.81 / 0.6 * 1.66 = 59.982 N (SPEC §2)
+    wall = 2.21 * 9.81 / 0.6 * 1.66
+    assert wall == pytest.approx(59.98, abs=0.01)
+    # F_ref comes from the noisy IMU angles (sigma 0.002 rad; dF/dalpha = 1.66 m g (cos/mu
+    # + sin) = 36 N/rad at 90 deg): within 0.3 N, ~4 sigma
+    assert info["adhesion_ref"] == pytest.approx(wall, abs=0.3)
     _, info = env.reset(seed=0, options={"inclination_deg": 45.0})
     assert env.unwrapped.scenario.inclination_deg == 45.0
+    # 45 deg: (m g / mu sin 45 - m g cos 45) * 1.66 = 21.68 * 0.7071 * (1/0.6 - 1) * 1.66
+    #  = 16.965 N; dF/dalpha = 68 N/rad here: 0.6 N is ~4 sigma of the IMU noise
+    slope = (2.21 * 9.81 / 0.6 * math.sin(math.pi / 4)
+             - 2.21 * 9.81 * math.cos(math.pi / 4)) * 1.66
+    assert slope == pytest.approx(16.97, abs=0.01)
+    assert info["adhesion_ref"] == pytest.approx(slope, abs=0.6)
+    quiet = gym.make("vortex_env:VortexSawtooth-v0", noise=False)  # exact IMU angles
+    _, info = quiet.reset(seed=0, options={"scenario": "wall-sawtooth"})
+    assert info["adhesion_ref"] == pytest.approx(wall, abs=1e-6)
+    _, info = quiet.reset(seed=0, options={"inclination_deg": 45.0})
+    assert info["adhesion_ref"] == pytest.approx(slope, abs=1e-6)
+    _, info = quiet.reset(seed=0, options={"inclination_deg": 0.0})
+    assert info["adhesion_ref"] == 0.0  # floor: Eq. 1 negative, clamped to 0 (Eq. 2)
 
 
 def test_numpy_bools_are_bools():
@@ -183,14 +269,30 @@ def test_pickle_round_trip_and_vector_envs():
         venv.close()
 
 
+def _check_unclipped_observation(env):
+    """The observation before the clip (``_obs_list``): ``_obs`` clips to the space, so
+    ``observation_space.contains(obs)`` alone cannot fail. Entries 0-7 (relative positions) are
+    clipped to +-R by design; 8-27 have physical ranges that must hold unclipped."""
+    space = env.observation_space
+    raw = np.array(env.unwrapped._obs_list, dtype=np.float64)
+    assert raw.shape == (SIZE,) and np.all(np.isfinite(raw)), raw
+    lo, hi = space.low.astype(np.float64), space.high.astype(np.float64)
+    out = np.flatnonzero((raw[8:] < lo[8:]) | (raw[8:] > hi[8:])) + 8
+    assert out.size == 0, {int(i): raw[i] for i in out}
+
+
 def test_random_actions_stay_in_the_observation_space():
     env = gym.make("vortex_env:VortexSawtooth-v0", scenario="wall-pulse")
+    env.action_space.seed(0)
     obs, _ = env.reset(seed=0)
+    _check_unclipped_observation(env)
     for _ in range(2000):
         obs, r, term, trunc, info = env.step(env.action_space.sample())
         assert env.observation_space.contains(obs) and np.isfinite(r)
+        _check_unclipped_observation(env)
         if term or trunc:
             obs, _ = env.reset()
+            _check_unclipped_observation(env)
 
 
 def test_a_rejected_seed_changes_nothing_and_numpy_seeds_work():
@@ -218,6 +320,47 @@ def test_randomized_mass_keeps_the_robot_valid():
     for seed in range(60):  # a light draw used to break edf_mass < mass in some resets
         _, info = env.reset(seed=seed)
         assert 0.1 * 2.21 <= info["randomized"]["mass"] <= 1.9 * 2.21
+
+
+def test_domain_randomisation_reaches_the_physics():
+    """RandomizationConfig defaults: mass x U(0.95, 1.05), EDF f_max x U(0.9, 1.1). The sampled
+    values are the episode's config, the pymunk bodies' mass and the fan's force curve."""
+    from vortex_env.config import PhysicsConfig
+
+    env = gym.make("vortex_env:VortexSawtooth-v0", randomize=True, tether="none")
+    u = env.unwrapped
+    f_ref0 = 2.21 * 9.81 * 1.66  # nominal F_ref on the ceiling: the robot's own model [N]
+    drawn = []
+    for seed in (0, 1):
+        _, info = env.reset(seed=seed)
+        rnd = info["randomized"]
+        mass, f_max = rnd["mass"], rnd["edf_f_max"]
+        assert 2.21 * 0.95 <= mass <= 2.21 * 1.05
+        assert 70.0 * 0.9 <= f_max <= 70.0 * 1.1
+        assert 0.6 * 0.85 <= rnd["mu_static"] <= 0.6 * 1.15
+        assert rnd["mu_kinetic"] == pytest.approx(rnd["mu_static"] * 0.5 / 0.6)  # one factor
+        assert u.cfg.robot.mass == mass and u.cfg.edf.f_max == f_max
+        assert u.cfg.robot.mu_static == rnd["mu_static"]
+        # the dynamic pymunk bodies (chassis + 4 wheels) weigh the sampled mass
+        bodies = sum(b.mass for b in u.world.space.bodies if b.body_type == 0)
+        assert bodies == pytest.approx(mass, rel=1e-9)
+        # the fan starts at the throttle whose steady force is F_ref on the sampled curve:
+        # T = (F_ref / f_max)^(1 / 1.5)
+        assert info["throttle"] == pytest.approx((f_ref0 / f_max) ** (2 / 3), rel=1e-9)
+        assert info["adhesion_force"] == pytest.approx(f_ref0, rel=1e-9)
+        # ceiling: N = F_VA + m g cos(180 deg) = F_ref - m_sampled g
+        assert info["normal_force"] == pytest.approx(f_ref0 - mass * 9.81, rel=1e-9)
+        drawn.append((mass, f_max))
+    assert drawn[0][0] != drawn[1][0] and drawn[0][1] != drawn[1][1]
+    _, info = env.reset(seed=0)
+    assert (info["randomized"]["mass"], info["randomized"]["edf_f_max"]) == drawn[0]
+    plain = gym.make("vortex_env:VortexSawtooth-v0", tether="none")
+    _, info = plain.reset(seed=0)
+    assert "randomized" not in info
+    assert plain.unwrapped.cfg == PhysicsConfig()
+    bodies = sum(b.mass for b in plain.unwrapped.world.space.bodies if b.body_type == 0)
+    assert bodies == pytest.approx(2.21, rel=1e-9)
+    assert info["throttle"] == pytest.approx((f_ref0 / 70.0) ** (2 / 3), rel=1e-9)
 
 
 def test_wrong_types_of_make_arguments_are_named():

@@ -9,7 +9,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-SETTINGS = settings(max_examples=12, deadline=None,
+# derandomize: the same examples on every run, so a failure found once reproduces
+SETTINGS = settings(max_examples=12, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -47,12 +48,28 @@ def test_valid_configs_and_actions_stay_bounded(kw, actions, seed):
     env = gym.make("vortex_env:VortexSawtooth-v0", **kw)
     obs, _ = env.reset(seed=seed)
     assert env.observation_space.contains(obs)
+    _assert_raw_observation_in_bounds(env)
     for a in actions:
         obs, r, term, trunc, info = env.step(np.array(a, dtype=np.float32))
         assert env.observation_space.contains(obs)
+        _assert_raw_observation_in_bounds(env)
         assert math.isfinite(r) and all(math.isfinite(v) for v in info["rewards"].values())
+        assert -math.pi / 2 <= info["heading_error"] <= math.pi / 2
         if term or trunc:
             obs, _ = env.reset()
+            _assert_raw_observation_in_bounds(env)
+
+
+def _assert_raw_observation_in_bounds(env):
+    """``obs`` is clipped to the space, so ``contains(obs)`` cannot fail on a value out of
+    range: check the unclipped list. Entries 0-7 (positions, clipped to +-R by design) need
+    only be finite; 8-27 must lie in their documented ranges unclipped."""
+    raw = np.array(env.unwrapped._obs_list, dtype=np.float64)
+    assert np.all(np.isfinite(raw)), raw
+    lo = env.observation_space.low.astype(np.float64)
+    hi = env.observation_space.high.astype(np.float64)
+    out = np.flatnonzero((raw[8:] < lo[8:]) | (raw[8:] > hi[8:])) + 8
+    assert out.size == 0, {int(i): raw[i] for i in out}
 
 
 INVALID = [

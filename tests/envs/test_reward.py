@@ -4,6 +4,7 @@ import math
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
 from vortex_env.envs import observation as O
 
@@ -45,6 +46,14 @@ def test_reward_is_weighted_sum_of_terms():
     cfg = env.unwrapped.reward_cfg
     assert r == weighted_sum(info["rewards"], cfg)
     assert r == sum(getattr(cfg, k) * v for k, v in info["rewards"].items())
+    # the terms are those of this step's info, by the formulas of reward.py:
+    t = info["rewards"]
+    assert t["tracking"] == pytest.approx(1.0 - min(info["tracking_error"] / 0.05, 1.0))
+    assert t["energy"] == pytest.approx(-info["throttle"] ** 1.5)  # EDF exponent 1.5
+    assert t["effort"] == pytest.approx(-0.04)  # -(0.2^2 + 0.2^2) / 2
+    assert t["smoothness"] == pytest.approx(-0.04)  # previous action 0 after the reset
+    assert info["segment"] == "pause" and not info["scan"]  # the 1 s pause at A1''
+    assert (t["heading"], t["cross_track"]) == (0.0, 0.0)  # not on a scan segment
     assert O.SIZE == env.observation_space.shape[0]
 
 
@@ -99,3 +108,65 @@ def test_reward_terms_stay_finite_on_non_finite_errors():
     # a numerical end: every error term at its worst value, not NaN
     assert (terms["tracking"], terms["heading"], terms["cross_track"]) == (0.0, -1.0, -1.0)
     assert math.isfinite(reward)
+
+
+def test_step_reward_hand_values():
+    """Each term and the weighted sum against the formulas of ``reward.py``'s table, worked by
+    hand with the ``RewardConfig`` defaults (tracking 1, tracking_scale 0.05 m, heading 0.3,
+    cross_track 0.5, cross_track_scale 0.01 m, coverage 20, progress 5, effort 0.01,
+    smoothness 0.05, energy 0.02, terminal 50, completion 20)."""
+    from vortex_env.config import RewardConfig
+    from vortex_env.envs.reward import step_reward
+
+    cfg = RewardConfig()
+    args = (0.01, 0.3, 0.004, True, 0.0, 0.0, [0.5, -0.5], [0.0, 0.0], 0.64, 1.5)
+    reward, t = step_reward(*args, None, cfg)
+    assert t["tracking"] == pytest.approx(0.8)  # 1 - 0.01 / 0.05
+    assert t["heading"] == pytest.approx(-0.190986, abs=1e-6)  # -0.3 / (pi / 2)
+    assert t["cross_track"] == pytest.approx(-0.4)  # -0.004 / 0.01
+    assert t["effort"] == pytest.approx(-0.25)  # -(0.5^2 + 0.5^2) / 2
+    assert t["smoothness"] == pytest.approx(-0.25)  # -((0.5 - 0)^2 + (-0.5 - 0)^2) / 2
+    assert t["energy"] == pytest.approx(-0.512)  # -(0.64^1.5) = -(0.8^3)
+    assert (t["coverage"], t["progress"], t["terminal"], t["completion"]) == (0, 0, 0, 0)
+    # 1 * 0.8 + 0.3 * (-0.190986) + 0.5 * (-0.4) + 0.01 * (-0.25) + 0.05 * (-0.25)
+    #   + 0.02 * (-0.512) = 0.8 - 0.0572958 - 0.2 - 0.0025 - 0.0125 - 0.01024 = 0.5174642
+    assert reward == pytest.approx(0.517464, abs=1e-6)
+
+    # gains: + 20 * 0.01 coverage + 5 * 0.002 progress = + 0.2 + 0.01
+    r_gain, t_gain = step_reward(0.01, 0.3, 0.004, True, 0.01, 0.002, [0.5, -0.5], [0.0, 0.0],
+                                 0.64, 1.5, None, cfg)
+    assert (t_gain["coverage"], t_gain["progress"]) == (0.01, 0.002)
+    assert r_gain == pytest.approx(0.517464 + 0.21, abs=1e-6)
+
+    # completed: completion +1 (weight 20), terminal 0
+    r_done, t_done = step_reward(*args, "completed", cfg)
+    assert (t_done["completion"], t_done["terminal"]) == (1.0, 0.0)
+    assert r_done == pytest.approx(0.517464 + 20.0, abs=1e-6)
+    # a failure: terminal -1 (weight 50), completion 0
+    for reason in ("detached", "off_surface", "lost_path", "tether_overstretch",
+                   "tether_twist"):
+        r_fail, t_fail = step_reward(*args, reason, cfg)
+        assert (t_fail["completion"], t_fail["terminal"]) == (0.0, -1.0), reason
+        assert r_fail == pytest.approx(0.517464 - 50.0, abs=1e-6), reason
+    # truncation is not a failure: the env passes reason None (no terminal term)
+
+    # off a scan segment: no heading or cross-track term
+    # 0.8 - 0.0025 - 0.0125 - 0.01024 = 0.77476
+    r_off, t_off = step_reward(0.01, 0.3, 0.004, False, 0.0, 0.0, [0.5, -0.5], [0.0, 0.0],
+                               0.64, 1.5, None, cfg)
+    assert (t_off["heading"], t_off["cross_track"]) == (0.0, 0.0)
+    assert r_off == pytest.approx(0.77476, abs=1e-6)
+
+    # saturation: tracking error 0.1 m > 0.05 m -> 0; heading 2 rad > pi/2 -> -1;
+    # cross-track 0.03 m > 0.01 m -> -1
+    _, t_sat = step_reward(0.1, 2.0, 0.03, True, 0.0, 0.0, [0.0, 0.0], [0.0, 0.0], 0.0, 1.5,
+                           None, cfg)
+    assert (t_sat["tracking"], t_sat["heading"], t_sat["cross_track"]) == (0.0, -1.0, -1.0)
+    assert (t_sat["effort"], t_sat["smoothness"], t_sat["energy"]) == (0.0, 0.0, 0.0)
+
+    # three actions (adhesion="agent"): effort -(1 + 0 + 0.25) / 3, smoothness
+    # -((1 - 0)^2 + (0 - 1)^2 + (0.5 - 0.5)^2) / 3
+    _, t3 = step_reward(0.0, 0.0, 0.0, True, 0.0, 0.0, [1.0, 0.0, 0.5], [0.0, 1.0, 0.5], 0.0,
+                        1.5, None, cfg)
+    assert t3["effort"] == pytest.approx(-1.25 / 3)
+    assert t3["smoothness"] == pytest.approx(-2.0 / 3)

@@ -1,5 +1,7 @@
 """The coverage task without the env: which steps the sensor's coverage is credited on."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -34,3 +36,37 @@ def test_coverage_is_credited_on_the_scan_line_and_its_straight_continuation(tas
     _at_segment(task, "B1''")  # the return to A2'' crosses back within zeta/2 of line 1
     assert task.update_coverage((0.45, 0.025)) == 0.0  # the sensor records on scan lines only
     assert task.n_covered == 2
+
+
+def test_cross_track_against_the_sawtooth_geometry(task):
+    """Signed distance to the polyline of p_ref's segment and its two neighbours, left of travel
+    positive. Waypoints (SPEC §5, zeta 0.05 m): line 1 at y = 0.025 from A1'' (-0.45) through
+    A1' (-0.15), A1 (0), B1 (0.6), B1' (0.75) to B1'' (1.05), all travelled along +x; then the
+    return from B1'' (1.05, 0.025) to A2'' (-0.45, 0.075), and line 2 at y = 0.075."""
+    _at_segment(task, "A1")  # scan A1 -> B1, travel +x: left is +y
+    assert task.cross_track((0.30, 0.030)) == pytest.approx(0.005, abs=1e-12)
+    assert task.cross_track((0.30, 0.020)) == pytest.approx(-0.005, abs=1e-12)
+    assert task.cross_track((0.30, 0.025)) == pytest.approx(0.0, abs=1e-12)
+    # past B1 (x = 0.6) the next segment B1 -> B1' (x 0.6-0.75) is nearest: 5 mm, not the
+    # hypot(0.1, 0.005) = 0.1001 m to A1 -> B1's end point
+    assert task._segment_distance((0.70, 0.030), task._seg[task.idx]) == pytest.approx(
+        math.hypot(0.1, 0.005), abs=1e-12)
+    assert task.cross_track((0.70, 0.030)) == pytest.approx(0.005, abs=1e-12)
+    assert task.cross_track((0.70, 0.020)) == pytest.approx(-0.005, abs=1e-12)
+    # beyond B1' (two segments ahead) only the distance to its end point remains: 0.85 - 0.75
+    assert abs(task.cross_track((0.85, 0.025))) == pytest.approx(0.10, abs=1e-12)
+
+    _at_segment(task, "B1''")  # the return: direction (-1.5, 0.05), length
+    length = math.hypot(1.5, 0.05)  # sqrt(2.2525) = 1.500833 m
+    # midway, x = 0.3: the return line is at y = 0.025 + 0.05 * (1.05 - 0.3) / 1.5 = 0.05
+    assert task.cross_track((0.30, 0.050)) == pytest.approx(0.0, abs=1e-12)
+    # at (-0.40, y), 0.05 m before A2'': relative to B1'' d = (-1.45, y - 0.025), and the
+    # signed distance is (u x d) = (-1.5 (y - 0.025) - 0.05 (-1.45)) / length
+    #   y = 0.070: (-0.0675 + 0.0725) / length = +0.005 / length = +3.33 mm, nearer than line 2
+    #   (the next segment A2'' -> A2', 5 mm below it): the return segment counts
+    assert task.cross_track((-0.40, 0.070)) == pytest.approx(0.005 / length, abs=1e-12)
+    #   y = 0.080: (-0.0825 + 0.0725) / length = -6.66 mm to the return, but line 2's segment
+    #   A2'' -> A2' (travel +x) is 5 mm away on its left: +5 mm, the neighbour's side
+    assert task._segment_distance((-0.40, 0.080), task._seg[task.idx]) == pytest.approx(
+        -0.01 / length, abs=1e-12)
+    assert task.cross_track((-0.40, 0.080)) == pytest.approx(0.005, abs=1e-12)
