@@ -1,6 +1,7 @@
 # PPO, the third precision stage of models/ppo_default (docs/TRAINING.md): ppo_precise_1mm.yaml with
 # gamma 0.98 instead of 0.995 (a ~50-step horizon: lower-variance advantages for corrections that
-# show within a second, as for the residual). Use with --init-from on the second stage's model.
+# show within a second, as for the residual). Used with --init-from on the stage-4 model
+# (runs/ppo_ft3/model.zip; docs/TRAINING.md has the commands).
 default:
   n_envs: 8
   vec_env: dummy

@@ -121,7 +121,8 @@ class VortexClimbEnv(gym.Env):
 
     ## Version History
 
-    * v0: initial release. Before the first tagged release (2026-12-14) the observation grew from
+    * v0: in development; no release is tagged yet, so the id stays ``-v0`` (``API.md``) and
+      every change of behaviour is listed here by date. 2026-12-14: the observation grew from
       26 to 28 entries (segment direction) and the reward gained the ``cross_track`` term on scan
       segments (what the paper's results measure); models trained before that do not load.
       2026-12-15: a robot sliding down a wall after losing its grip ended as ``"numerical"``
