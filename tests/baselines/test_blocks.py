@@ -31,8 +31,8 @@ def test_direction_filter_paper_and_hysteresis():
     assert direction_filter(math.pi, False, "forward_only", 0.35) is False
 
 
-def _obs(x, y, seg=0.0, v_ref=0.06, pause=False, cos_alpha=1.0):
-    obs = np.zeros(O.SIZE, dtype=np.float32)
+def _obs(x, y, seg=0.0, v_ref=0.06, pause=False, cos_alpha=1.0, dtype=np.float32):
+    obs = np.zeros(O.SIZE, dtype=dtype)
     obs[0], obs[1] = x, y
     obs[O.HEADING_ERROR] = math.atan2(y, x)
     obs[O.SEGMENT_HEADING] = seg
@@ -189,3 +189,103 @@ def test_numpy_bools_are_switches_and_pursuit_checks_its_config():
     assert PIDPolicy(PhysicsConfig(), adhesion_agent=np.True_).adhesion_agent is True
     with pytest.raises(ValueError, match="config='x' must be a baselines.PursuitConfig"):
         PursuitPolicy(None, config="x")
+
+
+# ---------------------------------------------------------------------- by hand, default gains
+# ControllerConfig() with its floor gains (cos alpha = 1): heading PID kp 1 /rad (ki = kd = 0),
+# velocity PI kp 2 s/m, ki 10 /m, feed-forward v_target / v_max (v_max = 0.18 m/s), lag gain
+# 1 /s about lag_set 0.02 m, T_s = 0.02 s. Observations in float64 so the numbers are exact.
+KP_H, KP_V, KI_V, V_MAX, TS, LAG_SET = 1.0, 2.0, 10.0, 0.18, 0.02, 0.02
+
+
+def test_the_default_gains_are_the_ones_the_hand_numbers_use():
+    cfg, phys = ControllerConfig(), PhysicsConfig()
+    g = cfg.floor_gains
+    assert (g.heading_kp, g.heading_ki, g.heading_kd) == (KP_H, 0.0, 0.0)
+    assert (g.velocity_kp, g.velocity_ki, g.lag_set) == (KP_V, KI_V, LAG_SET)
+    assert (cfg.lag_gain, cfg.e_delta_c, cfg.hold_radius, cfg.heading_limit) == (1.0, 0.1,
+                                                                                 0.015, 0.6)
+    assert (cfg.speed_filter_tau, cfg.velocity_feedforward) == (0.1, True)
+    assert (phys.robot.max_wheel_speed, phys.sim.control_dt) == (V_MAX, TS)
+
+
+def test_eq5_backwards_shifts_the_heading_feedback_by_pi():
+    # p_ref 4 cm behind, 4 mm to the left, on a segment pointing backwards (seg heading pi):
+    # the bearing atan2(0.004, -0.04) = pi - atan(0.1) = pi - 0.099669 > pi/2 -> backwards;
+    # shifted by pi the heading error is -atan(0.1) = -0.099669 rad: inside the 0.1 rad gate,
+    # so the velocity command passes. Unshifted (3.042 rad) the gate would close.
+    ctrl = TrackingController(ControllerConfig(los_guidance=False), PhysicsConfig())
+    left, right, throttle = ctrl(_obs(-0.04, 0.004, seg=math.pi, dtype=np.float64))
+    e = -math.atan(0.1)
+    assert e == pytest.approx(-0.0996687, abs=1e-7)
+    assert ctrl.backward and throttle is None
+    # heading PID: u_w = kp e = -0.099669; wheels = sign u_v -+ u_w with sign = -1
+    assert left - right == pytest.approx(-2 * KP_H * e, abs=1e-12)  # 2 * 0.099669 = 0.199337
+    # velocity: along-track lead sign * x = 0.04 m, v_target = 0.06 + 1 * (0.04 - 0.02) = 0.08;
+    # measured speed 0 -> PI: 2 * 0.08 + 10 * 0.08 * 0.02 = 0.176, plus 0.08 / 0.18 = 0.4444:
+    # u_v = 0.6204 (below the room 1 - |u_w| = 0.9003)
+    u_v = KP_V * 0.08 + KI_V * 0.08 * TS + 0.08 / V_MAX
+    assert left == pytest.approx(-u_v - KP_H * e, abs=1e-12)  # -0.5208
+    assert right == pytest.approx(-u_v + KP_H * e, abs=1e-12)  # -0.7201
+    assert left < 0 and right < 0
+    # without the direction filter (forward_only) the error stays 3.042 rad: gate closed, a
+    # turn in place at kp * 3.042 clipped to heading_limit 0.6
+    ctrl = TrackingController(ControllerConfig(los_guidance=False, direction_mode="forward_only"),
+                              PhysicsConfig())
+    assert ctrl(_obs(-0.04, 0.004, seg=math.pi, dtype=np.float64))[:2] == pytest.approx(
+        (-0.6, 0.6), abs=1e-12)
+
+
+def test_hold_radius_aims_along_the_segment():
+    # p_ref at (5, 5) mm: 7.1 mm away, inside the 15 mm hold radius, on a scan segment (no
+    # pause): the bearing pi/4 is ignored, the heading reference is the segment's (0 here), so
+    # no turn, and the gate is open: along-track lead 0.005 m -> v_target = 0.06 + (0.005 - 0.02)
+    # = 0.045 m/s; u_v = 2 * 0.045 + 10 * 0.045 * 0.02 + 0.045 / 0.18 = 0.349 on both wheels
+    left, right, _ = _controller()(_obs(0.005, 0.005, dtype=np.float64))
+    u_v = KP_V * 0.045 + KI_V * 0.045 * TS + 0.045 / V_MAX
+    assert left == right == pytest.approx(u_v, abs=1e-12)
+    # hold radius off: e = atan2(5, 5) = pi/4 > 0.1 rad, gate closed: turn in place to the left,
+    # kp pi/4 = 0.785 clipped to heading_limit 0.6
+    left, right, _ = _controller(hold_radius=0.0)(_obs(0.005, 0.005, dtype=np.float64))
+    assert (left, right) == pytest.approx((-0.6, 0.6), abs=1e-12)
+
+
+def test_speed_filter_is_a_first_order_low_pass():
+    # one call with measured speed 0.06 m/s from rest: v_f += (v - v_f) T_s / (tau + T_s)
+    # = 0.06 * 0.02 / (0.1 + 0.02) = 0.01 m/s
+    obs = _obs(0.05, 0.0, dtype=np.float64)
+    obs[O.SPEED] = 0.06
+    ctrl = _controller()
+    ctrl(obs)
+    assert ctrl.v_filtered == pytest.approx(0.01, abs=1e-12)
+    ctrl(obs)  # second sample: 0.01 + 0.05 * (1/6) = 0.018333
+    assert ctrl.v_filtered == pytest.approx(0.01 + (0.06 - 0.01) / 6, abs=1e-12)
+    # the velocity PI sees the filtered speed: error v_target - v_f with v_target = 0.06 +
+    # (0.05 - 0.02) = 0.09; off, it would see 0.06 itself
+    off = _controller(speed_filter_tau=0.0)
+    off(obs)
+    assert off.v_filtered == 0.0
+    assert off.velocity.i_term == pytest.approx(KI_V * (0.09 - 0.06) * TS, abs=1e-12)
+
+
+def test_integrator_is_reset_at_pauses():
+    # wind up: p_ref 5 cm ahead, standing still: e_v = 0.06 + (0.05 - 0.02) = 0.09 m/s each step,
+    # the integral grows by ki e_v T_s = 10 * 0.09 * 0.02 = 0.018 per step (output 2 * 0.09 +
+    # 0.18 = 0.36 < 1 after 10 steps: not saturated)
+    scan = _obs(0.05, 0.0, dtype=np.float64)
+    pause = _obs(0.05, 0.0, pause=True, dtype=np.float64)
+    for reset, after in ((True, 0.0), (False, None)):
+        ctrl = _controller(reset_integrator_at_pause=reset)
+        for _ in range(10):
+            ctrl(scan)
+        assert ctrl.velocity.i_term == pytest.approx(10 * KI_V * 0.09 * TS, abs=1e-12)  # 0.18
+        left, right, _ = ctrl(pause)
+        if after is not None:
+            assert ctrl.velocity.i_term == after
+            # and it only creeps to the pause point, 5 cm ahead (beyond the hold radius):
+            # u_v = min(0.15, lag_gain * 0.05) / v_max = 0.05 / 0.18 = 0.2778 on both wheels
+            assert left == right == pytest.approx(0.05 / V_MAX, abs=1e-12)
+        else:
+            # not reset: the pause's v_ref = 0 turns the lag correction off (it applies only
+            # where v_ref > 0), so v_target = 0 = v, e_v = 0: the wound-up 0.18 stays
+            assert ctrl.velocity.i_term == pytest.approx(10 * KI_V * 0.09 * TS, abs=1e-12)

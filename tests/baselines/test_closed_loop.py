@@ -25,7 +25,8 @@ def test_sawtooth_ceiling_meets_the_paper(seed):
     assert m["success"]
     assert m["max_cross_track_scan_mm"] < 4.0
     assert m["max_abs_heading_scan_rad"] <= 0.1
-    # m g (K + 1) = 2.21 * 9.81 * 1.66 = 35.99 N; the lumped tether's sag adds ~0.09 N * 1.66
+    # m g (K + 1) = 2.21 * 9.81 * 1.66 = 35.99 N; the IMU's angle noise adds 0.15 N (Eq. 1's
+    # sqrt term of a noisy tilt: tests/train/test_cli.py works it out)
     assert m["mean_adhesion_ref_N"] == pytest.approx(35.99, abs=0.3)
     f, fr, t = trace.array("adhesion_force"), trace.array("adhesion_ref"), trace.array("time")
     assert np.mean(np.abs(f - fr)[t > 5.0] <= 1.0) >= 0.95

@@ -123,3 +123,54 @@ def test_sensor_reading_is_the_composition_of_the_documented_functions():
                 assert (r.cos_phi, r.cos_theta) == (math.cos(phi), math.cos(theta))
                 assert r.yaw == math.remainder(yaw + n[2], 2 * math.pi)
                 assert (r.x, r.y, r.yaw_rate) == (0.1 + n[0], -0.2 + n[1], 0.05 + n[3])
+
+
+def test_load_cells_and_g2_against_hand_numbers():
+    """SPEC §2: F_S = F_VA + m' g cos(phi) cos(theta); G2 subtracts the same term. The IMU angles
+    enter only through cos(phi) cos(theta) = cos(alpha) (SPEC §1), so the EDF's own weight adds
+    m' g cos(alpha) to the reading whatever the yaw."""
+    m_edf = 0.40  # m' (SPEC §1 table)
+    assert RobotConfig().edf_mass == m_edf
+    # ceiling, yaw 0.3: cos(alpha) = -1, the EDF hangs off the load cells:
+    # 10 - 0.4 * 9.81 = 10 - 3.924 = 6.076 N
+    ceiling = imu_angles(math.pi, 0.3)
+    assert load_cell_reading(10.0, m_edf, *ceiling) == pytest.approx(6.076, abs=1e-9)
+    # vertical wall: cos(alpha) = 0, the reading is F_VA itself
+    assert load_cell_reading(10.0, m_edf, *imu_angles(math.pi / 2, 0.3)) == pytest.approx(
+        10.0, abs=1e-9)
+    # 60 deg, yaw -1: cos(alpha) = 0.5: 10 + 0.4 * 9.81 * 0.5 = 11.962 N
+    assert load_cell_reading(10.0, m_edf, *imu_angles(math.radians(60), -1.0)) == pytest.approx(
+        11.962, abs=1e-9)
+    # G2 on the ceiling reading gives F_VA back: 6.076 + 3.924 = 10 N
+    assert g2_calibration(6.076, m_edf, *ceiling) == pytest.approx(10.0, abs=1e-9)
+    # noise passes straight through the reading: +0.5 N of noise -> 6.576 N
+    assert load_cell_reading(10.0, m_edf, *ceiling, noise=0.5) == pytest.approx(6.576, abs=1e-9)
+
+
+def test_sensor_noise_sizes_are_the_spec_values():
+    """SPEC §1: position feedback noise sigma = 0.5 mm, load-cell noise sigma = 0.4 N."""
+    from vortex_env.config import SensorConfig
+    from vortex_env.physics.sensors import Sensors
+
+    cfg = SensorConfig()  # the documented defaults
+    sensors = Sensors(cfg, RobotConfig(), np.random.default_rng(5), enabled=True)
+    n = 4000
+    x0, y0, f_va = 0.1, -0.2, 36.0
+    readings = [sensors.read(x0, y0, 0.4, 0.0, math.pi, f_va, G) for _ in range(n)]
+    xs = np.array([r.x for r in readings])
+    ys = np.array([r.y for r in readings])
+    f_s = np.array([r.load_cells for r in readings])
+    g2 = np.array([r.f_va for r in readings])
+    # the standard deviation of n normal draws has a relative standard error 1/sqrt(2n) = 1.1 %
+    # at n = 4000: rel 0.1 is ~9 standard errors, and still tells 0.5 mm from 0.4 or 0.6 mm
+    for s in (xs, ys):
+        assert np.std(s) == pytest.approx(0.0005, rel=0.1)  # 0.5 mm (SPEC §1)
+    assert np.std(f_s) == pytest.approx(0.4, rel=0.1)  # 0.4 N (SPEC §1)
+    # G2 adds only IMU-angle noise: m' g (1 - cos n) ~ 3.9 N * (2 mrad)^2 / 2 ~ 1e-5 N
+    assert np.std(g2) == pytest.approx(0.4, rel=0.1)
+    # zero-mean noise: means within 4 standard errors (sigma / sqrt(n)) of the true values;
+    # on the ceiling the load cells read F_VA - m' g = 36 - 3.924 = 32.076 N
+    assert abs(xs.mean() - x0) < 4 * 0.0005 / math.sqrt(n)
+    assert abs(ys.mean() - y0) < 4 * 0.0005 / math.sqrt(n)
+    assert abs(f_s.mean() - 32.076) < 4 * 0.4 / math.sqrt(n)
+    assert abs(g2.mean() - f_va) < 4 * 0.4 / math.sqrt(n)

@@ -28,3 +28,37 @@ def test_a_concave_polygon_is_solid_where_it_is_and_nowhere_else(points):
 def test_a_convex_polygon_stays_one_piece():
     square = [(0, 0), (1, 0), (1, 1), (0, 1)]
     assert len(convex_pieces(square)) == 1
+
+
+def test_a_circle_obstacle_stops_the_robot_at_its_front_face():
+    """API.md: obstacles are "solid in the physics". Driving at full speed into a circle of
+    radius 0.05 m at (0.4, 0), the robot's box (length L = 0.25 m, SPEC §1) stops when its front
+    face x + L/2 touches the circle's nearest point x = 0.4 - 0.05: centre x = 0.35 - 0.125
+    = 0.225 m. Free, the same 5 s at 0.18 m/s would take it ~0.9 m."""
+    from vortex_env.config import PhysicsConfig
+    from vortex_env.physics.surface import Surface
+    from vortex_env.physics.world import COLLISION_SLOP, World
+
+    cfg = PhysicsConfig()
+    assert cfg.robot.length == 0.25
+    steps = int(round(5.0 / cfg.sim.control_dt))
+    circle = {"type": "circle", "center": (0.4, 0.0), "radius": 0.05}
+    free = World(cfg, Surface.from_degrees(0))
+    free.reset((0.0, 0.0), 0.0, 0.0)
+    w = World(cfg, Surface.from_degrees(0), obstacles=[circle])
+    w.reset((0.0, 0.0), 0.0, 0.0)
+    max_x = deepest = 0.0
+    for _ in range(steps):
+        free.step(1.0, 1.0, 0.0)
+        w.step(1.0, 1.0, 0.0)
+        max_x = max(max_x, w.robot.position[0])
+        deepest = max(deepest, w.penetration())
+    assert free.robot.position[0] > 0.8  # without the obstacle it would have passed it
+    contact_x = 0.4 - 0.05 - 0.25 / 2  # 0.225 m
+    # stalled against it, its wheels slipping (traction mu_k m g = 10.8 N pushing): the overlap
+    # stays at the solver's slop (0.1 mm) plus the impact transient; "solid" = under 1 mm
+    assert max_x == pytest.approx(contact_x, abs=1e-3)
+    assert w.robot.position[0] == pytest.approx(contact_x, abs=5 * COLLISION_SLOP)
+    assert deepest < 1e-3
+    assert abs(w.robot.position[1]) < 1e-4 and abs(w.robot.yaw) < 1e-3  # head-on: no deflection
+    assert abs(w.robot.forward_speed()) < 1e-3  # stalled

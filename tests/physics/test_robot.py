@@ -161,3 +161,56 @@ def test_wall_slide_does_not_depend_on_the_physics_step(physics_dt):
     # 0.5 s at g - mu_k N / m = 3.27 m/s^2 from rest: 0.409 m down, whatever the physics step
     expected = 0.5 * (G - R.mu_kinetic * 0.8 * fc / R.mass) * 0.5**2
     assert -w.robot.position[1] == pytest.approx(expected, rel=0.03)
+
+
+def test_servo_first_order_lag_per_physics_step():
+    """SPEC §1: the servo speed follows its command with a first-order lag, tau = 0.03 s.
+
+    Robot.pre_step integrates it exactly at every physics step, v += (cmd - v)(1 - exp(-dt/tau)),
+    so after the n = T_s / dt = 4 sub-steps of one control step from rest
+    v = cmd (1 - exp(-dt/tau)^n) = cmd (1 - exp(-T_s / tau)):
+    0.18 (1 - exp(-0.02 / 0.03)) = 0.087585 m/s, the continuous lag sampled at T_s."""
+    assert (R.servo_tau, R.max_wheel_speed, DT) == (0.03, 0.18, 0.02)  # SPEC §1
+    # 20 N of adhesion on the floor: N = 20 + 21.68 N, so static traction mu_s N / m = 11.3
+    # m/s^2, above the servo's steepest acceleration 0.18 / 0.03 = 6 m/s^2: the wheels do not
+    # slip and the chassis moves at the servo speed
+    w, thr = make_world(0, 20.0)
+    w.step(1.0, 1.0, thr)
+    v1 = 0.18 * (1 - math.exp(-0.02 / 0.03))
+    assert v1 == pytest.approx(0.087585, abs=1e-6)
+    assert w.robot.v_left == pytest.approx(v1, rel=1e-9)
+    assert w.robot.v_right == pytest.approx(v1, rel=1e-9)
+    assert w.robot.forward_speed() == pytest.approx(v1, rel=1e-3)
+    # the next control step: 0.18 (1 - exp(-0.04 / 0.03)) = 0.132553 m/s
+    w.step(1.0, 1.0, thr)
+    assert w.robot.v_left == pytest.approx(0.132553, abs=1e-6)
+    # command 0: the speed decays by exp(-0.02 / 0.03) = 0.5134 per control step
+    w.step(0.0, 0.0, thr)
+    assert w.robot.v_left == pytest.approx(0.132553 * math.exp(-0.02 / 0.03), rel=1e-5)
+
+
+def test_wheel_lift_from_load_transfer_by_hand():
+    """SPEC §2: each wheel carries N/4 plus the load transfer of in-plane forces at height h:
+    a body-frame force (F_x, F_y) moves F_x h / (4a) onto each front wheel (off each rear one)
+    and F_y h / (4b) onto each left wheel. A wheel with N_i <= 0 has lifted (no friction)."""
+    w, _ = make_world(0, 0.0)
+    robot = w.robot  # yaw 0: body frame = world frame
+    robot.pre_step(4.0, (-30.0, 0.0))
+    # N/4 = 1 N; dx = -30 * 0.04 / (4 * 0.09) = -1.2 / 0.36 = -3.333 N on each front wheel
+    dx = 30.0 * 0.04 / 0.36
+    assert robot.wheel_loads == pytest.approx([1 - dx, 1 - dx, 1 + dx, 1 + dx], abs=1e-12)
+    assert robot.wheel_loads[0] == pytest.approx(-2.3333, abs=1e-4)  # FL FR RL RR
+    assert robot.lifted == [True, True, False, False] and robot.n_lifted == 2
+    assert not robot.detached  # N = 4 N > 0: still on the surface
+    # lifted wheels get no friction; the rear ones at rest their static limit mu_s N_i
+    # = 0.6 * 4.333 = 2.6 N (the negative loads are not moved onto them)
+    assert robot._max_force == pytest.approx([0.0, 0.0, 2.6, 2.6], abs=1e-12)
+    # yaw pi/2: the world force (-30, 0) is (0, +30) in the body frame (x forward, y left):
+    # dy = 30 * 0.04 / (4 * 0.10) = 3 N onto each left wheel, off each right one
+    w, _ = make_world(0, 0.0, yaw=math.pi / 2)
+    w.robot.pre_step(4.0, (-30.0, 0.0))
+    assert w.robot.wheel_loads == pytest.approx([4.0, -2.0, 4.0, -2.0], abs=1e-12)
+    assert w.robot.lifted == [False, True, False, True]
+    # no normal force: off the surface, every wheel unloaded
+    w.robot.pre_step(0.0, (-30.0, 0.0))
+    assert w.robot.detached and w.robot.wheel_loads == [0.0] * 4 and w.robot.n_lifted == 4

@@ -169,9 +169,43 @@ def test_chain_wall_pull_agrees_with_lumped(attach):
     lumped = settled_pull(wl, tl, thr)
     wc, tc, thr = wall_hanging("chain", attach)
     chain = settled_pull(wc, tc, thr)
-    # measured: (0, -0.280) vs (0, -0.294); (-0.1390, -0.4371) vs (-0.1388, -0.4371)
+    # a loose cross-check of the two models; the hand numbers are the two tests below
+    # (measured: (0, -0.328) vs (0, -0.294); (-0.1388, -0.4372) vs (-0.1388, -0.4371))
     assert math.dist(chain, lumped) < 0.2 * math.hypot(*lumped)
     assert chain[1] == pytest.approx(lumped[1], rel=0.2)
+
+
+def test_chain_wall_offset_matches_hand_catenary():
+    # the same hanging cable as test_lumped_wall_offset_matches_hand_catenary, as 24 rigid links:
+    # robot end force -lambda g a (1, sinh((h - x0)/a)) = (-0.1388, -0.4371) N for the end
+    # (h, v) = (1, -0.5) below an anchor (0, 0), l = 2 (CAT_A, CAT_X0 above). The static
+    # discrete catenary of 24 links (equal horizontal tension H, vertical tension one link weight
+    # more per node) ends within 0.03 % of that; 2 % leaves room for the settling chain and the
+    # reconstruction of the last link's half weight (w/2 = 0.025 N) in the reported pull
+    w, tether, thr = wall_hanging("chain", (1.0, -0.5), 2.0)
+    assert tether.n == 24
+    fx, fy = settled_pull(w, tether, thr)
+    a, x0 = CAT_A, CAT_X0
+    assert fx == pytest.approx(-LAM_G * a, rel=0.02)  # -0.1388 N
+    assert fy == pytest.approx(-LAM_G * a * math.sinh((1.0 - x0) / a), rel=0.02)  # -0.4371 N
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "chain U-loop straight below the anchor on a wall: the robot's averaged pull is ~0.33 N, "
+    "11 % above the static 6 links' weight 0.294 N. The vertical U is statically indeterminate "
+    "with the long-range-attachment slide joints (straight strands sit exactly at their "
+    "limits, so they share the fold's load with the links), and on a wall the chain has no "
+    "damping, so it swings instead of settling (0.30 N with those joints slackened)"))
+def test_chain_wall_directly_below_anchor_carries_its_strand():
+    # chord d = 1 m of an l = 2 m chain of 24 links (s = 1/12 m): a vertical U-loop with k links
+    # down from the anchor and 24 - k up to the robot, k s - (24 - k) s = d -> k = 18. The fold
+    # node is weightless, and two vertical links can only pull it up, so both pull zero: the
+    # robot carries its 6 links, 6 * lambda g s = lambda g (l - d)/2 = 0.5886 * 0.5 = 0.294 N,
+    # the continuous U-loop's number
+    w, tether, thr = wall_hanging("chain", (0.0, -1.0), 2.0)
+    fx, fy = settled_pull(w, tether, thr)
+    assert abs(fx) < 0.02 * LAM_G * 0.5
+    assert fy == pytest.approx(-LAM_G * (2.0 - 1.0) / 2, rel=0.02)
 
 
 # ---------------------------------------------------------------------- ceiling and drag

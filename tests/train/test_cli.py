@@ -1,6 +1,7 @@
 """The command line: evaluate writes valid records; train, save/load and resume work."""
 
 import json
+import math
 import pickle
 import subprocess
 import sys
@@ -28,9 +29,41 @@ def test_evaluate_pid_writes_valid_results(tmp_path, capsys):
         for key in API_METRICS:
             assert key in r["metrics"], key
         assert r["metrics"]["success"] is True
+        _check_ceiling_sawtooth_by_hand(r["metrics"])
     out = capsys.readouterr().out
     assert "paper-sawtooth-ceiling" in out and "| max cross-track on scan [mm] |" in out
     assert (tmp_path / "results.csv").read_text().count("\n") == 3
+
+
+def _check_ceiling_sawtooth_by_hand(m):
+    """The metrics of a completed paper-sawtooth-ceiling run on a 0.2 x 0.1 m area (SPEC §5, §7).
+
+    Duration: 2 lines (0.1 / zeta 0.05). Each line A''A'ABB'B'' is 0.30 + 0.15 + 0.2 + 0.15 +
+    0.30 m, at l = T_s v = 0.02 * 0.06 = 1.2 mm per step: 250 + 125 + ceil(166.7) = 167 + 125
+    + 250 = 917 steps; the backward return B''1 -> A''2 is hypot(1.1, 0.05) = 1.10114 m:
+    ceil(917.6) = 918 steps; 8 pauses (A', A'', B', B'' per line) of 1 s / 0.02 s = 50 steps:
+    2 * 917 + 918 + 400 = 3152 steps = 63.04 s, completed at the last point."""
+    assert m["completion_time_s"] == pytest.approx(63.04, abs=1e-6)
+    assert m["steps"] == 3152
+    # F_ref from the IMU's angles (sigma 2 mrad per axis) on the ceiling: Eq. 1's sqrt term is
+    # the noise vector's length, mean sigma sqrt(pi/2) (Rayleigh), so E[F_ref] = (K + 1)
+    # [(m g / mu) sigma sqrt(pi/2) + m g (1 - sigma^2)] = 1.66 * (36.135 * 0.0025066 + 21.680)
+    # = 36.139 N, the noise-free 35.99 N plus 0.15 N; 0.02 N is ~10 standard errors of the mean
+    sigma, mg = 0.002, 2.21 * 9.81
+    f_ref = 1.66 * (mg / 0.6 * sigma * math.sqrt(math.pi / 2) + mg * (1 - sigma**2))
+    assert f_ref == pytest.approx(36.139, abs=1e-3)
+    assert m["mean_adhesion_ref_N"] == pytest.approx(f_ref, abs=0.02)
+    # the adhesion PI holds F_VA at F_ref on average: the steady throttle (F / F_max)^(1/1.5)
+    # = (36.139 / 70)^(2/3) = 0.6435 (SPEC §7: ~64 %), and the EDF power P_max T^1.5 =
+    # 350 W * F / 70 N = 5 W/N * 36.139 N = 180.7 W over 63.04 s: 11391 J
+    assert m["mean_throttle"] == pytest.approx((f_ref / 70.0) ** (2 / 3), abs=0.002)
+    assert m["energy_J"] == pytest.approx(350.0 * f_ref / 70.0 * 63.04, rel=2e-3)
+    # SPEC §7 (Fig. 7): tracking error < 4 mm, e_F within about +-1 N after the transient; the
+    # scan speed is v_ref = 0.06 m/s
+    assert m["max_cross_track_scan_mm"] < 4.0
+    assert m["max_abs_force_error_N"] < 1.0
+    assert m["mean_speed_scan_mps"] == pytest.approx(0.06, rel=0.03)
+    assert m["coverage"] == pytest.approx(1.0, abs=0.01)
 
 
 def test_evaluate_is_deterministic(tmp_path):

@@ -34,15 +34,30 @@ def _checkpoint_steps(path) -> int:
         return int(json.loads(z.read("data"))["num_timesteps"])
 
 
+def _wait_for_steps(path, proc, minimum, timeout=120.0):
+    """Wait until the checkpoint at ``path`` holds at least ``minimum`` timesteps. Checkpoints
+    are written to a temporary file and renamed (train.training.atomic_save), so reading one
+    while training goes on sees either the previous or the new one, complete."""
+    _wait_for(path, proc, timeout)
+    t0 = time.time()
+    while _checkpoint_steps(path) < minimum:
+        if proc.poll() is not None:
+            raise AssertionError(f"training exited early: {proc.stderr.read().decode()[-2000:]}")
+        if time.time() - t0 > timeout:
+            raise AssertionError(f"no checkpoint of {minimum} steps written in time")
+        time.sleep(0.05)
+
+
 def test_sigkill_then_resume_from_last_checkpoint(tmp_path, tiny_hp):
     proc = _start(tmp_path, tiny_hp("ppo"), 100_000)
     ckpt = tmp_path / "run" / "checkpoints" / "last.zip"
-    _wait_for(ckpt, proc)
-    time.sleep(1.5)  # let it run on, and be killed at an arbitrary moment
+    # let it run on past two more checkpoints (each overwriting the last), then kill it at
+    # whatever moment it has reached: possibly while it writes the next one
+    _wait_for_steps(ckpt, proc, 192)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    steps = _checkpoint_steps(ckpt)
-    assert steps >= 64 and steps % 64 == 0
+    steps = _checkpoint_steps(ckpt)  # still a complete checkpoint, at a checkpoint boundary
+    assert steps >= 192 and steps % 64 == 0
     target = steps + 128
     main(["train", "--resume", str(tmp_path / "run"), "--timesteps", str(target),
           "--no-progress"])

@@ -23,7 +23,13 @@ def test_shipped_model_evaluates(tmp_path, name):
               "--episodes", "1", "--out", str(tmp_path / d), "--env", "area_length=0.2"])
         runs.append(json.loads((tmp_path / d / "results.json").read_text()))
     assert runs[0] == runs[1]  # deterministic evaluation
-    assert runs[0][0]["policy"] == name and runs[0][0]["metrics"]["steps"] > 0
+    metrics = runs[0][0]["metrics"]
+    assert runs[0][0]["policy"] == name and metrics["steps"] > 0
+    # and they do the job on this small (0.2 x 0.1 m) ceiling sawtooth: the path completed
+    # with the paper's Fig. 7 bound, tracking error < 4 mm (SPEC §7), on the scan segments
+    # (measured 0.77 mm for PPO, 0.18 mm for the residual policy)
+    assert metrics["success"] is True and metrics["termination_reason"] == "completed"
+    assert metrics["max_cross_track_scan_mm"] < 4.0
 
 
 def test_shipped_imitation_completes_wall_pulse(tmp_path):

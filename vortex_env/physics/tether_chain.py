@@ -2,6 +2,12 @@
 
 The higher-fidelity option: the cable's weight, inertia, drag and draping around obstacles come out
 of the solver. About 2-3 times the cost of the lumped model per World.step (~100-150 us vs ~55).
+
+Known limitation: a chain hanging as a straight vertical U-loop below its anchor on a wall does
+not settle (the straight strands sit at the slide joints' limits, which then share the fold's
+load, and the wall gives no damping): the robot's averaged pull is ~0.33 N against the static
+0.294 N of the strand it carries (+11 %; ``tests/physics/test_tether.py``, an expected failure).
+Off that degenerate case the chain agrees with the hand catenary to ~0.01 %.
 """
 
 from __future__ import annotations
