@@ -3,6 +3,7 @@
 import ast
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import vortex_env.paths as paths
@@ -11,7 +12,7 @@ ALLOWED_TOP_LEVEL = {"__future__", "collections", "dataclasses", "math", "typing
                      "vortex_env"}
 
 
-def test_plot_path_smoke():
+def test_plot_path_draws_each_segment_waypoint_and_point():
     matplotlib = pytest.importorskip("matplotlib")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -22,7 +23,17 @@ def test_plot_path_smoke():
     ])
     traj = path.trajectory(0.02, v_scan=0.06)
     ax = paths.plot_path(path, trajectory=traj)
-    assert len(ax.lines) >= len(path.kinds)
+    # lines: the area outline, one per segment (its two waypoints), then the waypoint dots
+    segs = ax.lines[1 : 1 + len(path.kinds)]
+    assert len(segs) == len(path.kinds)
+    for i, line in enumerate(segs):
+        np.testing.assert_array_equal(np.column_stack(line.get_data()), path.waypoints[i : i + 2])
+        assert line.get_linestyle() == (":" if path.detour[i] else "-")
+    assert any(path.detour) and not all(path.detour)  # both styles were checked
+    np.testing.assert_array_equal(np.column_stack(ax.lines[-1].get_data()), path.waypoints)
+    named = {t.get_text() for t in ax.texts}
+    assert {"A1", "B1", "A1'"} <= named and not any("~" in n for n in named)  # detours unnamed
+    assert len(ax.collections[-1].get_offsets()) == len(traj.points)  # the trajectory's dots
     assert path.plot(ax=ax) is ax
     plt.close("all")
 
