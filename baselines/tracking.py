@@ -185,14 +185,14 @@ class TrackingController:
 class PIDPolicy:
     """The reference controller with a stable-baselines3 model's ``predict`` interface.
 
+    Like a recurrent SB3 model it keeps state between calls: each robot's loops (integrators,
+    direction filter, gain schedule), one per row of a batch. Pass ``episode_start`` (as SB3's
+    ``evaluate_policy`` does) or call ``reset()`` when an episode starts.
+
     Args:
         env: the env (possibly wrapped or vectorised), its ``PhysicsConfig``, or a
             ``ScenarioConfig`` (default physics); it gives the time step, the maximum wheel
             speed and whether the agent owns the throttle.
-
-    Like a recurrent SB3 model it keeps state between calls: each robot's loops (integrators,
-    direction filter, gain schedule), one per row of a batch. Pass ``episode_start`` (as SB3's
-    ``evaluate_policy`` does) or call ``reset()`` when an episode starts.
         config: the controller's gains and switches (default: the tuned, shipped ones).
         adhesion_agent: override whether the action has a throttle entry (default: from env).
     """

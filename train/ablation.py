@@ -36,6 +36,8 @@ ABLATIONS = {
 
 
 def variants() -> dict[str, ControllerConfig]:
+    """The controllers compared, by table label: the shipped one, each of :data:`ABLATIONS`
+    switched off alone, and the paper's literal loop."""
     out = {"shipped (all additions)": TUNED}
     for name, change in ABLATIONS.items():
         out[f"without {name}"] = replace(TUNED, **change)
@@ -44,6 +46,8 @@ def variants() -> dict[str, ControllerConfig]:
 
 
 def main(argv: list[str] | None = None) -> None:
+    """Run every variant on :data:`SCENARIOS`; print the table and write ``ablation.md`` and
+    ``results.json`` to ``--out``. ``argv`` defaults to ``sys.argv[1:]``."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--episodes", type=int, default=2)
     p.add_argument("--seed", type=int, default=0)

@@ -228,16 +228,21 @@ class ResidualWrapper(gym.Wrapper):
         return obs, reward, terminated, truncated, info
 
 
-def make_env_fn(scenarios: tuple[str, ...], *, residual: bool, residual_scale: float,
-                env_kwargs: dict | None = None, cycle: bool = False,
-                area_scale: tuple[float, float] | None = None):
-    """A picklable env factory for SB3's ``make_vec_env``."""
+def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
+                residual_scale: float | None = None, env_kwargs: dict | None = None,
+                cycle: bool = False, area_scale: tuple[float, float] | None = None):
+    """A picklable env factory for SB3's ``make_vec_env``. The env's id is the one the mix's
+    presets share (``env_id_of``; ``VortexSawtooth-v0`` for a mixed one): the preset decides
+    the path either way, the id is what ``spec.id`` and the monitor logs show."""
+    if residual and residual_scale is None:
+        raise ValueError("make_env_fn(residual=True) needs residual_scale")
+    env_id = env_id_of(scenarios)
+    env_id = "VortexSawtooth-v0" if env_id == "default" else env_id
 
     def _make() -> gym.Env:
         import vortex_env  # noqa: F401  (registers the ids in subprocesses)
 
-        env = gym.make("vortex_env:VortexSawtooth-v0", scenario=scenarios[0],
-                       **(env_kwargs or {}))
+        env = gym.make(f"vortex_env:{env_id}", scenario=scenarios[0], **(env_kwargs or {}))
         overrides = {k: v for k, v in (env_kwargs or {}).items() if k in SCENARIO_FIELDS}
         env = ScenarioMix(env, scenarios, cycle, area_scale, overrides)
         if residual:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,11 +32,19 @@ TRACE_KEYS = ("time", "x", "y", "ref_x", "ref_y", "heading_error", "speed", "v_r
 
 @dataclass
 class Trace:
-    """Time series of one episode (one entry per control step, after the step)."""
+    """Time series of one episode (one entry per control step, after the step).
 
-    data: dict[str, list] = field(default_factory=lambda: {k: [] for k in TRACE_KEYS})
+    ``data`` maps each of :data:`TRACE_KEYS` to its list of values, in the units of the env's
+    ``info``: time [s]; x, y, ref_x, ref_y, cross_track_error, tracking_error [m];
+    heading_error, tether_twist [rad]; speed, v_ref [m/s]; adhesion_force, adhesion_ref,
+    tether_force [N]; throttle [0-1]; scan a bool.
+    """
+
+    data: dict[str, list[float | bool]] = field(
+        default_factory=lambda: {k: [] for k in TRACE_KEYS})
 
     def add(self, info: dict[str, Any]) -> None:
+        """Append one step's values, read from the env's ``info`` dict of that step."""
         d = self.data
         d["time"].append(info["time"])
         d["x"].append(float(info["position"][0]))
@@ -48,6 +57,7 @@ class Trace:
         d["scan"].append(bool(info["scan"]))
 
     def array(self, key: str) -> np.ndarray:
+        """The time series ``key`` (one of :data:`TRACE_KEYS`) as an array ``(steps,)``."""
         return np.asarray(self.data[key])
 
 
@@ -94,7 +104,7 @@ def episode_metrics(trace: Trace, info: dict[str, Any], reason: str | None, trun
     ef = np.abs(f - fr)[settled] if settled.any() else np.abs(f - fr)
     early = thr[t <= FIRST_PEAK_WINDOW_S]
 
-    def on_scan(x: np.ndarray, fn) -> float | None:
+    def on_scan(x: np.ndarray, fn: Callable[[np.ndarray], Any]) -> float | None:
         return float(fn(x[scan])) if scan.any() else None
 
     return {
@@ -127,7 +137,8 @@ def _mm(x: float | None) -> float | None:
     return None if x is None else 1000.0 * x
 
 
-def evaluate(policy_name: str, make_policy, scenario: str, episodes: int, seed: int,
+def evaluate(policy_name: str, make_policy: Callable[[gym.Env], Any], scenario: str,
+             episodes: int, seed: int,
              env_kwargs: dict[str, Any] | None = None, *, keep_traces: bool = False
              ) -> tuple[list[dict[str, Any]], list[Trace]]:
     """Records of ``episodes`` episodes (seeds ``seed .. seed+episodes-1``) of one scenario.

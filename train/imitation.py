@@ -28,11 +28,7 @@ from typing import Any
 import numpy as np
 
 from train.algorithms import build_model, load_hyperparams, make_env_fn
-from train.policies import (  # RESIDUAL_SCALE: unused by a non-residual env
-    BUILTIN_POLICIES,
-    RESIDUAL_SCALE,
-    make_policy_factory,
-)
+from train.policies import BUILTIN_POLICIES, make_policy_factory
 from train.training import atomic_save, versions
 
 
@@ -129,8 +125,8 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     name = args.name or f"imitate-{Path(args.expert).stem}-s{args.seed}-{stamp}"
     run = Path(args.out) / name
-    fn = make_env_fn(tuple(args.scenarios), residual=False, residual_scale=RESIDUAL_SCALE,
-                     env_kwargs=args.env_kwargs, area_scale=args.area_scale)
+    fn = make_env_fn(tuple(args.scenarios), env_kwargs=args.env_kwargs,
+                     area_scale=args.area_scale)
     venv = VecNormalize(make_vec_env(fn, n_envs=1, seed=args.seed, vec_env_cls=DummyVecEnv),
                         norm_obs=True, norm_reward=bool(hp.get("normalize_reward", True)),
                         gamma=float(hp.get("gamma", 0.99)))

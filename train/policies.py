@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import pickle
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,9 @@ class ResidualComposer:
 
     def compose(self, obs: np.ndarray, correction: np.ndarray,
                 episode_start: np.ndarray | None = None) -> np.ndarray:
+        """The PID's action for ``obs`` plus ``scale`` times the model's ``correction`` (both in
+        the normalised action range), clipped to [-1, 1], as float32; ``episode_start`` resets
+        the PID's state of the robots that start an episode."""
         base, _ = self.pid.predict(obs, episode_start=episode_start)
         return np.clip(base + self.scale * np.asarray(correction), -1.0, 1.0).astype(np.float32)
 
@@ -46,18 +50,26 @@ class LearnedPolicy:
         self.residual = residual
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
+        """``obs`` normalised as VecNormalize does at evaluation (``(obs - mean) /
+        sqrt(var + epsilon)``, clipped to +-``clip_obs``); unchanged without statistics."""
         if self.obs_rms is None:
             return obs
         z = (obs - self.obs_rms.mean) / np.sqrt(self.obs_rms.var + self.epsilon)
         return np.clip(z, -self.clip_obs, self.clip_obs).astype(np.float32)
 
     def reset(self) -> None:
+        """Forget the residual PID's state (a recurrent model's state is the caller's ``state``)."""
         if self.residual is not None:
             self.residual.pid.reset()
 
     def predict(self, observation: np.ndarray, state: Any = None,
                 episode_start: np.ndarray | None = None, deterministic: bool = True
                 ) -> tuple[np.ndarray, Any]:
+        """The model's action for one observation or a batch, as SB3's ``predict``.
+
+        The observation is normalised for the model; a residual policy adds the model's output
+        as a correction to the PID's action. ``state`` and ``episode_start`` go to the model.
+        """
         obs = np.asarray(observation, dtype=np.float32)
         action, state = self.model.predict(self.normalize(obs), state=state,
                                            episode_start=episode_start,
@@ -145,8 +157,13 @@ def paper_loop_config() -> ControllerConfig:
                                   heading_limit=TUNED.heading_limit)
 
 
-def make_policy_factory(spec: str):
-    """``spec`` -> (name, factory(env) -> policy)."""
+def make_policy_factory(spec: str) -> tuple[
+        str, Callable[[Any], PIDPolicy | PursuitPolicy | PIDPursuitPolicy | LearnedPolicy]]:
+    """``spec`` -> (name, factory(env) -> policy).
+
+    ``spec`` is one of :data:`BUILTIN_POLICIES` or a model file (its name is the file's stem;
+    the factory loads it for the env, see :func:`load_model`).
+    """
     if spec == "pid":
         return "pid", lambda env: PIDPolicy(env)
     if spec == "pid-paper":

@@ -17,6 +17,7 @@ import argparse
 import itertools
 import math
 import os
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -57,7 +58,8 @@ def _run(args: tuple) -> tuple[bool, float, float]:
     return metrics["success"], (ct if ct is not None else 1e9), metrics["max_tracking_error_mm"]
 
 
-def score(cls: str, gains: LoopGains, seeds: int, pool: ProcessPoolExecutor) -> tuple:
+def score(cls: str, gains: LoopGains, seeds: int, pool: ProcessPoolExecutor
+          ) -> tuple[float, float, float]:
     """(success rate, worst max cross-track [mm], mean max tracking error [mm]) of a candidate."""
     jobs = [(cls, gains, sc, ov, s) for sc, ov in CLASSES[cls] for s in range(seeds)]
     res = list(pool.map(_run, jobs))
@@ -66,7 +68,9 @@ def score(cls: str, gains: LoopGains, seeds: int, pool: ProcessPoolExecutor) -> 
     return float(ok), float(worst), float(np.mean([r[2] for r in res]))
 
 
-def candidates(cls: str):
+def candidates(cls: str) -> Iterator[LoopGains]:
+    """Every gain set of the grid ``GRID[cls]`` (``"floor"`` or ``"wall"``), the other gains at
+    ``START[cls]``."""
     grid = GRID[cls]
     for values in itertools.product(*grid.values()):
         yield replace(START[cls], **dict(zip(grid, values)))
@@ -100,6 +104,7 @@ TUNED = ControllerConfig(
 
 
 def main(argv: list[str] | None = None) -> None:
+    """The command line (see the module docstring); ``argv`` defaults to ``sys.argv[1:]``."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", type=int, default=2, help="seeds per scenario (>= 1)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes")

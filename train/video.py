@@ -20,7 +20,10 @@ import os
 import warnings
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # type hints only: moviepy is an optional dependency
+    from moviepy.video.io.ffmpeg_writer import FFMPEG_VideoWriter
 
 #: video frame rate [1/s] and playback speed relative to simulated time [-]
 DEFAULT_FPS = 25
@@ -39,7 +42,8 @@ def frame_stride(render_fps: float, fps: float = DEFAULT_FPS,
     return max(1, int(round(speedup * render_fps / fps)))
 
 
-def require_moviepy():
+def require_moviepy() -> type[FFMPEG_VideoWriter]:
+    """moviepy's ffmpeg writer class; an ``ImportError`` with the install hint without moviepy."""
     try:
         import moviepy  # noqa: F401  (gymnasium's RecordVideo needs it too)
         from moviepy.video.io.ffmpeg_writer import FFMPEG_VideoWriter

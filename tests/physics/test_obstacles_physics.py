@@ -62,3 +62,13 @@ def test_a_circle_obstacle_stops_the_robot_at_its_front_face():
     assert deepest < 1e-3
     assert abs(w.robot.position[1]) < 1e-4 and abs(w.robot.yaw) < 1e-3  # head-on: no deflection
     assert abs(w.robot.forward_speed()) < 1e-3  # stalled
+
+
+@pytest.mark.parametrize(("ob", "field"), [({"type": "circle", "center": (0, 0)}, "radius"),
+                                           ({"type": "rect", "size": (0.1, 0.1)}, "center"),
+                                           ({"type": "polygon"}, "points")])
+def test_an_obstacle_without_a_field_is_an_error_that_names_it(ob, field):
+    space = pymunk.Space()
+    with pytest.raises(ValueError, match=rf"obstacles\[1\].*{field}"):
+        obstacle_shapes(space.static_body, [{"type": "circle", "center": (1, 1), "radius": 0.1},
+                                            ob])

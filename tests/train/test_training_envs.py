@@ -119,3 +119,11 @@ def test_hyperparams_out_of_range_are_named(tmp_path):
         f.write_text(f"default:\n  {text}\n")
         with pytest.raises(ValueError, match=match):
             load_hyperparams("ppo", path=f)
+
+
+def test_training_envs_carry_the_id_their_presets_share():
+    assert make_env_fn(("paper-pulse-floor", "wall-pulse"))().spec.id == "VortexPulse-v0"
+    assert make_env_fn(("wall-sawtooth",))().spec.id == "VortexSawtooth-v0"
+    assert make_env_fn(DEFAULT_MIX)().spec.id == "VortexSawtooth-v0"  # mixed: the first id
+    with pytest.raises(ValueError, match="residual_scale"):
+        make_env_fn(DEFAULT_MIX, residual=True)

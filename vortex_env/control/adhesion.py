@@ -16,6 +16,11 @@ class AdhesionController:
 
     With ``cfg.feedforward`` the steady-state throttle of F_ref (the inverse of the EDF curve of
     ``edf``) is added to the PI output, so the loop only trims model error and disturbances.
+
+    Args:
+        cfg: the PI gains and the feed-forward switch.
+        edf: the fan's parameters (its steady-state curve, for the feed-forward).
+        dt: the control period: the PI's sample period [s].
     """
 
     def __init__(self, cfg: AdhesionControlConfig, edf: EDFConfig, dt: float) -> None:

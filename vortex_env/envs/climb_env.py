@@ -30,6 +30,7 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
 )
 from vortex_env.envs.layout import plan_layout
 from vortex_env.envs.randomize import sample_physics
+from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
@@ -47,7 +48,7 @@ _FLOAT32 = np.dtype(np.float32)
 _cos, _sin, _hypot = math.cos, math.sin, math.hypot
 
 
-class VortexClimbEnv(gym.Env):
+class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     """A skid-steer vortex climbing robot following the paper's sawtooth or pulse coverage path.
 
     The robot (2.21 kg, four servo-driven wheels, an EDF pressing it on) drives in the plane of a
@@ -121,31 +122,11 @@ class VortexClimbEnv(gym.Env):
 
     ## Version History
 
-    * v0: in development; no release is tagged yet, so the id stays ``-v0`` (``API.md``) and
-      every change of behaviour is listed here by date. 2026-12-14: the observation grew from
-      26 to 28 entries (segment direction) and the reward gained the ``cross_track`` term on scan
-      segments (what the paper's results measure); models trained before that do not load.
-      2026-12-15: a robot sliding down a wall after losing its grip ended as ``"numerical"``
-      (above 10x the wheel speed, 1.8 m/s); it now ends as ``"lost_path"`` (same penalty).
-      A concave polygon obstacle was solid over its convex hull in the physics (the planner
-      walked into its notch); it is now split into convex pieces, and a self-intersecting one
-      is an error. Strings and bools for numeric fields, non-integers for integer ones, and
-      ``physics.adhesion_control.k_comp`` / ``physics.tether.attach_height`` (never used) are
-      errors now. ``reset(options={"scenario": name})`` keeps the env's ``gymnasium.make``
-      keywords over the new preset (it went back to the bare preset); rejected reset options
-      leave the env as it was (they left it half-configured); ``step()`` after the episode's
-      end raises (it paid the final terms again); ``"tether_twist"`` needs a tether;
-      ``metadata["render_fps"]`` is the control rate; a human-mode ``reset()`` draws;
-      non-numeric actions are an error; numpy bools are accepted for ``randomize``/``noise``.
-      Physics: the first control step after a reset runs at ``sim.start_iterations`` (a robot
-      held from rest at 1.0-1.15 F_c on a wall slid off; episodes shift slightly, e.g. the
-      PID's mean RMS cross-track over the presets 0.141 -> 0.145 mm); a wall robot with the fan
-      off is ``"detached"``. Coverage is credited only while p_ref is on a scan line or its
-      straight continuation (a sawtooth's return credited the line it left). Bad input:
-      a rejected seed changes nothing (options were applied first); ``zeta`` >= 5 mm, speeds
-      >= 1 mm/s, trajectories <= 10 M points and gravity >= 0.1 m/s^2 (they hung, tried to
-      allocate TiB, or detached at once); the tether must reach every waypoint's attachment
-      point; a randomized mass scales the robot's parts; reward terms are finite on a NaN.
+    * v0: in development; no release is tagged yet, so the ids stay ``-v0`` (``API.md``).
+      Every change of behaviour since the first models were trained is in ``CHANGELOG.md``, by
+      date (2026-12-14: 28 observation entries and the ``cross_track`` reward term; models
+      trained before that do not load. 2026-12-15: physics, coverage and input fixes that
+      shift episodes slightly).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -199,7 +180,10 @@ class VortexClimbEnv(gym.Env):
         self.tether_anchor, self.tether_length = lay.tether_anchor, lay.tether_length
 
     # ------------------------------------------------------------------ gym API
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode: ``(observation, info)``. ``seed`` (an int >= 0) seeds the episode;
+        ``options`` may switch the scenario or set its fields (see the class docstring)."""
         if seed is not None:  # checked first: a rejected reset changes nothing
             if isinstance(seed, np.integer):
                 seed = int(seed)
@@ -262,14 +246,16 @@ class VortexClimbEnv(gym.Env):
         info = step_info(self.world, self.task, state, rx, ry, err,
                          heading_error(state[0], state[1], state[2], rx, ry, err),
                          abs(self.task.cross_track((state[0], state[1]))), self._reading.f_va,
-                         self.f_ref, state[2] - yaw0, 0, {}, None)
+                         self.f_ref, state[2] - yaw0, 0, dict.fromkeys(REWARD_TERMS, 0.0), None)
         if sc.randomize:
             info["randomized"] = randomized
         if self.render_mode == "human":
             self.render()
         return self._obs, info
 
-    def step(self, action):
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One control period (``physics.sim.substeps`` physics steps): ``(observation, reward,
+        terminated, truncated, info)``."""
         # Speed (the benchmarks issue): the per-step work is plain Python on floats, the robot's
         # state is read from Chipmunk once, and numpy is used only where an array is handed out;
         # no min/max builtins or comprehensions on scalars (a call each), constants per episode.
@@ -360,7 +346,8 @@ class VortexClimbEnv(gym.Env):
         space = self.observation_space
         return O.as_array(self._obs_list, space.low, space.high)
 
-    def render(self):
+    def render(self) -> np.ndarray | None:
+        """The frame (``rgb_array``: 600 x 600 x 3 uint8), or None (``human``: in the window)."""
         if self.render_mode is None:
             gym.logger.warn("render() called with render_mode=None")
             return None
@@ -376,6 +363,7 @@ class VortexClimbEnv(gym.Env):
         return state
 
     def close(self) -> None:
+        """Close the renderer (and its window)."""
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None

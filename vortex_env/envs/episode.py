@@ -141,7 +141,6 @@ def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: fl
         "tracking_error": err,
         "heading_error": heading_error,
         "segment": KIND_NAMES[task._kind[idx]],
-        "label": task._labels[idx],
         "scan": task._scan[idx],
         "v_ref": task._v_ref[idx],
         "adhesion_force": edf.force,

@@ -35,10 +35,14 @@ R is ``TaskConfig.obs_position_range`` (1 m by default). Look-ahead offsets are
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from vortex_env.envs.task import PAUSE, SCAN, TRANSIT
+from vortex_env.envs.task import PAUSE, SCAN, TRANSIT, CoverageTask
+
+if TYPE_CHECKING:  # type hints only: no runtime import of the sensor model
+    from vortex_env.physics.sensors import Reading
 
 #: index of each named entry
 P_REF = slice(0, 2)
@@ -70,7 +74,9 @@ def bounds(position_range: float) -> tuple[np.ndarray, np.ndarray]:
                    -1.0, -1.0, -1.0, -100.0, -100.0, 0.0, -1.0, -1.0], dtype=np.float32)
     hi = np.array([r] * 8 + [math.pi, math.pi, r, 1.0, 10.0, 1, 1, 1, 1.0, 150.0, 150.0, 1.0,
                    1.0, 1.0, 1.0, 100.0, 100.0, 1.0, 1.0, 1.0], dtype=np.float32)
-    assert lo.size == SIZE and hi.size == SIZE
+    if lo.size != SIZE or hi.size != SIZE:  # an invariant of this module, kept under python -O
+        raise RuntimeError(f"observation bounds have {lo.size} and {hi.size} entries, "
+                           f"not SIZE = {SIZE}")
     return lo, hi
 
 
@@ -118,8 +124,9 @@ def as_array(values: list[float], low: np.ndarray, high: np.ndarray) -> np.ndarr
 _SCAN_FLAGS = {SCAN: (1.0, 0.0, 0.0), TRANSIT: (0.0, 1.0, 0.0), PAUSE: (0.0, 0.0, 1.0)}
 
 
-def observation_list(r, task, lookahead: tuple[int, ...], speed: float, f_ref: float,
-                     throttle: float, tether_pull: tuple[float, float]) -> list[float]:
+def observation_list(r: Reading, task: CoverageTask, lookahead: tuple[int, ...], speed: float,
+                     f_ref: float, throttle: float, tether_pull: tuple[float, float]
+                     ) -> list[float]:
     """The observation as a list of floats in the order of the table above, not yet clipped.
 
     From the sensor reading ``r`` (a :class:`~vortex_env.physics.sensors.Reading`), the

@@ -47,7 +47,22 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
                 termination_reason: str | None, cfg: RewardConfig
                 ) -> tuple[float, dict[str, float]]:
     """``(weighted_sum(terms, cfg), terms)``: the named terms of one step (unweighted) and the
-    reward, in one go (the env's per-step call: no lookup of the weights by name)."""
+    reward, in one go (the env's per-step call: no lookup of the weights by name).
+
+    Args:
+        tracking_error: distance from the robot to p_ref [m] (NaN: the worst tracking term).
+        heading_error: heading error e_delta towards p_ref [rad].
+        cross_track_error: distance from the robot to the scan line, >= 0 [m].
+        scan: whether p_ref is on a scan segment (the heading and cross-track terms apply).
+        coverage_gain: fraction of the area covered this step [-].
+        progress_gain: fraction of the trajectory p_ref advanced this step [-].
+        action: this step's normalised action, entries in [-1, 1] [-].
+        prev_action: the previous step's normalised action [-].
+        throttle: the EDF throttle applied, in [0, 1] [-].
+        exponent: the EDF curve's exponent; the energy term is ``-throttle**exponent`` [-].
+        termination_reason: why the episode ended this step, or ``None``.
+        cfg: the reward's weights and scales.
+    """
     a = action.tolist() if isinstance(action, np.ndarray) else action
     pa = prev_action.tolist() if isinstance(prev_action, np.ndarray) else prev_action
     n = len(a)

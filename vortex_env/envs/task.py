@@ -9,10 +9,14 @@ a numpy array for one scalar costs ~0.1-0.2 us, a list ~0.02 us; the values are 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from vortex_env.config import TaskConfig
+
+if TYPE_CHECKING:  # type hints only: no runtime import of the planners
+    from vortex_env.paths import CoveragePath, Trajectory
 
 #: relative tolerance of "a straight continuation of the scan line": direction (1 - cos) and
 #: lateral offset (as a fraction of zeta) [-]
@@ -23,9 +27,19 @@ KIND_NAMES = ("scan", "transit", "pause")
 
 
 class CoverageTask:
-    """Follows a ``Trajectory`` of a ``CoveragePath``; ``mode`` is ``"time"`` or ``"progress"``."""
+    """Follows a ``Trajectory`` of a ``CoveragePath``; ``mode`` is ``"time"`` or ``"progress"``.
 
-    def __init__(self, path, trajectory, cfg: TaskConfig, mode: str, zeta: float) -> None:
+    Args:
+        path: the planned path (its waypoints give the reference segments).
+        trajectory: the time-indexed trajectory along ``path``, one point per control step.
+        cfg: the task parameters (coverage cell [m], reach radius [m], ...).
+        mode: ``"time"`` (p_ref advances one point per step) or ``"progress"`` (it advances
+            only while the robot is within ``cfg.reach_radius`` of it).
+        zeta: sensor swath width = scan-line spacing [m].
+    """
+
+    def __init__(self, path: CoveragePath, trajectory: Trajectory, cfg: TaskConfig, mode: str,
+                 zeta: float) -> None:
         self.path, self.trajectory, self.cfg, self.mode = path, trajectory, cfg, mode
         self.zeta = zeta  # sensor swath width = scan-line spacing [m]
         pts = np.asarray(trajectory.points, dtype=float)

@@ -119,26 +119,26 @@ class CoveragePath:
     (0, W)) [m]. ``default_pause`` [s] is what ``trajectory`` uses when ``pause`` is None.
     """
 
-    pattern: str
-    waypoints: np.ndarray
-    names: tuple[str, ...]
-    kinds: tuple[str, ...]
-    scan_segments: np.ndarray
-    detour: np.ndarray
-    pause_points: np.ndarray
-    scan_lines: np.ndarray
-    corners: np.ndarray
-    origin: tuple[float, float]
-    yaw_deg: float
-    length: float
-    width: float
-    zeta: float
-    n_lines: int
-    p_offset: float
-    s_offset: float | None
-    obstacles: tuple[dict, ...]
-    inflate_radius: float
-    default_pause: float
+    pattern: str  # "sawtooth" or "pulse"
+    waypoints: np.ndarray  # (N, 2) surface coordinates, travel order [m]
+    names: tuple[str, ...]  # (N,) waypoint names ("A1''", "A1~1", ...)
+    kinds: tuple[str, ...]  # (N - 1,) segment kinds ("scan", "align", ...)
+    scan_segments: np.ndarray  # (N - 1,) bool: the segment scans on its scan line
+    detour: np.ndarray  # (N - 1,) bool: the segment is a Bug2 piece off the straight segment
+    pause_points: np.ndarray  # (N,) bool: the trajectory pauses at the waypoint
+    scan_lines: np.ndarray  # (n_lines, 2, 2) nominal scan segments' start and end [m]
+    corners: np.ndarray  # (4, 2) the area's corners on the surface [m]
+    origin: tuple[float, float]  # the area's lower-left corner on the surface [m]
+    yaw_deg: float  # the area's CCW rotation about origin [deg]
+    length: float  # area length along the scan lines (area-frame x) [m]
+    width: float  # area width across the scan lines (area-frame y) [m]
+    zeta: float  # scan-line spacing [m]
+    n_lines: int  # number of scan lines, width / zeta [-]
+    p_offset: float  # align / overrun distance before and after each scan segment [m]
+    s_offset: float | None  # sawtooth approach / runout distance beyond p_offset [m] (pulse: None)
+    obstacles: tuple[dict, ...]  # normalised obstacle dicts (.obstacles): [m], angle_deg [deg]
+    inflate_radius: float  # obstacle inflation radius (robot half-diagonal by default) [m]
+    default_pause: float  # pause held at pause_points when trajectory(pause=None) [s]
 
     @property
     def segment_lengths(self) -> np.ndarray:

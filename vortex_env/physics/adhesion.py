@@ -16,6 +16,13 @@ def critical_force_imu(mass: float, mu: float, phi: float, theta: float, g: floa
 
     ``F_c = (m g / mu) sqrt(sin²phi + cos²phi sin²theta) - m g cos(phi) cos(theta)``, clamped at 0
     (``max(0, Eq. 1)``, the physical reading of Eq. 2).
+
+    Args:
+        mass: robot mass m [kg].
+        mu: wheel-surface friction coefficient [-].
+        phi: IMU roll [rad].
+        theta: IMU pitch [rad].
+        g: gravitational acceleration [m/s^2].
     """
     sp, cp = math.sin(phi), math.cos(phi)
     st, ct = math.sin(theta), math.cos(theta)
@@ -24,23 +31,48 @@ def critical_force_imu(mass: float, mu: float, phi: float, theta: float, g: floa
 
 
 def critical_force(mass: float, mu: float, alpha: float, g: float = G) -> float:
-    """Eq. 1-2 in the inclination alone: ``max(0, (m g/mu) sin(alpha) - m g cos(alpha))`` [N]."""
+    """Eq. 1-2 in the inclination alone: ``max(0, (m g/mu) sin(alpha) - m g cos(alpha))`` [N].
+
+    Args:
+        mass: robot mass m [kg].
+        mu: wheel-surface friction coefficient [-].
+        alpha: surface inclination (0: floor, pi/2: wall) [rad].
+        g: gravitational acceleration [m/s^2].
+    """
     return max(0.0, (mass * g / mu) * math.sin(alpha) - mass * g * math.cos(alpha))
 
 
 def reference_force(f_c: float, k_comp: float) -> float:
-    """``F_ref = F_c (K + 1)`` [N] with the disturbance-compensator gain ``K`` in [0, 1]."""
+    """``F_ref = F_c (K + 1)`` [N] from the critical force ``f_c`` [N] and the
+    disturbance-compensator gain ``k_comp`` = K in [0, 1] [-]."""
     return f_c * (k_comp + 1.0)
 
 
 def load_cell_reading(f_va: float, edf_mass: float, phi: float, theta: float,
                       noise: float = 0.0, g: float = G) -> float:
-    """What the two load cells read [N]: ``F_S = F_VA + m' g cos(phi) cos(theta) + noise``."""
+    """What the two load cells read [N]: ``F_S = F_VA + m' g cos(phi) cos(theta) + noise``.
+
+    Args:
+        f_va: adhesion force F_VA [N].
+        edf_mass: mass m' of the EDF on the load cells [kg].
+        phi: roll [rad].
+        theta: pitch [rad].
+        noise: additive measurement noise [N].
+        g: gravitational acceleration [m/s^2].
+    """
     return f_va + edf_mass * g * math.cos(phi) * math.cos(theta) + noise
 
 
 def g2_calibration(f_s: float, edf_mass: float, phi: float, theta: float, g: float = G) -> float:
-    """G2: the adhesion force from the load cells, ``F_VA = F_S - m' g cos(phi) cos(theta)`` [N]."""
+    """G2: the adhesion force from the load cells, ``F_VA = F_S - m' g cos(phi) cos(theta)`` [N].
+
+    Args:
+        f_s: load-cell reading F_S [N].
+        edf_mass: mass m' of the EDF on the load cells [kg].
+        phi: measured IMU roll [rad].
+        theta: measured IMU pitch [rad].
+        g: gravitational acceleration [m/s^2].
+    """
     return f_s - edf_mass * g * math.cos(phi) * math.cos(theta)
 
 

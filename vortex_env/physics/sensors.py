@@ -54,7 +54,17 @@ class Sensors:
 
     def read(self, x: float, y: float, yaw: float, yaw_rate: float, alpha: float,
              f_va: float, g: float) -> Reading:
-        """Readings of the true pose [m, rad], yaw rate [rad/s] and adhesion force [N]."""
+        """Readings of the true state on a surface of inclination ``alpha`` under gravity ``g``.
+
+        Args:
+            x: true position x [m].
+            y: true position y [m].
+            yaw: true yaw [rad].
+            yaw_rate: true yaw rate [rad/s].
+            alpha: surface inclination (0: floor, pi/2: wall) [rad].
+            f_va: true adhesion force F_VA [N].
+            g: gravitational acceleration [m/s^2].
+        """
         # Speed: this runs once per env step. imu_angles, load_cell_reading and g2_calibration
         # are inlined with their constants computed once: the same float operations in the
         # same order (``-sin(alpha) * sin(yaw)``, ``(m' g) cos(phi) cos(theta)``, ...).

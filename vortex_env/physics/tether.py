@@ -27,8 +27,12 @@ The models:
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from vortex_env.config import TetherConfig
+
+if TYPE_CHECKING:  # type hints only: avoids an import cycle with world.py
+    from vortex_env.physics.world import World
 
 #: the allowed values of the ``tether`` option
 TETHER_KINDS = ("none", "lumped", "chain")
@@ -52,15 +56,15 @@ class TetherBase:
         self._body = None  # the robot chassis (pymunk Body), set at reset
         self._yaw0 = 0.0  # robot yaw at reset [rad]
 
-    def reset(self, world) -> None:  # noqa: ANN001 - World, avoided import cycle
+    def reset(self, world: World) -> None:
         """Forget the last force; start counting twist from the robot's current yaw."""
         self.pull = (0.0, 0.0)
         self.extension = 0.0
         self._body = world.robot.body
         self._yaw0 = self._body.angle
 
-    def update(self, world, dt: float) -> None:  # noqa: ANN001
-        """No force."""
+    def update(self, world: World, dt: float) -> None:
+        """Compute this step's force (here: none); ``dt`` is the physics step [s]."""
 
     @property
     def twist(self) -> float:
@@ -78,14 +82,14 @@ class NoTether(TetherBase):
 
     name = "none"
 
-    def reset(self, world) -> None:  # noqa: ANN001
+    def reset(self, world: World) -> None:
         """Only the attachment-independent state: no cable, no point of its own."""
         super().reset(world)
         p = world.robot.body.position
         self.point = (p.x, p.y)
 
-    def update(self, world, dt: float) -> None:  # noqa: ANN001
-        """No force."""
+    def update(self, world: World, dt: float) -> None:
+        """No force (``dt``, the physics step [s], is unused)."""
 
 
 def ceiling_normal_pull(cfg: TetherConfig, g_normal: float) -> float:
@@ -100,7 +104,8 @@ def ceiling_normal_pull(cfg: TetherConfig, g_normal: float) -> float:
     return cfg.mass_per_length * -g_normal * cfg.ceiling_sag
 
 
-def make_tether(kind: str, cfg: TetherConfig, *, anchor: tuple[float, float], length: float):
+def make_tether(kind: str, cfg: TetherConfig, *, anchor: tuple[float, float], length: float
+                ) -> TetherBase:
     """The tether model ``kind`` (one of :data:`TETHER_KINDS`) with a resolved anchor and length.
 
     Args:

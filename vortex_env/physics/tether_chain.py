@@ -13,6 +13,7 @@ Off that degenerate case the chain agrees with the hand catenary to ~0.01 %.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import pymunk
 from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=7,<8)
@@ -20,6 +21,9 @@ from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=
 from vortex_env.config import TetherConfig
 from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
 from vortex_env.physics.tether_lumped import TAUT_SLACK
+
+if TYPE_CHECKING:  # type hints only: avoids an import cycle with world.py
+    from vortex_env.physics.world import World
 
 #: pymunk shape-filter group of the chain links and the robot: shapes of one non-zero group never
 #: collide with each other, so the links pass through each other and the robot, not obstacles [-]
@@ -177,7 +181,7 @@ class ChainTether(TetherBase):
         self._half_weight = 0.0  # half a link's in-plane weight [N]
 
     # ------------------------------------------------------------------ lifecycle
-    def reset(self, world) -> None:  # noqa: ANN001
+    def reset(self, world: World) -> None:
         """(Re)build the chain in ``world.space``, laid out from the anchor to the robot at rest."""
         super().reset(world)
         cfg = self.cfg
@@ -193,7 +197,7 @@ class ChainTether(TetherBase):
         f = shape.filter
         shape.filter = pymunk.ShapeFilter(group=TETHER_GROUP, categories=f.categories, mask=f.mask)
 
-    def _build(self, world, nodes: list[tuple[float, float]]) -> None:  # noqa: ANN001
+    def _build(self, world: World, nodes: list[tuple[float, float]]) -> None:
         """Fresh bodies, shapes and joints (no stale warm-start impulses after a reset)."""
         space = world.space
         if self._space is space and self._objects:
@@ -248,8 +252,8 @@ class ChainTether(TetherBase):
         self._space = space
 
     # ------------------------------------------------------------------ physics step
-    def update(self, world, dt: float) -> None:  # noqa: ANN001
-        """Read the force of the robot's joints to the chain (previous physics step)."""
+    def update(self, world: World, dt: float) -> None:
+        """Read the force of the robot's joints to the chain (previous physics step, ``dt`` [s])."""
         if not self.links:  # not reset into this world yet
             return
         body = world.robot.body

@@ -8,10 +8,14 @@ loop of :func:`catenary_parameter` has :func:`_log_sinhc` and :func:`langevin` i
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from vortex_env.config import TetherConfig
 from vortex_env.physics.robot import cp
 from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
+
+if TYPE_CHECKING:  # type hints only: avoids an import cycle with world.py
+    from vortex_env.physics.world import World
 
 #: the catenary is solved for a chord no longer than ``(1 - TAUT_SLACK) * length``; closer to taut
 #: the sag tension (which diverges at zero slack) is held at that value and the spring takes over
@@ -196,7 +200,7 @@ class LumpedTether(TetherBase):
         self.drag_pull = (0.0, 0.0)  # drag part of the pull [N]
         self.spring_pull = (0.0, 0.0)  # length-limit part of the pull [N]
 
-    def reset(self, world) -> None:  # noqa: ANN001
+    def reset(self, world: World) -> None:
         """Take the surface's gravity split; compute the first force at the robot's pose."""
         super().reset(world)
         cfg = self.cfg
@@ -213,8 +217,11 @@ class LumpedTether(TetherBase):
         self._u = 0.0
         self.update(world, world.cfg.sim.physics_dt)
 
-    def update(self, world, dt: float) -> None:  # noqa: ANN001
-        """Compute ``pull``, ``point`` and ``extension`` for the robot's current state."""
+    def update(self, world: World, dt: float) -> None:
+        """Compute ``pull``, ``point`` and ``extension`` for the robot's current state.
+
+        ``dt`` (the physics step [s]) is unused: the force follows from the pose and velocity.
+        """
         cbody = world.robot._cbody
         p = _local_to_world(cbody, self._attach)
         px = p.x

@@ -27,6 +27,9 @@ from vortex_env.physics.tether import NoTether
 
 #: pymunk's collision slop [m]; its default (0.1) would be 10 cm in SI units
 COLLISION_SLOP = 1e-4
+#: the fields each obstacle type needs (``angle_deg`` of a rect is optional)
+OBSTACLE_FIELDS = {"circle": ("center", "radius"), "rect": ("center", "size"),
+                   "polygon": ("points",)}
 
 
 def convex_pieces(points: Sequence[Sequence[float]]) -> list[list[tuple[float, float]]]:
@@ -47,8 +50,12 @@ def convex_pieces(points: Sequence[Sequence[float]]) -> list[list[tuple[float, f
 def obstacle_shapes(body: pymunk.Body, obstacles: Sequence[dict]) -> list[pymunk.Shape]:
     """Static pymunk shapes for obstacle dicts (circle, rect, polygon; surface coordinates [m])."""
     shapes: list[pymunk.Shape] = []
-    for ob in obstacles:
+    for i, ob in enumerate(obstacles):
         kind = ob.get("type")
+        missing = [k for k in OBSTACLE_FIELDS.get(kind, ()) if k not in ob]
+        if missing:
+            raise ValueError(f"obstacles[{i}] (type {kind!r}) needs {missing}; the fields of a "
+                             f"{kind} are {list(OBSTACLE_FIELDS[kind])}")
         if kind == "circle":
             shapes.append(pymunk.Circle(body, float(ob["radius"]), tuple(ob["center"])))
         elif kind == "rect":

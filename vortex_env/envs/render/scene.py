@@ -44,7 +44,7 @@ def build_background(pg, fonts, view, env):
     for shape in parse_obstacles(path.obstacles):
         pg.draw.polygon(bg, C["obstacle"], view.pxa(shape.outline()).tolist())
     _draw_scale_bar(pg, fonts, bg, view, panel, x1 - x0)
-    _draw_slope(pg, fonts, bg, panel, env.scenario.inclination_deg)
+    _draw_slope(pg, fonts, bg, panel, env.scenario.inclination_deg, env.cfg.sim.gravity)
     draw_header(fonts, bg, env)
     draw_legend(pg, fonts, bg)
     return bg
@@ -90,8 +90,9 @@ def _draw_scale_bar(pg, fonts, surf, view, panel, span: float) -> None:
     surf.blit(text, (x + w + 6, y - text.get_height() // 2))
 
 
-def _draw_slope(pg, fonts, surf, panel, inclination_deg: float) -> None:
-    """Down-slope arrow (in the surface frame down-slope is -y) or 'floor' / 'ceiling'."""
+def _draw_slope(pg, fonts, surf, panel, inclination_deg: float, gravity: float) -> None:
+    """Down-slope arrow (in the surface frame down-slope is -y) or 'floor' / 'ceiling';
+    ``gravity`` [m/s^2] is the env's ``sim.gravity``."""
     name = surface_name(inclination_deg)
     if name in ("floor", "ceiling"):
         text = fonts.info.render(name, True, C["arrow"])
@@ -102,6 +103,6 @@ def _draw_slope(pg, fonts, surf, panel, inclination_deg: float) -> None:
     pg.draw.polygon(surf, C["arrow"], [(x - 8, top + length - 10), (x + 8, top + length - 10),
                                        (x, top + length + 4)])
     a = math.radians(float(inclination_deg))
-    for k, line in enumerate(("down-slope", f"g sin α = {9.81 * math.sin(a):.1f} m/s²")):
+    for k, line in enumerate(("down-slope", f"g sin α = {gravity * math.sin(a):.1f} m/s²")):
         text = fonts.small.render(line, True, C["arrow"])
         surf.blit(text, (x - 14 - text.get_width(), top + 4 + 16 * k))
