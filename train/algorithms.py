@@ -162,11 +162,16 @@ class ScenarioMix(gym.Wrapper):
     over every preset drawn, passed with each reset's options (the env keeps its own
     ``gymnasium.make`` keywords over a new preset as well; passing them makes the mix
     independent of how the env was made).
+
+    ``episode_seed``: every reset seeds the env with it (evaluation: each round replays the
+    same episodes, one per scenario with ``cycle=True``, so that the points of a learning
+    curve, and the PID's level drawn beside them, are the same episodes).
     """
 
     def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False,
                  area_scale: tuple[float, float] | None = None,
-                 overrides: dict[str, Any] | None = None) -> None:
+                 overrides: dict[str, Any] | None = None,
+                 episode_seed: int | None = None) -> None:
         super().__init__(env)
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
@@ -186,10 +191,15 @@ class ScenarioMix(gym.Wrapper):
                              for n in self.scenarios}
         self.cycle = cycle
         self.area_scale = area_scale
+        self.episode_seed = episode_seed
         self._rng = np.random.default_rng(0)
         self._count = 0
 
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
+    def reset(self, *, seed: int | None = None, options: dict | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset into the next scenario (see the class docstring)."""
+        if self.episode_seed is not None:
+            seed = self.episode_seed
         if seed is not None:
             self._rng = np.random.default_rng(seed)
         if self.cycle:
@@ -230,7 +240,8 @@ class ResidualWrapper(gym.Wrapper):
 
 def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
                 residual_scale: float | None = None, env_kwargs: dict | None = None,
-                cycle: bool = False, area_scale: tuple[float, float] | None = None):
+                cycle: bool = False, area_scale: tuple[float, float] | None = None,
+                episode_seed: int | None = None):
     """A picklable env factory for SB3's ``make_vec_env``. The env's id is the one the mix's
     presets share (``env_id_of``; ``VortexSawtooth-v0`` for a mixed one): the preset decides
     the path either way, the id is what ``spec.id`` and the monitor logs show."""
@@ -244,7 +255,7 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
 
         env = gym.make(f"vortex_env:{env_id}", scenario=scenarios[0], **(env_kwargs or {}))
         overrides = {k: v for k, v in (env_kwargs or {}).items() if k in SCENARIO_FIELDS}
-        env = ScenarioMix(env, scenarios, cycle, area_scale, overrides)
+        env = ScenarioMix(env, scenarios, cycle, area_scale, overrides, episode_seed)
         if residual:
             env = ResidualWrapper(env, residual_scale)
         return env

@@ -18,7 +18,7 @@ from train.algorithms import DEFAULT_MIX
 from train.evaluate import evaluate, make_env, rollout, write_results
 from train.policies import make_policy_factory
 from train.report import compare_table, write_csv
-from train.training import TrainArgs, train
+from train.training import EVAL_ENV_SEED, TrainArgs, train
 
 #: default budget: about 15 minutes on 2 cores
 FULL_TIMESTEPS = 2_500_000  # ~12 min of training at ~3,400 fps (8 envs, one core)
@@ -28,7 +28,8 @@ EVAL_SEED = 1000
 
 
 def pid_level(scenarios: tuple[str, ...], seed: int, episodes: int) -> float:
-    """Mean episode return of the PID on the same scenarios and seeds the learning curve uses."""
+    """Mean episode return of the PID on ``scenarios`` x seeds ``seed + k``; with the periodic
+    evaluation's seed and one episode, the episodes of every point of the learning curve."""
     _, factory = make_policy_factory("pid")
     returns = []
     for sc in scenarios:
@@ -80,6 +81,6 @@ def _learning_curve(run: Path, out_dir: Path, scenarios: tuple[str, ...], episod
     from train.plots import learning_curve
 
     data = np.load(log)
-    level = pid_level(scenarios, 10_000, 1)
+    level = pid_level(scenarios, EVAL_ENV_SEED + TrainArgs.seed, 1)  # the run's own episodes
     path = learning_curve(data["timesteps"], data["results"], level, out_dir / "learning_curve.png")
     print(f"learning curve: {path}", file=sys.stderr)

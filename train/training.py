@@ -38,6 +38,9 @@ from train.policies import RESIDUAL_SCALE, sidecars
 
 CHECKPOINT_NAME = "last"
 BEST_NAME = "best_model"  # SB3 EvalCallback's file name
+#: the periodic evaluation's episode seed is this plus the run's seed: every evaluation round
+#: replays the same episode per scenario (disjoint from the training envs' seeds 0..n_envs-1)
+EVAL_ENV_SEED = 10_000
 
 
 @dataclass
@@ -176,9 +179,9 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
     cbs = [ckpt]
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
-                         residual_scale=residual_scale(hp),
-                         env_kwargs=args.env_kwargs, cycle=True)
-        eval_env = make_vec_env(fn, n_envs=1, seed=10_000 + args.seed)
+                         residual_scale=residual_scale(hp), env_kwargs=args.env_kwargs,
+                         cycle=True, episode_seed=EVAL_ENV_SEED + args.seed)
+        eval_env = make_vec_env(fn, n_envs=1, seed=EVAL_ENV_SEED + args.seed)
         if venv_norm is not None:
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
             eval_env.obs_rms = venv_norm.obs_rms

@@ -127,3 +127,23 @@ def test_training_envs_carry_the_id_their_presets_share():
     assert make_env_fn(DEFAULT_MIX)().spec.id == "VortexSawtooth-v0"  # mixed: the first id
     with pytest.raises(ValueError, match="residual_scale"):
         make_env_fn(DEFAULT_MIX, residual=True)
+
+
+def test_periodic_evaluation_replays_the_pid_levels_episodes():
+    """With ``cycle`` and ``episode_seed`` (the periodic evaluation's env), every round of
+    resets replays one fixed episode per preset: the one ``pid_level`` scores (main job)."""
+    from baselines import PIDPolicy
+    from train.evaluate import make_env, rollout
+
+    short = {"area_length": 0.2}  # short scan lines
+    presets = ("paper-sawtooth-ceiling", "paper-pulse-floor")
+    mix = make_env_fn(presets, cycle=True, episode_seed=10_000, env_kwargs=short)()
+    direct = {}
+    for sc in presets:
+        env = make_env(sc, **short)
+        direct[sc] = rollout(env, PIDPolicy(env), 10_000)[0]["return"]
+    for _ in range(2):  # two evaluation rounds
+        for sc in presets:
+            m, _ = rollout(mix, PIDPolicy(mix), seed=None)  # SB3's later resets pass no seed
+            assert mix.unwrapped.scenario.path == ("pulse" if "pulse" in sc else "sawtooth")
+            assert m["return"] == direct[sc]
