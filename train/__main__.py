@@ -17,6 +17,8 @@ import sys
 import time
 from pathlib import Path
 
+from train.algorithms import DEFAULT_MIX
+from train.argtypes import at_least
 from train.policies import BUILTIN_POLICIES
 from vortex_env.scenarios import SCENARIOS
 
@@ -34,28 +36,11 @@ class HELP_FORMAT(argparse.HelpFormatter):  # noqa: N801  (used as a formatter_c
         if empty or "default" in text or not action.option_strings:
             return text
         return f"{text} (default: %(default)s)"
-EVAL_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
-
-
-def _at_least(name: str, lo: int, hi: int | None = None):
-    """An argparse type: an integer >= ``lo`` (and <= ``hi``), else an error naming the flag and
-    the range."""
-
-    def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if v < lo or (hi is not None and v > hi):
-            allowed = f">= {lo}" if hi is None else f"[{lo}, {hi}]"
-            raise argparse.ArgumentTypeError(f"{name}={v} is out of range; allowed {allowed}")
-        return v
-
-    return parse
+EVAL_MIX = DEFAULT_MIX  # the four presets: compare's and train's default
 
 
 def _positive(name: str):
-    return _at_least(name, 1)
+    return at_least(name, 1)
 
 
 def _scenario(text: str) -> str:
@@ -94,7 +79,7 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
                    default=list(PAPER_SCENARIOS if not many else EVAL_MIX),
                    help="scenario preset(s)")
     p.add_argument("--episodes", type=_positive("--episodes"), default=5, help="seeds per scenario")
-    p.add_argument("--seed", type=_at_least("--seed", 0), default=0,
+    p.add_argument("--seed", type=at_least("--seed", 0), default=0,
                    help="first seed; episode k uses seed + k")
     p.add_argument("--out", default="runs/eval", help="folder for results.json and results.csv")
     p.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
@@ -103,7 +88,7 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
     p.add_argument("--video", metavar="DIR", help="record the first episode as MP4 here")
     p.add_argument("--render", action="store_true",
                    help="watch the episodes in a pygame window (render_mode='human', real time)")
-    p.add_argument("--dpi", type=_at_least("--dpi", 10, 1000), default=100,
+    p.add_argument("--dpi", type=at_least("--dpi", 10, 1000), default=100,
                    help="figure resolution")
 
 
@@ -127,7 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
                    default=list(EVAL_MIX), help="training mix")
     t.add_argument("--n-envs", type=_positive("--n-envs"), default=None,
                    help="parallel training envs (None: the hyperparameter file's n_envs)")
-    t.add_argument("--seed", type=_at_least("--seed", 0), default=0,
+    t.add_argument("--seed", type=at_least("--seed", 0), default=0,
                    help="seed of the model and of the training envs")
     t.add_argument("--hyperparams", metavar="FILE", help="YAML hyperparameters")
     t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
@@ -139,9 +124,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "envs, e.g. adhesion=agent (a model trained so is evaluated with it too)")
     t.add_argument("--out", default="runs", help="parent folder of run folders")
     t.add_argument("--name", help="run folder name")
-    t.add_argument("--eval-freq", type=_at_least("--eval-freq", 0), default=20_000,
+    t.add_argument("--eval-freq", type=at_least("--eval-freq", 0), default=20_000,
                    help="steps between periodic evaluations (0: none)")
-    t.add_argument("--checkpoint-freq", type=_at_least("--checkpoint-freq", 0), default=20_000,
+    t.add_argument("--checkpoint-freq", type=at_least("--checkpoint-freq", 0), default=20_000,
                    help="steps between checkpoints (0: none)")
     t.add_argument("--tensorboard", action="store_true",
                    help="TensorBoard logs in the run folder (needs tensorboard)")
@@ -152,7 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--expert", default="pursuit", help=f"{_NAMED} or a model .zip")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=["wall-pulse"], help="presets drawn at every reset")
-    m.add_argument("--rounds", type=_at_least("--rounds", 0), default=8,
+    m.add_argument("--rounds", type=at_least("--rounds", 0), default=8,
                    help="DAgger rounds after the expert's own")
     m.add_argument("--expert-episodes", type=_positive("--expert-episodes"), default=8,
                    help="the expert's own episodes (round 0)")
@@ -164,7 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="fitting epochs per later round")
     m.add_argument("--net-arch", type=_positive("--net-arch"), nargs="+", default=[256, 256],
                    help="hidden layer widths of the network")
-    m.add_argument("--seed", type=_at_least("--seed", 0), default=0, help="first seed")
+    m.add_argument("--seed", type=at_least("--seed", 0), default=0, help="first seed")
     m.add_argument("--hyperparams", metavar="FILE", help="PPO YAML of the model built")
     m.add_argument("--out", default="runs", help="parent folder of run folders")
     m.add_argument("--name", help="run folder name")

@@ -16,6 +16,7 @@ import numpy as np
 
 from baselines import ControllerConfig, PIDPolicy
 from baselines.tuned import TUNED
+from train.argtypes import at_least
 from train.evaluate import evaluate
 from train.policies import paper_loop_config
 from vortex_env.config import replace
@@ -49,8 +50,9 @@ def main(argv: list[str] | None = None) -> None:
     """Run every variant on :data:`SCENARIOS`; print the table and write ``ablation.md`` and
     ``results.json`` to ``--out``. ``argv`` defaults to ``sys.argv[1:]``."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--episodes", type=int, default=2)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--episodes", type=at_least("--episodes", 1), default=2,
+                   help="seeds per scenario")
+    p.add_argument("--seed", type=at_least("--seed", 0), default=0, help="first seed")
     p.add_argument("--out", default="runs/ablation")
     a = p.parse_args(argv)
     if a.episodes < 1:

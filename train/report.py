@@ -84,8 +84,8 @@ def _values(records: Sequence[dict], key: str) -> np.ndarray:
 
 
 def worst(key: str, vals: np.ndarray) -> float:
-    """The worst value over seeds: the max, except for rates, speeds and throttle (the min or the
-    farthest from the target is judged by the row's check)."""
+    """The worst value over seeds: the min of the success rate, else the max (the rows of a
+    mean value show the seed farthest from the mean instead: ``paper_table``)."""
     if key == "success":
         return float(np.nanmin(vals))
     return float(np.nanmax(vals))

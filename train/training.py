@@ -34,6 +34,7 @@ from train.algorithms import (
     make_env_fn,
     vec_env_class,
 )
+from train.algorithms import RANGES as HP_RANGES
 from train.policies import RESIDUAL_SCALE, sidecars
 
 CHECKPOINT_NAME = "last"
@@ -77,8 +78,9 @@ class TrainArgs:
                             ("--checkpoint-freq", self.checkpoint_freq)):
             if value < 0:
                 raise ValueError(f"{flag}={value} is out of range; allowed >= 0")
-        if self.n_envs is not None and not 1 <= self.n_envs <= 64:
-            raise ValueError(f"--n-envs={self.n_envs} is out of range; allowed [1, 64]")
+        lo, hi, _ = HP_RANGES["n_envs"]  # the same range as the hyperparameter file's
+        if self.n_envs is not None and not lo <= self.n_envs <= hi:
+            raise ValueError(f"--n-envs={self.n_envs} is out of range; allowed [{lo}, {hi}]")
         if self.init_from is not None:
             if self.resume is not None:
                 raise ValueError("--init-from and --resume exclude each other: --resume continues "

@@ -16,10 +16,10 @@ from typing import Any
 import numpy as np
 
 from vortex_env.config import check_choice, check_range, from_dict, load_file, unknown_key_error
+from vortex_env.physics.tether import TETHER_KINDS  # the tether models (one list of them)
 
 PATH_KINDS = ("sawtooth", "pulse")
 ADHESION_MODES = ("auto", "agent")
-TETHER_KINDS = ("none", "lumped", "chain")
 REFERENCE_MODES = ("time", "progress")
 
 

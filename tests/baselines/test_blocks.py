@@ -289,3 +289,16 @@ def test_integrator_is_reset_at_pauses():
             # not reset: the pause's v_ref = 0 turns the lag correction off (it applies only
             # where v_ref > 0), so v_target = 0 = v, e_v = 0: the wound-up 0.18 stays
             assert ctrl.velocity.i_term == pytest.approx(10 * KI_V * 0.09 * TS, abs=1e-12)
+
+
+@pytest.mark.parametrize(("kwargs", "name"), [({"kp": -1.0}, "kp"), ({"ki": math.nan}, "ki"),
+                                              ({"kd": math.inf}, "kd"), ({"d_tau": -0.02}, "d_tau"),
+                                              ({"i_limit": -1.0}, "i_limit"),
+                                              ({"dt": 0.0}, "dt")])
+def test_pid_block_rejects_bad_parameters_by_name(kwargs, name):
+    from vortex_env.control import PID
+
+    args = {"kp": 1.0, "ki": 0.0, "kd": 0.0, "dt": 0.02, **kwargs}
+    kp, ki, kd = args.pop("kp"), args.pop("ki"), args.pop("kd")
+    with pytest.raises(ValueError, match=rf"^{name}="):
+        PID(kp, ki, kd, **args)

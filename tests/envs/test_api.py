@@ -378,3 +378,35 @@ def test_reset_info_has_the_reward_terms_of_a_step_at_zero():
     assert set(info["rewards"]) == set(step_info["rewards"]) and len(info["rewards"]) == 10
     assert all(v == 0.0 for v in info["rewards"].values())
     assert set(info) - {"randomized"} == set(step_info)  # the same keys at reset and step
+
+
+def _episode(actions, **kw):
+    env = gym.make("vortex_env:VortexSawtooth-v0", **kw)
+    env.reset(seed=3)
+    out = []
+    for a in actions:
+        obs, r, *_ = env.step(a)
+        out.append((obs.tobytes(), r))
+    return out
+
+
+def test_an_action_of_another_dtype_gives_the_episode_of_its_float32_copy():
+    rng = np.random.default_rng(0)
+    a64 = [rng.uniform(-1, 1, 2) for _ in range(30)]  # float64, not float32-representable
+    ref = _episode([a.astype(np.float32) for a in a64])
+    assert _episode(a64) == ref
+    assert _episode([a.tolist() for a in a64]) == ref  # lists of Python floats
+    assert _episode([a.astype(np.longdouble) for a in a64]) == ref
+    # clipped before the rounding: a huge finite float64 is +-1, not inf
+    assert _episode([np.array([1e300, -1e300])]) == _episode([np.array([1, -1], np.float32)])
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="non-finite"):
+        env.step(np.array([np.inf, 0.0]))
+
+
+def test_reward_sums_are_left_to_right_on_every_python():
+    from vortex_env.envs.reward import plain_sum
+
+    # Python 3.12's sum() of floats is compensated: it gives 1.0000000000000002 here
+    assert plain_sum([1.0, 1e-16, 1e-16]) == 1.0

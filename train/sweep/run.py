@@ -77,7 +77,7 @@ def _progress(run: Path) -> dict[str, float]:
             out.update(eval_timesteps=int(ev["timesteps"][-1]),
                        eval_return_mean=float(np.mean(ev["results"][-1])),
                        evaluations=int(len(ev["timesteps"])))
-    except Exception:  # absent, or being written
+    except (OSError, ValueError, KeyError, IndexError):  # absent, being written, or empty
         pass
     return out
 

@@ -23,8 +23,13 @@ class PID:
     def __init__(self, kp: float, ki: float = 0.0, kd: float = 0.0, *, dt: float,
                  u_min: float = -math.inf, u_max: float = math.inf, d_tau: float = 0.0,
                  i_limit: float = math.inf) -> None:
-        if dt <= 0:
-            raise ValueError(f"dt={dt!r} must be > 0 [s]")
+        if not (isinstance(dt, int | float) and math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt={dt!r} must be a finite number > 0 [s]")
+        for name, value in (("kp", kp), ("ki", ki), ("kd", kd), ("d_tau", d_tau)):
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name}={value!r} must be a finite number >= 0")
+        if not (isinstance(i_limit, int | float) and i_limit >= 0):
+            raise ValueError(f"i_limit={i_limit!r} must be >= 0 (math.inf: no limit)")
         if u_min >= u_max:
             raise ValueError(f"u_min={u_min!r} must be below u_max={u_max!r}")
         self.kp, self.ki, self.kd = kp, ki, kd

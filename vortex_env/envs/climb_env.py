@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from array import array
 from collections.abc import Mapping
 from typing import Any
 
@@ -60,7 +59,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     ## Action Space
 
     ``Box(-1, 1, (2,), float32)``, or ``(3,)`` with ``adhesion="agent"``. Out-of-range values are
-    clipped; a wrong shape or a non-finite value is a ``ValueError``.
+    clipped; a wrong shape or a non-finite value is a ``ValueError``. An action of another dtype
+    (float64, a list) is rounded to float32 first: it gives the episode of its float32 copy.
 
     | idx | action | unit |
     |-----|--------|------|
@@ -93,6 +93,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     at the steady state of F_ref (spun up while the robot was held). With ``randomize=True`` the
     physical parameters and the start pose are sampled (``RandomizationConfig``); the reset
     ``info["randomized"]`` reports the sampled values.
+
+    ``reset(seed=s)`` gives the same episode for the same ``s``, bit for bit (sensor noise and
+    randomization come from the env's ``np_random``). ``reset()`` without a seed continues that
+    stream (as in Gymnasium): its episode depends on what ran before. ``reset`` does not seed
+    ``action_space``; seed it too (``env.action_space.seed(s)``) for reproducible samples.
 
     ## Episode End
 
@@ -259,13 +264,17 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         # Speed (the benchmarks issue): the per-step work is plain Python on floats, the robot's
         # state is read from Chipmunk once, and numpy is used only where an array is handed out;
         # no min/max builtins or comprehensions on scalars (a call each), constants per episode.
-        if type(action) is np.ndarray and action.dtype.kind == "f":
-            a = action  # its tolist() gives the same doubles as a float64 copy's
+        # every action is rounded to the action space's float32 (a float64 or longdouble action
+        # of the same values then gives the same episode as its float32 copy)
+        if type(action) is np.ndarray and action.dtype is _FLOAT32:
+            a = action
         else:
             a = np.asarray(action)
             if a.dtype.kind not in "iuf":
                 raise ValueError(f"action {action!r} must be numbers; got dtype {a.dtype}")
-            a = a.astype(np.float64)
+            if a.dtype.kind == "f" and not np.isfinite(a).all():
+                raise ValueError(f"action {a.tolist()} has a non-finite value")
+            a = np.clip(a, -1.0, 1.0).astype(np.float32)  # clipped first: 1e300 is not inf
         if a.shape != self._action_shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
         act = a.tolist()
@@ -320,8 +329,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         reward, terms = step_reward(  # = (weighted_sum(terms), terms)
             err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
             self._prev_action, edf_throttle, self.cfg.edf.exponent, reason, self.reward_cfg)
-        # rounded to float32 as prev_action is (float32 actions, clipped or not, already are)
-        self._prev_action = act if a.dtype is _FLOAT32 else array("f", act).tolist()
+        self._prev_action = act  # float32 values (the action was rounded on entry)
         truncated = reason is None and self.steps >= self.max_steps
         if reason is not None or truncated:
             self._end_reason = reason or "truncated"

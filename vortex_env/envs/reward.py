@@ -80,11 +80,11 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
     if n == 2:  # the sums of lists as below, without building them in comprehensions
         a0, a1 = a
         d0, d1 = a0 - pa[0], a1 - pa[1]
-        effort = -sum([a0 * a0, a1 * a1]) / n
-        smoothness = -sum([d0**2, d1**2]) / n
+        effort = -(a0 * a0 + a1 * a1) / n
+        smoothness = -(d0**2 + d1**2) / n
     else:
-        effort = -sum([x * x for x in a]) / n
-        smoothness = -sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
+        effort = -plain_sum([x * x for x in a]) / n
+        smoothness = -plain_sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
     energy = -(throttle**exponent)
     if termination_reason is None:
         terminal = completion = 0.0
@@ -95,15 +95,23 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
              "coverage": coverage_gain,
              "progress": progress_gain, "effort": effort, "smoothness": smoothness,
              "energy": energy, "terminal": terminal, "completion": completion}
-    # = weighted_sum(terms, cfg): the same products, summed in the same order
-    reward = sum([cfg.tracking * tracking, cfg.heading * heading, cfg.cross_track * cross,
-                  cfg.coverage * coverage_gain,
-                  cfg.progress * progress_gain, cfg.effort * effort,
-                  cfg.smoothness * smoothness, cfg.energy * energy, cfg.terminal * terminal,
-                  cfg.completion * completion])
+    # = weighted_sum(terms, cfg): the same products, added left to right in the same order
+    reward = (cfg.tracking * tracking + cfg.heading * heading + cfg.cross_track * cross
+              + cfg.coverage * coverage_gain + cfg.progress * progress_gain
+              + cfg.effort * effort + cfg.smoothness * smoothness + cfg.energy * energy
+              + cfg.terminal * terminal + cfg.completion * completion)
     return reward, terms
 
 
 def weighted_sum(terms: dict[str, float], cfg: RewardConfig) -> float:
     """The reward: the sum of each term times its weight."""
-    return sum([getattr(cfg, k) * v for k, v in terms.items()])
+    return plain_sum([getattr(cfg, k) * v for k, v in terms.items()])
+
+
+def plain_sum(values: list[float]) -> float:
+    """``values`` added left to right, as ``sum`` does up to Python 3.11 (3.12's ``sum`` of
+    floats is compensated and can differ in the last bit: episodes would differ by version)."""
+    total = 0.0
+    for v in values:
+        total += v
+    return total

@@ -15,6 +15,8 @@ from vortex_env.config import G, check_range
 #: |sin| or |cos| below this is exactly 0: cos(pi/2) is 6e-17 in floats, which left a wall robot
 #: with the fan off a normal force of 1e-15 N, never "detached" [-]
 TRIG_ZERO = 1e-12
+#: slack above pi of the inclination check: radians(180) may round above math.pi [rad]
+ALPHA_ROUNDING = 1e-12
 
 
 def _snap(x: float) -> float:
@@ -29,7 +31,8 @@ class Surface:
     g: float = G  # gravitational acceleration [m/s^2]
 
     def __post_init__(self) -> None:
-        check_range("inclination", self.alpha, 0.0, math.pi + 1e-12)
+        # [0, pi] with room for the rounding of radians(180)
+        check_range("alpha", self.alpha, 0.0, math.pi + ALPHA_ROUNDING)
 
     @classmethod
     def from_degrees(cls, inclination_deg: float, g: float = G) -> Surface:

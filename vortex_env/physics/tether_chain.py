@@ -306,7 +306,9 @@ class ChainTether(TetherBase):
         if not self.links:
             return 0.0
         pts = self.nodes()
-        path = sum(math.dist(p, q) for p, q in zip(pts[:-1], pts[1:], strict=True))
+        path = 0.0  # added left to right (not sum(): Python 3.12's is compensated)
+        for p, q in zip(pts[:-1], pts[1:], strict=True):
+            path += math.dist(p, q)
         return max(0.0, path - self.length)
 
     @extension.setter
