@@ -36,7 +36,12 @@ from vortex_env.physics.sensors import Sensors
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import make_tether
 from vortex_env.physics.world import World
-from vortex_env.scenarios import RandomizationConfig, ScenarioConfig, resolve_scenario
+from vortex_env.scenarios import (
+    DEFAULT_SCENARIO,
+    RandomizationConfig,
+    ScenarioConfig,
+    resolve_scenario,
+)
 
 #: the env's own keyword arguments; every other keyword is a ``ScenarioConfig`` field
 ENV_KEYWORDS = ("scenario", "path_kind", "render_mode", "physics", "task", "reward",
@@ -143,7 +148,6 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                  reward: RewardConfig | Mapping | None = None,
                  randomization: RandomizationConfig | Mapping | None = None,
                  **overrides: Any) -> None:
-        from vortex_env.scenarios import DEFAULT_SCENARIO
 
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r}; choose None or one of "

@@ -67,13 +67,22 @@ SIZE = 28
 N_LOOKAHEAD = 3
 
 
+#: the ranges of the observation's physical entries (the table above; values beyond are clipped)
+SPEED_RANGE = 1.0  # forward speed [m/s]: |v| <= this (5.5x the wheels' 0.18 m/s)
+YAW_RATE_RANGE = 10.0  # gyro yaw rate [rad/s]
+FORCE_RANGE = (-50.0, 150.0)  # measured F_VA [N] (the load cells' noise can read below 0)
+FORCE_REF_MAX = 150.0  # F_ref [N] (2x the EDF's 70 N)
+TETHER_RANGE = 100.0  # tether pull per body axis [N] (a taut cable can pull more: clipped)
+
+
 def bounds(position_range: float) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper bounds of the observation ``Box`` (float32)."""
-    r = position_range
-    lo = np.array([-r] * 8 + [-math.pi, -math.pi, -r, -1.0, -10.0, 0, 0, 0, 0.0, -50.0, 0.0, 0.0,
-                   -1.0, -1.0, -1.0, -100.0, -100.0, 0.0, -1.0, -1.0], dtype=np.float32)
-    hi = np.array([r] * 8 + [math.pi, math.pi, r, 1.0, 10.0, 1, 1, 1, 1.0, 150.0, 150.0, 1.0,
-                   1.0, 1.0, 1.0, 100.0, 100.0, 1.0, 1.0, 1.0], dtype=np.float32)
+    """Lower and upper bounds of the observation ``Box`` (float32); ``position_range`` [m]."""
+    r, v, w, t = position_range, SPEED_RANGE, YAW_RATE_RANGE, TETHER_RANGE
+    f_lo, f_hi = FORCE_RANGE
+    lo = np.array([-r] * 8 + [-math.pi, -math.pi, -r, -v, -w, 0, 0, 0, 0.0, f_lo, 0.0, 0.0,
+                   -1.0, -1.0, -1.0, -t, -t, 0.0, -1.0, -1.0], dtype=np.float32)
+    hi = np.array([r] * 8 + [math.pi, math.pi, r, v, w, 1, 1, 1, 1.0, f_hi, FORCE_REF_MAX, 1.0,
+                   1.0, 1.0, 1.0, t, t, 1.0, 1.0, 1.0], dtype=np.float32)
     if lo.size != SIZE or hi.size != SIZE:  # an invariant of this module, kept under python -O
         raise RuntimeError(f"observation bounds have {lo.size} and {hi.size} entries, "
                            f"not SIZE = {SIZE}")

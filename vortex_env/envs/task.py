@@ -94,7 +94,6 @@ class CoverageTask:
         xy = pts.reshape(-1, 2)
         self._px, self._py = xy[:, 0].tolist(), xy[:, 1].tolist()  # trajectory points [m]
         self._kind = kind.tolist()
-        self._labels = labels.tolist()  # str
         self._scan = self.scan.tolist()
         self._v_ref = self.v_ref.tolist()
         self._seg = seg.tolist()

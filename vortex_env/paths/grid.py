@@ -69,19 +69,6 @@ class Grid:
         """Surface points [m] of cell coordinates (cell centres for int cells)."""
         return cells_to_metres(cells, self.origin, self.resolution)
 
-    def centres(self) -> tuple[np.ndarray, np.ndarray]:
-        """Cell-centre coordinates ``(X, Y)`` [m], each of shape ``self.shape``."""
-        ny, nx = self.shape
-        xs = self.origin[0] + (np.arange(nx) + HALF_CELL) * self.resolution
-        ys = self.origin[1] + (np.arange(ny) + HALF_CELL) * self.resolution
-        return np.meshgrid(xs, ys)
-
-    def contains(self, cells: np.ndarray) -> np.ndarray:
-        """Whether each int ``(x, y)`` cell lies inside the grid."""
-        c = np.asarray(cells).reshape(-1, 2)
-        ny, nx = self.shape
-        return (c[:, 0] >= 0) & (c[:, 0] < nx) & (c[:, 1] >= 0) & (c[:, 1] < ny)
-
 
 def line_cells(start: Sequence[int], goal: Sequence[int]) -> np.ndarray:
     """The cells ``(M, 2)`` the segment between the centres of two int cells passes through.

@@ -25,8 +25,6 @@ POINT_SIZE, NAME_FONTSIZE = 2.0, 6
 TRAJECTORY_ALPHA = 0.4
 #: size of a figure made by ``plot_path`` itself [in]
 PREVIEW_FIGSIZE = (8.0, 4.0)
-#: waypoint names containing this are intermediate detour vertices (left unlabelled)
-DETOUR_MARK = DETOUR_SEPARATOR
 
 
 def plot_path(path: CoveragePath, ax: Any = None, trajectory: Trajectory | None = None) -> Any:
@@ -63,7 +61,7 @@ def plot_path(path: CoveragePath, ax: Any = None, trajectory: Trajectory | None 
         seen.add(label)
     ax.plot(path.waypoints[:, 0], path.waypoints[:, 1], "k.", markersize=3)
     for (x, y), name in zip(path.waypoints, path.names, strict=True):
-        if DETOUR_MARK in name:
+        if DETOUR_SEPARATOR in name:
             continue  # intermediate detour vertices: unnamed, they would overlap
         ax.annotate(name, (x, y), fontsize=NAME_FONTSIZE, xytext=(2, 2),
                     textcoords="offset points")
