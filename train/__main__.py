@@ -101,18 +101,22 @@ def build_parser() -> argparse.ArgumentParser:
                         "--quick 4,096)")
     p.add_argument("--out", default="runs/main", help="folder of the main job's outputs")
     sub = p.add_subparsers(dest="command")
+    from train.imitation import ImitateArgs
+    from train.training import TrainArgs
+
+    T, M = TrainArgs(), ImitateArgs()  # the defaults live in the dataclasses, documented there
 
     t = sub.add_parser("train", help="train one policy",
                                    formatter_class=HELP_FORMAT)
-    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default="ppo",
+    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default=T.algo,
                    help="residual: PPO on a bounded correction of the PID's action")
-    t.add_argument("--timesteps", type=_positive("--timesteps"), default=200_000,
+    t.add_argument("--timesteps", type=_positive("--timesteps"), default=T.timesteps,
                    help="environment steps to train for")
     t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
-                   default=list(EVAL_MIX), help="training mix")
+                   default=list(T.scenarios), help="training mix")
     t.add_argument("--n-envs", type=_positive("--n-envs"), default=None,
                    help="parallel training envs (None: the hyperparameter file's n_envs)")
-    t.add_argument("--seed", type=at_least("--seed", 0), default=0,
+    t.add_argument("--seed", type=at_least("--seed", 0), default=T.seed,
                    help="seed of the model and of the training envs")
     t.add_argument("--hyperparams", metavar="FILE", help="YAML hyperparameters")
     t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
@@ -122,11 +126,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
                    metavar="KEY=VALUE", help="gymnasium.make kwarg of the training and evaluation "
                    "envs, e.g. adhesion=agent (a model trained so is evaluated with it too)")
-    t.add_argument("--out", default="runs", help="parent folder of run folders")
+    t.add_argument("--out", default=T.out, help="parent folder of run folders")
     t.add_argument("--name", help="run folder name")
-    t.add_argument("--eval-freq", type=at_least("--eval-freq", 0), default=20_000,
+    t.add_argument("--eval-freq", type=at_least("--eval-freq", 0), default=T.eval_freq,
                    help="steps between periodic evaluations (0: none)")
-    t.add_argument("--checkpoint-freq", type=at_least("--checkpoint-freq", 0), default=20_000,
+    t.add_argument("--checkpoint-freq", type=at_least("--checkpoint-freq", 0),
+                   default=T.checkpoint_freq,
                    help="steps between checkpoints (0: none)")
     t.add_argument("--tensorboard", action="store_true",
                    help="TensorBoard logs in the run folder (needs tensorboard)")
@@ -134,24 +139,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
                                    formatter_class=HELP_FORMAT)
-    m.add_argument("--expert", default="pursuit", help=f"{_NAMED} or a model .zip")
+    m.add_argument("--expert", default=M.expert, help=f"{_NAMED} or a model .zip")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
-                   default=["wall-pulse"], help="presets drawn at every reset")
-    m.add_argument("--rounds", type=at_least("--rounds", 0), default=8,
+                   default=list(M.scenarios), help="presets drawn at every reset")
+    m.add_argument("--rounds", type=at_least("--rounds", 0), default=M.rounds,
                    help="DAgger rounds after the expert's own")
-    m.add_argument("--expert-episodes", type=_positive("--expert-episodes"), default=8,
+    m.add_argument("--expert-episodes", type=_positive("--expert-episodes"),
+                   default=M.expert_episodes,
                    help="the expert's own episodes (round 0)")
-    m.add_argument("--episodes", type=_positive("--episodes"), default=6,
+    m.add_argument("--episodes", type=_positive("--episodes"), default=M.episodes,
                    help="the network's episodes per round")
-    m.add_argument("--epochs-first", type=_positive("--epochs-first"), default=200,
+    m.add_argument("--epochs-first", type=_positive("--epochs-first"), default=M.epochs_first,
                    help="fitting epochs on the expert's data")
-    m.add_argument("--epochs", type=_positive("--epochs"), default=40,
+    m.add_argument("--epochs", type=_positive("--epochs"), default=M.epochs,
                    help="fitting epochs per later round")
-    m.add_argument("--net-arch", type=_positive("--net-arch"), nargs="+", default=[256, 256],
+    m.add_argument("--net-arch", type=_positive("--net-arch"), nargs="+",
+                   default=list(M.net_arch),
                    help="hidden layer widths of the network")
-    m.add_argument("--seed", type=at_least("--seed", 0), default=0, help="first seed")
+    m.add_argument("--seed", type=at_least("--seed", 0), default=M.seed, help="first seed")
     m.add_argument("--hyperparams", metavar="FILE", help="PPO YAML of the model built")
-    m.add_argument("--out", default="runs", help="parent folder of run folders")
+    m.add_argument("--out", default=M.out, help="parent folder of run folders")
     m.add_argument("--name", help="run folder name")
     m.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
                    metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. adhesion=agent")
