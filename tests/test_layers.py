@@ -1,4 +1,10 @@
-"""The layers stay apart: physics never imports gymnasium; controllers never import pymunk."""
+"""The layers stay apart: physics never imports gymnasium; controllers never import pymunk; the
+planners (paths) import neither.
+
+``import vortex_env`` (the package's ``__init__``) registers the env ids with gymnasium, so
+importing any ``vortex_env`` submodule loads gymnasium too; the rule is about each layer's own
+code: no physics, paths or control module uses gymnasium, so each can be lifted out as it is.
+"""
 
 import ast
 import subprocess
@@ -24,6 +30,9 @@ def _imports(folder: Path) -> set[tuple[str, str]]:
 
 @pytest.mark.parametrize("folder, banned", [
     ("vortex_env/physics", "gymnasium"),
+    ("vortex_env/paths", "gymnasium"),
+    ("vortex_env/paths", "pymunk"),
+    ("vortex_env/control", "gymnasium"),
     ("vortex_env/control", "pymunk"),
     ("baselines", "pymunk"),
 ])
