@@ -69,7 +69,9 @@ _PlainLoader.add_implicit_resolver(
     list("-+0123456789"))
 
 
-def _check_value(where: str, key: str, value: Any) -> None:
+def check_hyperparam(where: str, key: str, value: Any) -> None:
+    """A hyperparameter's type and range (a YAML file's or a sweep grid's); ``where`` names it."""
+
     def number(v: Any) -> bool:
         return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
@@ -126,7 +128,7 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
             raise unknown_key_error(f"{algo} hyperparameter in {path}", key, sorted(allowed))
         if isinstance(value, str) and key not in ("policy", "vec_env"):
             raise ValueError(f"{path}: {key}={value!r} must be a plain number, not a string")
-        _check_value(str(path), key, value)
+        check_hyperparam(str(path), key, value)
     if hp.get("vec_env", "dummy") not in VEC_ENVS:
         raise ValueError(f"{path}: vec_env={hp['vec_env']!r} must be one of {list(VEC_ENVS)}")
     return hp

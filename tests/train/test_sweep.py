@@ -138,6 +138,13 @@ def _with(**changes) -> dict:
     (_with(algorithms__1__train__timesteps=0), ["timesteps=0"]),
     (_with(metrics=["sucess"]), ["'sucess'", "did you mean 'success'"]),
     (_with(algorithms=["pid", "pid"]), ["appear twice"]),
+    (_with(algorithms__1__evaluate={"seedz": [1]}), ["'seedz'", "did you mean 'seeds'"]),
+    (_with(algorithms__1__train__hyperparams={"n_steps": -5}), ["n_steps=-5"]),
+    (_with(algorithms__1__train__hyperparams={"learning_rate": "fast"}), ["learning_rate"]),
+    (_with(algorithms__1__train__hyperparams={"gamma": {"choice": [0.9, 5]}}), ["gamma=5"]),
+    (_with(algorithms__1__train__hyperparams={"learning_rate": {"uniform": [-1, 5]}}),
+     ["learning_rate=-1"]),
+    (_with(algorithms__1__evaluate=[1]), ["evaluate", "expected a mapping"]),
 ])
 def test_bad_grids_are_named(grid, words):
     with pytest.raises(ValueError) as err:
@@ -233,3 +240,37 @@ def test_negative_seeds_and_cpus_are_refused_up_front():
 
     with pytest.raises(Exception, match=r"--num-cpus=-1 is out of range; allowed >= 1"):
         _positive_int("-1")
+
+
+def test_an_unreachable_ray_address_is_an_error_not_a_hang():
+    import socket
+    import time
+
+    from train.sweep.run import _check_reachable
+
+    with socket.socket() as free:  # a port nobody listens on
+        free.bind(("127.0.0.1", 0))
+        port = free.getsockname()[1]
+    t0 = time.time()
+    with pytest.raises(ValueError, match=f"127.0.0.1:{port}.*no Ray head"):
+        _check_reachable(f"127.0.0.1:{port}")
+    assert time.time() - t0 < 10
+    with pytest.raises(ValueError, match="HOST:PORT"):
+        _check_reachable("nonsense")
+    _check_reachable("auto")  # left to Ray
+
+
+def test_a_trial_imports_the_drivers_copy_of_the_code():
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import train.sweep.run as run
+
+    env = run.trial_environ()
+    first = Path(env["PYTHONPATH"].split(os.pathsep)[0])
+    assert first == Path(run.__file__).resolve().parents[2]  # the root, not train/
+    out = subprocess.run([sys.executable, "-c", "import train; print(train.__file__)"],
+                         env=env, cwd="/", capture_output=True, text=True, check=True)
+    assert Path(out.stdout.strip()).resolve().parent.parent == first

@@ -188,6 +188,8 @@ def _eval_spec(data: Mapping, where: str, base: dict | None = None) -> dict:
     """The evaluation axes of ``data`` (top level, or an entry's ``evaluate``) over ``base``."""
     spec = dict(base or {"scenarios": None, **{k: [None] for k in AXES}, "seeds": [0],
                          "env_kwargs": {}})
+    if base is not None:  # an entry's evaluate: only the evaluation keys (top: checked above)
+        _check_keys(data, EVAL_KEYS, where)
     if "scenarios" in data:
         spec["scenarios"] = _scenarios(data["scenarios"], f"{where}.scenarios")
     for key in AXES:
@@ -212,7 +214,7 @@ def _number(x: Any) -> Any:
 
 
 def _hyperparams(algo: str, data: Any, where: str) -> dict:
-    from train.algorithms import NON_ALGO_KEYS, PPO_KEYS, SAC_KEYS
+    from train.algorithms import NON_ALGO_KEYS, PPO_KEYS, SAC_KEYS, check_hyperparam
     from vortex_env.config import unknown_key_error
 
     if data is None:
@@ -239,9 +241,13 @@ def _hyperparams(algo: str, data: Any, where: str) -> dict:
                     raise ValueError(f"{where}.{key}.loguniform: low={vals[0]} must be > 0")
                 if kind == "randint" and not all(isinstance(v, int) for v in vals):
                     raise ValueError(f"{where}.{key}.randint: bounds {vals} must be integers")
+            # each value a trial can get (grid/choice), or the range's ends, as the YAML file's
+            for v in (vals if kind in ("grid", "choice") else vals[:2]):
+                check_hyperparam(f"{where}.{key}.{kind}", key, v)
             out[key] = {kind: vals}
         else:
             out[key] = value if key == "policy" else _number(value)
+            check_hyperparam(where, key, out[key])  # the hyperparameter file's checks, up front
     return out
 
 

@@ -60,7 +60,7 @@ def _progress(run: Path) -> dict[str, float]:
     """What the run folder says so far: episodes (monitor) and SB3 evaluations."""
     out: dict[str, float] = {}
     lengths, returns = [], []
-    for f in sorted((run / "monitor").glob("*.monitor.csv")):
+    for f in sorted((run / "monitor").glob("**/*.monitor.csv")):  # monitor/session<N>/
         try:
             rows = f.read_text().splitlines()[2:]
             for row in rows:
@@ -111,10 +111,7 @@ def train_trial(t: dict, report: Callable[[dict], None] | None = None,
             "resume": str(run) if (run / "checkpoints" / "last.zip").is_file() else None}
     args_file = run.parent / f"{run.name}.trainargs.json"
     args_file.write_text(json.dumps({"args": args, "argv": t["argv"]}, indent=1))
-    env = dict(os.environ)
-    root = str(Path(__file__).resolve().parent.parent)  # works with runtime_env working_dir too
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
-    env.setdefault("OMP_NUM_THREADS", "1")  # a small MLP: one thread is fastest
+    env = trial_environ()
     log = run.parent / f"{run.name}.log"
     cmd = [sys.executable, "-m", "train.sweep", "--train-trial", str(args_file)]
     with log.open("a") as logf:
@@ -169,7 +166,7 @@ def _trial_fn(config: dict, trials: dict[str, dict]) -> None:
         vals = [_float(r["metrics"].get(m)) for r in summary]
         vals = [v for v in vals if not math.isnan(v)]
         if vals:
-            final[f"eval_{m}_mean"] = float(np.mean(vals))
+            final[f"cells_{m}_mean"] = float(np.mean(vals))  # the sweep's own cells
     final["records_json"] = json.dumps(results, default=_json_default)
     tune.report(final)
 
@@ -201,10 +198,48 @@ def init_ray(address: str | None = None, num_cpus: int | None = None,
         kwargs["runtime_env"] = {"working_dir": str(working_dir),
                                  "excludes": [".git", ".venv", "runs", "**/__pycache__"]}
     if address:
-        ray.init(address=address, **kwargs)
+        _check_reachable(address)
+        try:
+            ray.init(address=address, **kwargs)
+        except ConnectionError as exc:
+            raise ValueError(f"--address / RAY_ADDRESS {address!r}: no Ray cluster found "
+                             f"({exc}); start one with 'ray start --head' or drop --address"
+                             ) from None
     else:
         ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, **kwargs)
     return True
+
+
+def trial_environ() -> dict[str, str]:
+    """The environment of a training trial's subprocess: this copy of the project first on
+    ``PYTHONPATH`` (also when Ray ships it as a runtime_env working_dir), one OpenMP thread."""
+    env = dict(os.environ)
+    root = str(Path(__file__).resolve().parents[2])  # train/sweep/run.py -> the project root
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+    env.setdefault("OMP_NUM_THREADS", "1")  # a small MLP: one thread is fastest
+    return env
+
+
+#: how long to wait for a Ray head's port to answer before giving up [s]
+CONNECT_TIMEOUT_S = 5.0
+
+
+def _check_reachable(address: str) -> None:
+    """A ``HOST:PORT`` address must accept a TCP connection within ``CONNECT_TIMEOUT_S``:
+    ``ray.init`` would retry an unreachable one for ever. ``auto`` and ``ray://`` are left to
+    Ray."""
+    import socket
+
+    if address == "auto" or "://" in address:
+        return
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit():
+        raise ValueError(f"--address / RAY_ADDRESS {address!r}: expected HOST:PORT or 'auto'")
+    try:
+        socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as exc:
+        raise ValueError(f"--address / RAY_ADDRESS {address!r}: no Ray head answers there "
+                         f"({exc}); start one with 'ray start --head --port={port}'") from None
 
 
 def _run_tasks(ray, cells: list[Cell], cells_dir: Path, log) -> tuple[int, int]:
