@@ -1,5 +1,5 @@
 # A tiny sweep (the test's): the PID on two shortened scenarios x 2 seeds, and one 256-step PPO
-# trial evaluated on one scenario x 1 seed. About 30 s on 2 cores.
+# trial evaluated on one scenario x 1 seed. About 20 s on 2 cores.
 #   python -m train sweep --grid tiny --out runs/sweeps/tiny
 name: tiny
 description: PID on 2 short scenarios x 2 seeds; a 256-step PPO trial on 1 x 1

@@ -37,15 +37,17 @@ from train.sweep.grid import (  # noqa: F401  (the package's public names)
     LEARNED_MODES,
     SUMMARY_METRICS,
     RayMissing,
-    canonical,
-    config_hash,
     import_ray,
     load_grid,
     metric_names,
-    model_digest,
-    model_files,
     resolve_grid_path,
     validate_grid,
+)
+from train.sweep.keys import (  # noqa: F401  (the package's public names)
+    canonical,
+    config_hash,
+    model_digest,
+    model_files,
 )
 from train.sweep.plan import Cell, Plan, Trial, cell_path, expand, read_cell, write_cell  # noqa: F401
 from train.sweep.report import (  # noqa: F401

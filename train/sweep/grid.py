@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import hashlib
-import json
-import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
 GRID_DIR = Path(__file__).resolve().parent.parent / "grids"
@@ -55,48 +51,6 @@ def import_ray(tune: bool = False):
     except ImportError as exc:
         raise RayMissing(f"{INSTALL_HINT} ({exc})") from exc
     return ray
-
-
-# ====================================================================== hashing
-
-def canonical(x: Any) -> Any:
-    """A JSON-ready copy with tuples as lists and integral floats as ints (so 135 == 135.0)."""
-    if isinstance(x, Mapping):
-        return {str(k): canonical(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [canonical(v) for v in x]
-    if isinstance(x, (bool, np.bool_)):
-        return bool(x)
-    if isinstance(x, (int, np.integer)):
-        return int(x)
-    if isinstance(x, (float, np.floating)):
-        x = float(x)
-        return int(x) if x.is_integer() and abs(x) < 2**53 else x
-    if x is None or isinstance(x, str):
-        return x
-    raise TypeError(f"cannot hash a {type(x).__name__} ({x!r}) in a sweep config")
-
-
-def config_hash(config: Mapping[str, Any], n: int = 16) -> str:
-    """Stable hex digest of a config: key order, tuples vs lists, 1 vs 1.0 do not matter."""
-    text = json.dumps(canonical(config), sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:n]
-
-
-def model_files(path: str | Path) -> list[Path]:
-    """A model file and those of its sidecars that exist (all of them define the policy)."""
-    from train.policies import sidecars
-
-    path = Path(path)
-    return [path, *(p for p in sidecars(path) if p.is_file())]
-
-
-def model_digest(path: str | Path) -> str:
-    """sha256 over the contents of a model file and its sidecars."""
-    h = hashlib.sha256()
-    for p in model_files(path):
-        h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
-    return h.hexdigest()
 
 
 # ====================================================================== grid validation
@@ -163,6 +117,18 @@ def _scenarios(value: Any, where: str) -> list[tuple[str, dict]]:
         if not isinstance(name, str) or name not in SCENARIOS:
             raise unknown_key_error(f"scenario in {where}", str(name), list(SCENARIOS))
         out.append((name, _env_kwargs(overrides, f"{where}: {name}")))
+    return out
+
+
+def _training_scenarios(value: Any, where: str) -> list[str]:
+    """Preset names of a training mix; per-preset overrides are an error here (the mix takes
+    ``train.env_kwargs``, kept over every preset)."""
+    out = []
+    for name, overrides in _scenarios(value, where):
+        if overrides:
+            raise ValueError(f"{where}: {name}: {overrides}: a training mix takes no per-preset "
+                             "overrides; use train.env_kwargs (kept over every preset)")
+        out.append(name)
     return out
 
 
@@ -261,8 +227,8 @@ def _train_spec(algo: str, data: Any, where: str) -> dict:
     spec = {
         "timesteps": ts,
         "seeds": _seeds(data.get("seeds", [0]), f"{where}.seeds"),
-        "scenarios": [s for s, _ in _scenarios(data.get("scenarios", list(DEFAULT_MIX)),
-                                               f"{where}.scenarios")],
+        "scenarios": _training_scenarios(data.get("scenarios", list(DEFAULT_MIX)),
+                                         f"{where}.scenarios"),
         "n_envs": data.get("n_envs"),
         "hyperparams": _hyperparams(algo, data.get("hyperparams"), f"{where}.hyperparams"),
         "num_samples": data.get("num_samples", 1),
@@ -296,6 +262,8 @@ def validate_grid(data: Any, source: str = "grid") -> dict:
     if learned not in LEARNED_MODES:
         raise unknown_key_error(f"'learned' mode in {source}", str(learned), list(LEARNED_MODES))
     name = data.get("name") or Path(source).stem
+    if not isinstance(name, str):
+        raise ValueError(f"{source}: name={name!r} must be a string (the output folder's name)")
     top = _eval_spec(data, source)
     entries = data.get("algorithms")
     if not entries:
@@ -383,14 +351,3 @@ def load_grid(grid: str | Path | Mapping) -> dict:
     except yaml.YAMLError as exc:
         raise ValueError(f"{path}: not valid YAML: {exc}") from exc
     return validate_grid(data, str(path))
-
-
-# ====================================================================== expansion
-
-
-def _float(v: Any) -> float:
-    return math.nan if v is None else float(v)
-
-
-def _kw(kw: Mapping) -> str:
-    return ", ".join(f"{k}={v}" for k, v in sorted(kw.items()))

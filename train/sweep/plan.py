@@ -19,10 +19,8 @@ from train.sweep.grid import (
     BUILTIN_POLICIES,
     CELL_FORMAT,
     LEARNED_MODES,
-    canonical,
-    config_hash,
-    model_digest,
 )
+from train.sweep.keys import canonical, config_hash, model_digest
 
 
 @dataclass

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from train.sweep.grid import T95, _float, _kw
+from train.sweep.grid import T95
+from train.sweep.keys import as_float, kw_text
 from train.sweep.plan import Plan, read_cell
 
 
@@ -33,7 +34,7 @@ def t95(n: int) -> float:
 
 def stats(values: list) -> dict[str, float]:
     """n, mean, std (ddof 1) and the 95 % t interval of the mean, NaN/None ignored."""
-    x = np.array([_float(v) for v in values])
+    x = np.array([as_float(v) for v in values])
     x = x[np.isfinite(x)]
     n = int(x.size)
     if n == 0:
@@ -49,7 +50,7 @@ def group_records(records: list[dict], order: list[str] | None = None
     """Records by (policy, scenario, overrides), over seeds, sorted by scenario, cell, policy."""
     groups: dict[tuple[str, str, str], list[dict]] = {}
     for r in records:
-        kw = _kw((r.get("cell") or {}).get("env_kwargs") or {})
+        kw = kw_text((r.get("cell") or {}).get("env_kwargs") or {})
         groups.setdefault((r["policy"], r["scenario"], kw), []).append(r)
     rank = {p: i for i, p in enumerate(order or [])}
 

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from train.sweep.grid import _float, _kw, canonical, import_ray, load_grid, model_files
+from train.sweep.grid import import_ray, load_grid
+from train.sweep.keys import as_float, canonical, kw_text, model_files
 from train.sweep.plan import Cell, Trial, cell_path, expand, read_cell, write_cell
 from train.sweep.report import merge, write_outputs
 
@@ -163,7 +164,7 @@ def _trial_fn(config: dict, trials: dict[str, dict]) -> None:
     final: dict[str, Any] = {**_progress(run), "phase": "done", "train_wall_s": train_s,
                              "cells": len(t["cells"])}
     for m in ("success", "rms_cross_track_scan_mm", "coverage", "return"):
-        vals = [_float(r["metrics"].get(m)) for r in summary]
+        vals = [as_float(r["metrics"].get(m)) for r in summary]
         vals = [v for v in vals if not math.isnan(v)]
         if vals:
             final[f"cells_{m}_mean"] = float(np.mean(vals))  # the sweep's own cells
@@ -269,7 +270,7 @@ def _run_tasks(ray, cells: list[Cell], cells_dir: Path, log) -> tuple[int, int]:
             write_cell(cells_dir, c, records, elapsed)
             done += 1
             log(f"[{done + failed}/{n}] {c.policy} {c.scenario} seed {c.seed} "
-                f"{_kw(c.env_kwargs)} {elapsed:.1f} s")
+                f"{kw_text(c.env_kwargs)} {elapsed:.1f} s")
     return done, failed
 
 
@@ -351,7 +352,7 @@ def run_sweep(grid: str | Path | Mapping, out: str | Path | None = None, *,
         log(f"{g['name']}: {n} cells ({len(done_before)} done), {len(plan.trials)} trial(s) "
             f"({len(trials)} to run); out {out}")
         for c in todo:
-            log(f"  todo {c.hash} {c.policy} {c.scenario} seed {c.seed} {_kw(c.env_kwargs)}")
+            log(f"  todo {c.hash} {c.policy} {c.scenario} seed {c.seed} {kw_text(c.env_kwargs)}")
         return {"out": str(out), "cells": n, "done_before": len(done_before), "executed": 0,
                 "failed": 0, "records": [], "summary": "", "trials": len(trials)}
     if not todo:
