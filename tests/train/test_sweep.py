@@ -107,6 +107,19 @@ def test_model_cells_are_keyed_by_file_content(tmp_path, monkeypatch):
     assert cell.kind == "model" and cell.policy == "ppo"
 
 
+def test_model_cells_use_the_env_kwargs_the_model_was_trained_with(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "agent.zip").write_bytes(b"weights")
+    (tmp_path / "agent.json").write_text(json.dumps({"env_kwargs": {"adhesion": "agent",
+                                                                    "noise": False}}))
+    g = {"scenarios": ["wall-sawtooth"], "env_kwargs": {"noise": True},
+         "algorithms": [{"algo": "ppo", "model": "agent.zip"}]}
+    (cell,) = plan_of(g, check_envs=False).cells
+    # the record's kwargs, under the cell's own (as `python -m train compare` applies them)
+    assert cell.env_kwargs == {"adhesion": "agent", "noise": True}
+    assert cell.key["env_kwargs"] == cell.env_kwargs
+
+
 # ---------------------------------------------------------------------------- validation
 
 def _with(**changes) -> dict:
@@ -277,3 +290,10 @@ def test_a_trial_imports_the_drivers_copy_of_the_code():
     out = subprocess.run([sys.executable, "-c", "import train; print(train.__file__)"],
                          env=env, cwd="/", capture_output=True, text=True, check=True)
     assert Path(out.stdout.strip()).resolve().parent.parent == first
+
+
+def test_every_named_policy_can_be_a_grid_entry():
+    g = {"scenarios": ["wall-pulse"], "algorithms": ["pid", "pid-paper", "pursuit", "pid+pursuit"]}
+    plan = plan_of(g, check_envs=False)
+    assert [c.policy for c in plan.cells] == ["pid", "pid-paper", "pursuit", "pid+pursuit"]
+    assert all(c.kind == "builtin" for c in plan.cells)

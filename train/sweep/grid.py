@@ -8,13 +8,15 @@ from typing import Any
 
 import yaml
 
+from train.policies import BUILTIN_POLICIES  # every named policy: 'pid', 'pursuit', ...
+
 GRID_DIR = Path(__file__).resolve().parent.parent / "grids"
 INSTALL_HINT = ('Ray is needed for sweeps; install it with: '
                 'pip install -c constraints.txt -e ".[sweep]"')
 #: bump when the meaning of a cell's key changes (invalidates stored cells)
 CELL_FORMAT = 1
 
-BUILTIN_POLICIES = ("pid", "pid-paper")
+
 LEARNED_ALGOS = ("ppo", "sac", "residual")
 #: grid axis -> the gymnasium.make kwarg it sets (``scenarios`` and ``seeds`` are special)
 AXES = {"inclinations": "inclination_deg", "area_yaws": "area_yaw_deg", "tethers": "tether"}

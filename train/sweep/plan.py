@@ -153,7 +153,13 @@ def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -
                     raise ValueError(f"{where}: model file {spec!r} does not exist (relative "
                                      f"to {Path.cwd()}){hint}")
                 source = {"kind": "model", "file": Path(spec).name, "sha256": model_digest(spec)}
-            for scenario, env_kwargs, axes, seed in combos:
+            # a model is evaluated with the env kwargs it was trained with (its run record's
+            # ``train --env``), under the cell's own, as ``python -m train compare`` does
+            from train.policies import trained_env_kwargs
+
+            trained = trained_env_kwargs(spec) if kind == "model" else {}
+            for scenario, cell_kwargs, axes, seed in combos:
+                env_kwargs = {**trained, **cell_kwargs}
                 key = {"format": CELL_FORMAT, "policy": a["name"], "source": source,
                        "scenario": scenario, "env_kwargs": env_kwargs, "seed": seed,
                        "episodes": 1}
