@@ -297,3 +297,24 @@ def test_every_named_policy_can_be_a_grid_entry():
     plan = plan_of(g, check_envs=False)
     assert [c.policy for c in plan.cells] == ["pid", "pid-paper", "pursuit", "pid+pursuit"]
     assert all(c.kind == "builtin" for c in plan.cells)
+
+
+def test_ctrl_c_keeps_the_finished_cells_and_exits_130(tmp_path, monkeypatch, capsys):
+    import argparse
+
+    import train.sweep.run as run
+
+    monkeypatch.setattr(run, "import_ray", lambda tune=False: None)
+    monkeypatch.setattr(run, "init_ray", lambda *a: False)
+
+    def interrupted(ray, cells, cells_dir, log):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run, "_run_tasks", interrupted)
+    a = argparse.Namespace(grid=str(TINY), out=str(tmp_path / "out"), address=None,
+                           num_cpus=None, learned=None, working_dir=None, dry_run=False,
+                           quiet=True)
+    assert sweep.cli(a) == 130
+    err = capsys.readouterr().err
+    assert "interrupted" in err and "Traceback" not in err
+    assert (tmp_path / "out" / "cells").is_dir()  # the cell store is kept for the rerun

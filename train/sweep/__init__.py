@@ -110,4 +110,6 @@ def cli(a: argparse.Namespace, parser: argparse.ArgumentParser | None = None,
         if parser is not None:
             parser.error(str(exc))
         raise
+    if res.get("interrupted"):
+        return 130  # the shell's code for SIGINT
     return 1 if res["failed"] else 0

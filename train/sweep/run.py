@@ -331,7 +331,8 @@ def run_sweep(grid: str | Path | Mapping, out: str | Path | None = None, *,
     """Run the missing cells of a grid, merge all of them; return counts and the records.
 
     Returns ``{"out", "cells", "done_before", "executed", "failed", "records", "summary",
-    "trials"}``; ``executed`` counts the cells run now (0 when everything was done).
+    "trials", "interrupted"}``; ``executed`` counts the cells run now (0 when everything was
+    done); ``interrupted``: Ctrl-C stopped it (what finished is merged).
     """
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     t0 = time.time()
@@ -348,6 +349,7 @@ def run_sweep(grid: str | Path | Mapping, out: str | Path | None = None, *,
     trials = [(t, pending) for t, pending in trials if pending]
     n = len(plan.cells)
     executed = failed = 0
+    interrupted = False
     if dry_run:
         log(f"{g['name']}: {n} cells ({len(done_before)} done), {len(plan.trials)} trial(s) "
             f"({len(trials)} to run); out {out}")
@@ -361,11 +363,11 @@ def run_sweep(grid: str | Path | Mapping, out: str | Path | None = None, *,
         log(f"{g['name']}: {n} cells, {len(done_before)} done, running {len(tasks)} as Ray "
             f"tasks and {len(todo) - len(tasks)} in {len(trials)} training trial(s); out {out}")
         ray = import_ray(tune=bool(trials))
+        started = init_ray(address, num_cpus, working_dir)  # before OUT: a bad address leaves none
         cells_dir.mkdir(parents=True, exist_ok=True)
         (out / "grid.yaml").write_text(Path(g["source"]).read_text()
                                        if Path(g["source"]).is_file() else
                                        yaml.safe_dump(canonical(g), sort_keys=False))
-        started = init_ray(address, num_cpus, working_dir)
         try:
             if tasks:
                 d, f = _run_tasks(ray, tasks, cells_dir, log)
@@ -373,6 +375,9 @@ def run_sweep(grid: str | Path | Mapping, out: str | Path | None = None, *,
             if trials:
                 d, f = _run_trials(ray, trials, out, argv or ["sweep"], log, verbose)
                 executed, failed = executed + d, failed + f
+        except KeyboardInterrupt:  # the finished cells are on disk: merge them, say so
+            interrupted = True
+            log("interrupted: the finished cells are kept; run the same command to resume")
         finally:
             if started:
                 ray.shutdown()
@@ -385,4 +390,5 @@ def run_sweep(grid: str | Path | Mapping, out: str | Path | None = None, *,
     log(f"{executed} cell(s) run now, {failed} failed, {n - missing}/{n} done; "
         f"{time.time() - t0:.0f} s; outputs in {out}")
     return {"out": str(out), "cells": n, "done_before": len(done_before), "executed": executed,
-            "failed": failed, "records": records, "summary": summary, "trials": len(trials)}
+            "failed": failed, "records": records, "summary": summary, "trials": len(trials),
+            "interrupted": interrupted}
