@@ -148,7 +148,6 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                  reward: RewardConfig | Mapping | None = None,
                  randomization: RandomizationConfig | Mapping | None = None,
                  **overrides: Any) -> None:
-
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r}; choose None or one of "
                              f"{self.metadata['render_modes']}")
