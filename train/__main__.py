@@ -18,24 +18,11 @@ import time
 from pathlib import Path
 
 from train.algorithms import DEFAULT_MIX
-from train.argtypes import at_least
+from train.argtypes import DefaultsHelpFormatter, at_least
 from train.policies import BUILTIN_POLICIES
 from vortex_env.scenarios import SCENARIOS
 
 PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
-
-
-class HELP_FORMAT(argparse.HelpFormatter):  # noqa: N801  (used as a formatter_class constant)
-    """Help that shows each option's default, unless it is empty (None, False, []) or the help
-    text already says it."""
-
-    def _get_help_string(self, action: argparse.Action) -> str:
-        text = action.help or ""
-        default = action.default
-        empty = default is None or default is False or default == [] or default is argparse.SUPPRESS
-        if empty or "default" in text or not action.option_strings:
-            return text
-        return f"{text} (default: %(default)s)"
 EVAL_MIX = DEFAULT_MIX  # the four presets: compare's and train's default
 
 
@@ -94,7 +81,7 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m train", description=__doc__.splitlines()[0],
-                                formatter_class=HELP_FORMAT)
+                                formatter_class=DefaultsHelpFormatter)
     p.add_argument("--quick", action="store_true", help="the whole pipeline in about a minute")
     p.add_argument("--timesteps", type=_positive("--timesteps"), default=None,
                    help="training budget of the main job (default: 2,500,000 steps; with "
@@ -107,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     T, M = TrainArgs(), ImitateArgs()  # the defaults live in the dataclasses, documented there
 
     t = sub.add_parser("train", help="train one policy",
-                                   formatter_class=HELP_FORMAT)
+                                   formatter_class=DefaultsHelpFormatter)
     t.add_argument("--algo", choices=["ppo", "sac", "residual"], default=T.algo,
                    help="residual: PPO on a bounded correction of the PID's action")
     t.add_argument("--timesteps", type=_positive("--timesteps"), default=T.timesteps,
@@ -138,7 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
-                                   formatter_class=HELP_FORMAT)
+                                   formatter_class=DefaultsHelpFormatter)
     m.add_argument("--expert", default=M.expert, help=f"{_NAMED} or a model .zip")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(M.scenarios), help="presets drawn at every reset")
@@ -164,19 +151,19 @@ def build_parser() -> argparse.ArgumentParser:
                    metavar="KEY=VALUE", help="gymnasium.make kwarg, e.g. adhesion=agent")
 
     e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes",
-                                   formatter_class=HELP_FORMAT)
+                                   formatter_class=DefaultsHelpFormatter)
     e.add_argument("--policy", required=True, help=f"{_NAMED} or a model .zip")
     _add_eval_args(e, many=False)
 
     c = sub.add_parser("compare", help="several policies on the same seeds, one table",
-                                   formatter_class=HELP_FORMAT)
+                                   formatter_class=DefaultsHelpFormatter)
     c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments
 
     add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray",
-                                   formatter_class=HELP_FORMAT))
+                                   formatter_class=DefaultsHelpFormatter))
     return p
 
 

@@ -1,4 +1,5 @@
-"""argparse types shared by the command lines: errors name the flag and the allowed range."""
+"""argparse helpers shared by the command lines: integer types whose errors name the flag and
+the allowed range, and a help formatter that shows the defaults."""
 
 from __future__ import annotations
 
@@ -20,3 +21,16 @@ def at_least(name: str, lo: int, hi: int | None = None):
         return v
 
     return parse
+
+
+class DefaultsHelpFormatter(argparse.HelpFormatter):
+    """Help that shows each option's default, unless it is empty (None, False, []) or the help
+    text already says it."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        empty = default is None or default is False or default == [] or default is argparse.SUPPRESS
+        if empty or "default" in text or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)"

@@ -69,18 +69,18 @@ def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "r
     table = compare_table(records)
     (out_dir / "comparison.md").write_text(table + "\n")
     print(table)
-    _learning_curve(run, out_dir, DEFAULT_MIX, episodes)
+    _learning_curve(run, out_dir, DEFAULT_MIX, args.seed)
     print(f"\nwall time {time.time() - t0:.0f} s; outputs in {out_dir}", file=sys.stderr)
     return out_dir
 
 
-def _learning_curve(run: Path, out_dir: Path, scenarios: tuple[str, ...], episodes: int) -> None:
+def _learning_curve(run: Path, out_dir: Path, scenarios: tuple[str, ...], seed: int) -> None:
     log = run / "evaluations.npz"
     if not log.is_file():
         return
     from train.plots import learning_curve
 
     data = np.load(log)
-    level = pid_level(scenarios, EVAL_ENV_SEED + TrainArgs.seed, 1)  # the run's own episodes
+    level = pid_level(scenarios, EVAL_ENV_SEED + seed, 1)  # the periodic evaluation's episodes
     path = learning_curve(data["timesteps"], data["results"], level, out_dir / "learning_curve.png")
     print(f"learning curve: {path}", file=sys.stderr)

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from train.policies import trained_env_kwargs
 from train.sweep.grid import (
     AXES,
     BUILTIN_POLICIES,
@@ -155,8 +156,6 @@ def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -
                 source = {"kind": "model", "file": Path(spec).name, "sha256": model_digest(spec)}
             # a model is evaluated with the env kwargs it was trained with (its run record's
             # ``train --env``), under the cell's own, as ``python -m train compare`` does
-            from train.policies import trained_env_kwargs
-
             trained = trained_env_kwargs(spec) if kind == "model" else {}
             for scenario, cell_kwargs, axes, seed in combos:
                 env_kwargs = {**trained, **cell_kwargs}
