@@ -131,3 +131,32 @@ def test_header_shows_integer_overrides_and_the_last_frame_says_how_it_ended():
     from vortex_env.envs.render.layout import INFO_TOP
 
     assert rows.size and rows.min() >= INFO_TOP  # only the text panel: "ENDED: truncated"
+
+
+def _pulse_frames(render_every: int, steps: int = 1500) -> np.ndarray:
+    """The frame after ``steps`` PID steps of the floor pulse, rendered every ``render_every``
+    steps on the way (0: only at reset and at the end)."""
+    env = _make("vortex_env:VortexPulse-v0")
+    obs, _ = env.reset(seed=0)
+    policy = PIDPolicy(env)
+    env.render()
+    for k in range(steps):
+        obs, *_ = env.step(policy.predict(obs)[0])
+        if render_every and k % render_every == 0:
+            env.render()
+    frame = env.render()
+    env.close()
+    return frame
+
+
+def test_one_frame_at_the_end_shows_the_whole_trail_and_full_charts():
+    # the env records the trail and the chart samples every step, not only when drawn: one
+    # render() after 30 s is the same frame, pixel for pixel, as rendering every step
+    once, every, some = _pulse_frames(0), _pulse_frames(1), _pulse_frames(37)
+    assert np.array_equal(once, every)
+    assert np.array_equal(once, some)
+    trail = np.all(_view(once) == R.C["trail"][:3], axis=2).sum()
+    assert trail > 200, trail  # the path so far (much of it under the drawn scan lines)
+    plot = once[R.CHART_TOP + 20:R.CHART_TOP + R.CHART_H - 6]
+    blue = np.all(plot == R.C["scan"], axis=2).sum()
+    assert blue > 400, blue  # the two measured series (2 px wide, across both charts)

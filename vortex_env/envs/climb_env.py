@@ -19,7 +19,9 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     PENETRATION_LIMIT,
     RESET_OPTIONS,
     as_config,
+    as_float32_action,
     body_state,
+    checked_seed,
     heading_error,
     numerical_fault,
     resolve_options,
@@ -128,7 +130,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     that names it. ``reset(options={"scenario": name, <field>: value})`` changes the scenario from
     that episode on: a new preset with this env's ``gymnasium.make`` keywords (``tether``,
     ``noise``, ...) and then the options' fields over it. A reset whose options are rejected
-    raises and leaves the env as it was.
+    raises and leaves the env as it was. With a ``render_mode`` the env records the trail and
+    the strip charts' samples every step (``render_history``), so a frame drawn at any time
+    shows the whole episode so far.
 
     ## Version History
 
@@ -169,6 +173,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self.observation_space = spaces.Box(lo, hi, dtype=np.float32)
         self._lookahead = tuple(int(k) for k in self.task_cfg.lookahead_steps[: O.N_LOOKAHEAD])
         self._renderer = None
+        #: the trail and chart samples frames draw, recorded every step (None: no render mode)
+        self.render_history = None if render_mode is None else _history()
         self.world: World | None = None
         self._end_reason: str | None = None  # why the episode ended ("truncated" at the time
         # limit); set: step() needs a reset() first
@@ -192,11 +198,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
               ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode: ``(observation, info)``. ``seed`` (an int >= 0) seeds the episode;
         ``options`` may switch the scenario or set its fields (see the class docstring)."""
-        if seed is not None:  # checked first: a rejected reset changes nothing
-            if isinstance(seed, np.integer):
-                seed = int(seed)
-            if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-                raise ValueError(f"seed={seed!r} must be an int >= 0 (or None)")
+        seed = checked_seed(seed)  # checked first: a rejected reset changes nothing
         if options:  # before reseeding: rejected options change nothing, not even the seed
             self._apply_options(options)
         super().reset(seed=seed)
@@ -257,6 +259,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                          self.f_ref, state[2] - yaw0, 0, dict.fromkeys(REWARD_TERMS, 0.0), None)
         if sc.randomize:
             info["randomized"] = randomized
+        if self.render_history is not None:
+            self.render_history.clear()
+            self.render_history.record(self)
         if self.render_mode == "human":
             self.render()
         return self._obs, info
@@ -272,12 +277,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         if type(action) is np.ndarray and action.dtype is _FLOAT32:
             a = action
         else:
-            a = np.asarray(action)
-            if a.dtype.kind not in "iuf":
-                raise ValueError(f"action {action!r} must be numbers; got dtype {a.dtype}")
-            if a.dtype.kind == "f" and not np.isfinite(a).all():
-                raise ValueError(f"action {a.tolist()} has a non-finite value")
-            a = np.clip(a, -1.0, 1.0).astype(np.float32)  # clipped first: 1e300 is not inf
+            a = as_float32_action(action)
         if a.shape != self._action_shape:
             raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
         act = a.tolist()
@@ -338,6 +338,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             self._end_reason = reason or "truncated"
         info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
                          self.f_ref, twist, self.steps, terms, reason)
+        if self.render_history is not None:
+            self.render_history.record(self)
         if self.render_mode == "human":
             self.render()
         return self._obs, float(reward), reason is not None, truncated, info
@@ -392,3 +394,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         mass, mu, g, k_comp = self._f_ref_model
         r = self._reading
         return reference_force(critical_force_imu(mass, mu, r.phi, r.theta, g), k_comp)
+
+
+def _history():
+    """A new render ``History`` (imported here: the drawing package loads only when used)."""
+    from vortex_env.envs.render.history import History
+
+    return History()

@@ -190,3 +190,26 @@ def as_config(cls, value):
     if isinstance(value, Mapping):
         return from_dict(cls, value)
     raise ValueError(f"{cls.__name__} expected (or a dict), got {type(value).__name__}")
+
+
+def checked_seed(seed: Any) -> int | None:
+    """``reset``'s seed as an int (a numpy integer too); anything but an int >= 0 or None is a
+    ``ValueError``."""
+    if seed is None:
+        return None
+    if isinstance(seed, np.integer):
+        seed = int(seed)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f"seed={seed!r} must be an int >= 0 (or None)")
+    return seed
+
+
+def as_float32_action(action: Any) -> np.ndarray:
+    """An action that is not a float32 array, clipped to [-1, 1] and rounded to float32 (so it
+    gives the episode of its float32 copy); not numbers, or non-finite values: ``ValueError``."""
+    a = np.asarray(action)
+    if a.dtype.kind not in "iuf":
+        raise ValueError(f"action {action!r} must be numbers; got dtype {a.dtype}")
+    if a.dtype.kind == "f" and not np.isfinite(a).all():
+        raise ValueError(f"action {a.tolist()} has a non-finite value")
+    return np.clip(a, -1.0, 1.0).astype(np.float32)  # clipped first: 1e300 is not inf

@@ -29,6 +29,8 @@ Where each part lives:
 * ``scene``: the background and the planned path's layer (drawn once per scenario);
 * ``robot``: the tether, the robot and p_ref (drawn every frame);
 * ``hud``: fonts and the text: header, legend, text panel; ``charts``: the strip charts;
+* ``history``: ``History``, the samples (trail, charts) the env records every control step when
+  it has a render mode, so that a frame does not depend on when earlier frames were drawn;
 * ``renderer``: ``Renderer``, which owns pygame, the window and the layers and composes a frame.
 
 Only ``renderer`` imports pygame (in ``Renderer.__init__``); the others take it as ``pg``.

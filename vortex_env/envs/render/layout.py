@@ -17,7 +17,7 @@ LEGEND_TOP = SIZE - LEGEND_H
 INFO_TOP = LEGEND_TOP - INFO_H
 CHART_TOP = INFO_TOP - 6 - CHART_H
 VIEW_TOP, VIEW_BOTTOM = HEADER_H + 4, CHART_TOP - 6
-#: time window of the strip charts [s], and their history buffer length [samples]
+#: time window of the strip charts [s], and the history buffer's initial length [samples]
 CHART_WINDOW, HISTORY_LEN = 20.0, 4096
 #: smallest y span of the force chart [N] and top of the speed chart's range [m/s]
 FORCE_MIN_SPAN, SPEED_MIN_TOP = 2.0, 0.08

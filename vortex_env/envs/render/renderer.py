@@ -14,8 +14,9 @@ import warnings
 
 import numpy as np
 
-from vortex_env.envs.render.charts import History, draw_charts
+from vortex_env.envs.render.charts import draw_charts
 from vortex_env.envs.render.geometry import View, cell_quads
+from vortex_env.envs.render.history import History, X, Y
 from vortex_env.envs.render.hud import Fonts, draw_info
 from vortex_env.envs.render.layout import SIZE, TRAIL_STEP_PX, TRAIL_WIDTH, C
 from vortex_env.envs.render.robot import draw_reference, draw_robot, draw_tether
@@ -42,7 +43,7 @@ class Renderer:
             self._open_window()
         # the frame: 24-bit with R, G, B byte order, so that rgb_array is one memcpy
         self.canvas = pygame.Surface((SIZE, SIZE), 0, 24, (0xFF, 0xFF00, 0xFF0000, 0))
-        self.history = History()
+        self.history: History = env.render_history  # recorded by the env every step
         self.fonts = Fonts(pygame)
         self.view = None
         self._path = self._scenario = None  # what the static surfaces were drawn for
@@ -89,8 +90,8 @@ class Renderer:
         self.cov_layer = pg.Surface((SIZE, SIZE), pg.SRCALPHA)
         self.trail_layer = pg.Surface((SIZE, SIZE), pg.SRCALPHA)
         self.drawn = np.zeros(len(self.env.task.covered), dtype=bool)
-        self.trail_last = None
-        self.history.clear()
+        self.trail_last = None  # pixel of the trail's last point
+        self.trail_done = 0  # samples of the history already drawn into the trail
         self._world = self.env.world
         self._compose()
 
@@ -124,19 +125,32 @@ class Renderer:
             if dirty is not None:
                 self._compose(dirty)
             return
-        p = self.view.px(*env.world.robot.position)
-        segment = None
-        if self.trail_last is None:
-            self.trail_last = p
-        elif math.dist(p, self.trail_last) >= TRAIL_STEP_PX:
-            segment = (self.trail_last, p)
-            self.trail_last = p
-        if segment is not None:
+        segments = self._trail_segments()
+        for segment in segments:
             pg.draw.line(self.trail_layer, C["trail"], *segment, TRAIL_WIDTH)
         if dirty is not None:
-            self._compose(dirty)  # includes the new trail segment where it overlaps
-        if segment is not None:
+            self._compose(dirty)  # includes the new trail segments where they overlap
+        for segment in segments:
             pg.draw.line(self.cached, C["trail"], *segment, TRAIL_WIDTH)
+
+    def _trail_segments(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The trail's new segments [px]: the positions recorded since the last frame, a point
+        wherever the robot has moved ``TRAIL_STEP_PX`` on screen since the previous one."""
+        h = self.history.samples
+        if self.trail_done > len(h):  # the history was cleared under us: start the trail again
+            self.trail_last, self.trail_done = None, 0
+        px = self.view.px
+        segments = []
+        last = self.trail_last
+        for x, y in h[self.trail_done:, [X, Y]].tolist():
+            p = px(x, y)
+            if last is None:
+                last = p
+            elif math.dist(p, last) >= TRAIL_STEP_PX:
+                segments.append((last, p))
+                last = p
+        self.trail_last, self.trail_done = last, len(h)
+        return segments
 
     # ------------------------------------------------------------------ frame
     def render(self):
@@ -154,7 +168,8 @@ class Renderer:
             draw_tether(pg, c, self.view, env)
             draw_robot(pg, c, self.view, env)
             draw_reference(pg, c, self.view, env)  # on top: p_ref stays visible over the robot
-        draw_charts(pg, self.fonts, c, env, self.history)
+        if env.world is not None:
+            draw_charts(pg, self.fonts, c, self.history)
         draw_info(pg, self.fonts, c, env)
         if self.mode == "human":
             self.window.blit(c, (0, 0))
