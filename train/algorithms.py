@@ -29,7 +29,7 @@ DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
-                 "log_std_init", "normalize_reward", "residual_scale")
+                 "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps")
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
 VEC_ENVS = ("dummy", "subproc")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
@@ -42,7 +42,7 @@ SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "ta
 ENV_IDS = ("VortexSawtooth-v0", "VortexPulse-v0")
 #: keys whose value is an integer >= 1, and keys whose value is a number
 INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
-            "gradient_steps")
+            "gradient_steps", "critic_warmup_steps")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts")
 
@@ -55,7 +55,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "max_grad_norm": (0.0, 1e3, True), "log_std_init": (-20.0, 2.0, False),
     "tau": (0.0, 1.0, True), "residual_scale": (0.0, 1.0, True), "n_steps": (2, 1e7, False),
     "n_envs": (1, 256, False), "batch_size": (1, 1e7, False), "n_epochs": (1, 1e4, False),
-    "learning_starts": (0, 1e9, False),
+    "learning_starts": (0, 1e9, False), "critic_warmup_steps": (1, 1e9, False),
 }
 
 
@@ -129,6 +129,9 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
         if isinstance(value, str) and key not in ("policy", "vec_env"):
             raise ValueError(f"{path}: {key}={value!r} must be a plain number, not a string")
         check_hyperparam(str(path), key, value)
+    if algo == "sac" and "critic_warmup_steps" in hp:
+        raise ValueError(f"{path}: critic_warmup_steps is for ppo and residual (on-policy "
+                         "actor-critic), not sac")
     if hp.get("vec_env", "dummy") not in VEC_ENVS:
         raise ValueError(f"{path}: vec_env={hp['vec_env']!r} must be one of {list(VEC_ENVS)}")
     return hp

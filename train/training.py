@@ -177,8 +177,50 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
                         run / f"{BEST_NAME}.json")
             return True
 
+    class CriticWarmup(BaseCallback):
+        """The updates on the first ``steps`` timesteps of a run (rollouts that end at or before
+        it) train the value function only: the actor's parameters (policy network, action head,
+        log-std) are frozen, then released.
+
+        For ``--init-from`` a model whose actor is good but whose critic is not (an imitation:
+        ``train.imitation`` fits the actor only): PPO's first updates with an untrained critic
+        follow noise advantages and can undo what the actor knew.
+        """
+
+        def __init__(self, steps: int) -> None:
+            super().__init__()
+            self.steps = steps
+            self.frozen = False
+
+        def _actor_parameters(self):
+            pol = self.model.policy
+            return [*pol.mlp_extractor.policy_net.parameters(), *pol.action_net.parameters(),
+                    pol.log_std]
+
+        def _set_frozen(self, frozen: bool) -> None:
+            for p in self._actor_parameters():
+                p.requires_grad_(not frozen)
+                p.grad = None
+            self.frozen = frozen
+
+        def _on_training_start(self) -> None:
+            self._set_frozen(self.num_timesteps < self.steps)
+
+        def _on_rollout_end(self) -> None:  # before each update
+            if self.frozen and self.num_timesteps > self.steps:
+                self._set_frozen(False)
+
+        def _on_training_end(self) -> None:
+            if self.frozen:
+                self._set_frozen(False)
+
+        def _on_step(self) -> bool:
+            return True
+
     ckpt = AtomicCheckpoint(args.checkpoint_freq)
     cbs = [ckpt]
+    if hp.get("critic_warmup_steps"):  # a resumed run inside the warm-up stays in it
+        cbs.append(CriticWarmup(int(hp["critic_warmup_steps"])))
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                          residual_scale=residual_scale(hp), env_kwargs=args.env_kwargs,

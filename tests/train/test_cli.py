@@ -5,6 +5,7 @@ import math
 import pickle
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -251,6 +252,39 @@ def test_init_from_starts_a_new_run_from_the_models_weights(tmp_path, tiny_hp):
         main(["train", *base, "--name", "d", "--init-from", str(tmp_path / "none.zip")])
     with pytest.raises(SystemExit):
         main(["train", "--resume", str(tmp_path / "a"), "--init-from", str(src)])
+
+
+def test_critic_warmup_trains_only_the_value_function_for_its_steps(tmp_path, tiny_hp):
+    from stable_baselines3 import PPO
+
+    base = ["--algo", "ppo", "--out", str(tmp_path), "--eval-freq", "0", "--checkpoint-freq",
+            "0", "--no-progress", "--scenario", "paper-pulse-floor"]
+    main(["train", *base, "--hyperparams", tiny_hp("ppo"), "--name", "a", "--timesteps", "64"])
+    src = tmp_path / "a" / "model.zip"
+    warm = tmp_path / "warm.yaml"
+    for steps in (128, 64):  # two updates inside the warm-up; then one inside, one after
+        warm.write_text(Path(tiny_hp("ppo")).read_text() + f"  critic_warmup_steps: {steps}\n")
+        main(["train", *base, "--hyperparams", str(warm), "--name", f"w{steps}",
+              "--timesteps", "128", "--init-from", str(src)])
+    w = {n: PPO.load(tmp_path / n / "model.zip", device="cpu").policy.state_dict()
+         for n in ("a", "w128", "w64")}
+
+    def moved(run: str, prefix: str) -> float:
+        return max(float((w[run][k] - w["a"][k]).abs().max()) for k in w["a"]
+                   if k.startswith(prefix))
+
+    for actor in ("mlp_extractor.policy_net", "action_net", "log_std"):
+        assert moved("w128", actor) == 0.0, actor  # frozen for the whole run
+        assert moved("w64", actor) > 0.0, actor  # released after 64 steps
+    for critic in ("mlp_extractor.value_net", "value_net"):
+        assert moved("w128", critic) > 0.0, critic
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(Path(tiny_hp("sac")).read_text() + "  critic_warmup_steps: 64\n")
+    with pytest.raises(SystemExit):  # SAC has no such phase
+        main(["train", "--algo", "sac", "--hyperparams", str(bad), "--out", str(tmp_path)])
+    bad.write_text(Path(tiny_hp("ppo")).read_text() + "  critic_warmup_steps: 0\n")
+    with pytest.raises(SystemExit):
+        main(["train", *base, "--hyperparams", str(bad), "--name", "z"])
 
 
 def test_best_model_of_the_periodic_evaluation_loads_like_the_final_one(tmp_path, tiny_hp):
