@@ -29,7 +29,8 @@ DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
-                 "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps")
+                 "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
+                 "freeze_obs_normalization")
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
 VEC_ENVS = ("dummy", "subproc")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
@@ -91,8 +92,8 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
     if key == "area_scale" and value is not None and not (
             isinstance(value, list) and len(value) == 2 and all(number(v) for v in value)):
         raise ValueError(f"{where}: area_scale={value!r} must be a pair [lo, hi] of numbers")
-    if key == "normalize_reward" and not isinstance(value, bool):
-        raise ValueError(f"{where}: normalize_reward={value!r} must be true or false")
+    if key in ("normalize_reward", "freeze_obs_normalization") and not isinstance(value, bool):
+        raise ValueError(f"{where}: {key}={value!r} must be true or false")
     if key == "train_env" and not isinstance(value, dict):
         raise ValueError(f"{where}: train_env must be a mapping of gymnasium.make kwargs")
     if key in ("policy", "vec_env") and not isinstance(value, str):

@@ -217,8 +217,33 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
         def _on_step(self) -> bool:
             return True
 
+    class FreezeObsNormalization(BaseCallback):
+        """Keeps the VecNormalize observation statistics at their values when training starts:
+        after every step they are set back (so every save holds them exactly; the step's own
+        observations were normalised with them updated by that one batch of ``n_envs``
+        samples). The return statistics still update."""
+
+        def __init__(self, rms) -> None:  # the statistics as loaded, before learn()'s reset
+            super().__init__()
+            self.rms, self.saved = rms, (rms.mean.copy(), rms.var.copy(), rms.count)
+
+        def _restore(self) -> None:  # in place: the eval env shares the object
+            rms = self.rms
+            rms.mean, rms.var, rms.count = self.saved[0].copy(), self.saved[1].copy(), self.saved[2]
+
+        def _on_training_start(self) -> None:
+            self._restore()  # learn()'s first reset has updated them
+
+        def _on_step(self) -> bool:
+            self._restore()
+            return True
+
     ckpt = AtomicCheckpoint(args.checkpoint_freq)
-    cbs = [ckpt]
+    cbs = []
+    if hp.get("freeze_obs_normalization") and venv_norm is not None:
+        # first in the list: the saves below see the kept statistics
+        cbs.append(FreezeObsNormalization(venv_norm.obs_rms))
+    cbs.append(ckpt)
     if hp.get("critic_warmup_steps"):  # a resumed run inside the warm-up stays in it
         cbs.append(CriticWarmup(int(hp["critic_warmup_steps"])))
     if args.eval_freq:

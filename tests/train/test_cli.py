@@ -278,6 +278,20 @@ def test_critic_warmup_trains_only_the_value_function_for_its_steps(tmp_path, ti
         assert moved("w64", actor) > 0.0, actor  # released after 64 steps
     for critic in ("mlp_extractor.value_net", "value_net"):
         assert moved("w128", critic) > 0.0, critic
+    # freeze_obs_normalization: the observation statistics stay the model's, bit for bit (a
+    # precise imitation does not survive its inputs' scaling drifting); the return ones update
+    warm.write_text(Path(tiny_hp("ppo")).read_text() + "  freeze_obs_normalization: true\n")
+    main(["train", *base, "--hyperparams", str(warm), "--name", "f", "--timesteps", "128",
+          "--init-from", str(src), "--checkpoint-freq", "64"])
+    norm = {n: pickle.loads((tmp_path / n / "model.vecnormalize.pkl").read_bytes())
+            for n in ("a", "w64", "f")}
+    ckpt = pickle.loads((tmp_path / "f" / "checkpoints" / "last.vecnormalize.pkl").read_bytes())
+    for other in (norm["f"], ckpt):
+        assert np.array_equal(other.obs_rms.mean, norm["a"].obs_rms.mean)
+        assert np.array_equal(other.obs_rms.var, norm["a"].obs_rms.var)
+        assert other.obs_rms.count == norm["a"].obs_rms.count
+    assert norm["f"].ret_rms.count > norm["a"].ret_rms.count
+    assert not np.array_equal(norm["w64"].obs_rms.mean, norm["a"].obs_rms.mean)  # unfrozen
     bad = tmp_path / "bad.yaml"
     bad.write_text(Path(tiny_hp("sac")).read_text() + "  critic_warmup_steps: 64\n")
     with pytest.raises(SystemExit):  # SAC has no such phase
