@@ -30,6 +30,14 @@ def _positive(name: str):
     return at_least(name, 1)
 
 
+def _expert_for(text: str) -> tuple[str, str]:
+    """``PRESET=POLICY`` of ``imitate --expert-for``."""
+    preset, sep, policy = text.partition("=")
+    if not sep or not policy:
+        raise argparse.ArgumentTypeError(f"--expert-for {text!r}: expected PRESET=POLICY")
+    return _scenario(preset), policy
+
+
 def _scenario(text: str) -> str:
     if text not in SCENARIOS:
         import difflib
@@ -127,6 +135,9 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
                                    formatter_class=DefaultsHelpFormatter)
     m.add_argument("--expert", default=M.expert, help=f"{_NAMED} or a model .zip")
+    m.add_argument("--expert-for", dest="expert_for", action="append", type=_expert_for,
+                   default=[], metavar="PRESET=POLICY",
+                   help="another expert on that preset (repeatable)")
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(M.scenarios), help="presets drawn at every reset")
     m.add_argument("--rounds", type=at_least("--rounds", 0), default=M.rounds,
@@ -286,7 +297,8 @@ def main(argv: list[str] | None = None) -> int:
     elif a.command == "imitate":
         from train.imitation import ImitateArgs, imitate
 
-        args = ImitateArgs(expert=a.expert, scenarios=tuple(a.scenarios), rounds=a.rounds,
+        args = ImitateArgs(expert=a.expert, expert_for=dict(a.expert_for),
+                           scenarios=tuple(a.scenarios), rounds=a.rounds,
                            expert_episodes=a.expert_episodes, episodes=a.episodes,
                            epochs_first=a.epochs_first, epochs=a.epochs,
                            net_arch=tuple(a.net_arch), seed=a.seed, hyperparams=a.hyperparams,

@@ -200,6 +200,7 @@ class ScenarioMix(gym.Wrapper):
         self.episode_seed = episode_seed
         self._rng = np.random.default_rng(0)
         self._count = 0
+        self.current: str | None = None  # the preset of the current episode
 
     def reset(self, *, seed: int | None = None, options: dict | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -213,6 +214,7 @@ class ScenarioMix(gym.Wrapper):
         else:
             name = self.scenarios[int(self._rng.integers(len(self.scenarios)))]
         self._count += 1
+        self.current = name
         options = {**self.overrides, **(options or {}), "scenario": name}
         if self.area_scale is not None:
             options["area_length"] = (self._full_length[name]

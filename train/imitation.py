@@ -9,7 +9,11 @@ so that the network learns what to do where its own mistakes take it; the data o
 kept. The VecNormalize statistics are those of all the data. The result is a run folder like
 ``python -m train train``'s (``model.zip``, ``model.vecnormalize.pkl``, ``model.json``,
 ``config.json``, ``command.txt``): evaluate it with ``--policy``, or start PPO from it with
-``train --init-from`` (the same ``net_arch`` in the hyperparameter file).
+``train --init-from`` (the same ``net_arch`` in the hyperparameter file; with
+``critic_warmup_steps`` and ``freeze_obs_normalization``, docs/TRAINING.md).
+
+``--expert-for PRESET=POLICY`` (repeatable) labels that preset's episodes with another expert:
+one network distilled from several policies, each where it is best.
 
 Why: on ``wall-pulse`` the one maneuver known to work (spin in place at full speed, then sprint;
 see ``baselines.pursuit``) is a narrow one that PPO did not find by itself.
@@ -37,6 +41,7 @@ class ImitateArgs:
     """Arguments of one imitation run."""
 
     expert: str = "pursuit"  # policy imitated: 'pid', 'pid-paper', 'pursuit' or a model file
+    expert_for: dict = field(default_factory=dict)  # preset -> another expert on that preset
     scenarios: tuple[str, ...] = ("wall-pulse",)  # presets drawn at every reset
     rounds: int = 8  # DAgger rounds after the expert's own episodes
     expert_episodes: int = 8  # round 0: the expert's own episodes
@@ -66,12 +71,18 @@ class ImitateArgs:
             raise ValueError(f"--net-arch={list(self.net_arch)!r} must be layer sizes >= 1")
         if not 0.0 < self.learning_rate <= 1.0:
             raise ValueError(f"learning_rate={self.learning_rate!r}: allowed (0, 1]")
-        if self.expert not in BUILTIN_POLICIES and not Path(self.expert).is_file():
-            raise ValueError(f"--expert {self.expert!r}: no such model file "
-                             f"(or one of {', '.join(BUILTIN_POLICIES)})")
         for s in self.scenarios:
             if s not in SCENARIOS:
                 raise ValueError(f"unknown scenario {s!r}; valid: {sorted(SCENARIOS)}")
+        for s in self.expert_for:
+            if s not in self.scenarios:
+                raise ValueError(f"--expert-for {s}=...: {s!r} is not one of the --scenario "
+                                 f"presets {list(self.scenarios)}")
+        for flag, spec in (("--expert", self.expert),
+                           *((f"--expert-for {s}=", e) for s, e in self.expert_for.items())):
+            if spec not in BUILTIN_POLICIES and not Path(spec).is_file():
+                raise ValueError(f"{flag}{'' if flag.endswith('=') else ' '}{spec!r}: no such "
+                                 f"model file (or one of {', '.join(BUILTIN_POLICIES)})")
 
 
 def _fit(model, venv, obs: np.ndarray, actions: np.ndarray, epochs: int, batch_size: int,
@@ -132,7 +143,9 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
                         gamma=float(hp.get("gamma", 0.99)))
     model = build_model("ppo", venv, hp, args.seed)
     env = fn()
-    expert = make_policy_factory(args.expert)[1](env)  # a mismatched model: ValueError, no folder
+    # a mismatched model: ValueError, no folder
+    default_expert = make_policy_factory(args.expert)[1](env)
+    experts = {s: make_policy_factory(spec)[1](env) for s, spec in args.expert_for.items()}
     run.mkdir(parents=True, exist_ok=True)
     data_obs: list[np.ndarray] = []
     data_act: list[np.ndarray] = []
@@ -141,6 +154,7 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
         outcomes = []
         for k in range(n):
             obs, _ = env.reset(seed=seed0 + k)
+            expert = experts.get(env.current, default_expert)  # env: the ScenarioMix
             if hasattr(expert, "reset"):
                 expert.reset()
             start = np.ones((1,), dtype=bool)
@@ -155,7 +169,8 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
                     action = label
                 obs, _, terminated, truncated, info = env.step(action)
                 if terminated or truncated:
-                    outcomes.append({"reason": info["termination_reason"] or "truncated",
+                    outcomes.append({"scenario": env.current,
+                                     "reason": info["termination_reason"] or "truncated",
                                      "time_s": round(float(info["time"]), 2)})
                     break
         return outcomes
@@ -184,7 +199,8 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
     record = {**config, "algo": "ppo", "residual": False, "timesteps": 0, "seed": args.seed,
               "scenarios": list(args.scenarios), "env_kwargs": dict(args.env_kwargs),
-              "imitation": {"expert": args.expert, "history": history}, "wall_time_s": wall,
+              "imitation": {"expert": args.expert, "expert_for": dict(args.expert_for),
+                                 "history": history}, "wall_time_s": wall,
               "command": cmd}
     (run / "model.json").write_text(json.dumps(record, indent=1))
     venv.close()

@@ -47,3 +47,29 @@ def test_bad_arguments_are_named_before_anything_is_written(tmp_path):
         with pytest.raises(ValueError, match=name):
             imitate(ImitateArgs(out=str(tmp_path / "runs"), name="x", **bad))
     assert not (tmp_path / "runs").exists()
+
+
+def test_expert_for_labels_a_presets_episodes_with_its_own_expert(tmp_path):
+    import pytest
+
+    def round0(name, **kw):
+        args = ImitateArgs(**{**_tiny(tmp_path, name).__dict__, "rounds": 0, "expert": "pid",
+                              "scenarios": ("wall-pulse", "paper-pulse-floor"),
+                              "expert_episodes": 4, **kw})
+        record = json.loads((imitate(args) / "model.json").read_text())
+        return record["imitation"]["history"][0]["episodes"]
+
+    # the PID is lost at wall-pulse's first corner, pursuit completes it (docs/TRAINING.md);
+    # the floor pulse is the PID's in both runs
+    alone = round0("pid")
+    mixed = round0("mixed", expert_for={"wall-pulse": "pursuit"})
+    assert [e["scenario"] for e in alone] == [e["scenario"] for e in mixed]
+    assert {e["scenario"] for e in alone} == {"wall-pulse", "paper-pulse-floor"}
+    for a, m in zip(alone, mixed, strict=True):
+        if a["scenario"] == "wall-pulse":
+            assert (a["reason"], m["reason"]) == ("lost_path", "completed"), (a, m)
+        else:
+            assert a == m
+    with pytest.raises(ValueError, match="--expert-for wall-sawtooth"):
+        imitate(ImitateArgs(scenarios=("wall-pulse",), expert_for={"wall-sawtooth": "pid"},
+                            out=str(tmp_path / "runs"), name="x"))
