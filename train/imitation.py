@@ -8,7 +8,8 @@ and labels every state it visits with the expert's action (DAgger: Ross, Gordon 
 so that the network learns what to do where its own mistakes take it; the data of all rounds are
 kept. The VecNormalize statistics are those of all the data. The result is a run folder like
 ``python -m train train``'s (``model.zip``, ``model.vecnormalize.pkl``, ``model.json``,
-``config.json``, ``command.txt``): evaluate it with ``--policy``, or start PPO from it with
+``config.json``, ``command.txt``; and ``rounds/round<k>.*``, the network after each round, loadable
+the same way): evaluate it with ``--policy``, or start PPO from it with
 ``train --init-from`` (the same ``net_arch`` in the hyperparameter file; with
 ``critic_warmup_steps`` and ``freeze_obs_normalization``, docs/TRAINING.md).
 
@@ -175,6 +176,22 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
                     break
         return outcomes
 
+    cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
+    config = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
+              "versions": versions()}
+
+    def save(stem: Path, history: list[dict[str, Any]], wall: float) -> None:
+        """The network as a loadable model: ``stem``.zip, .vecnormalize.pkl and .json."""
+        atomic_save(lambda p: model.save(str(p)), stem.with_name(stem.name + ".zip"))
+        atomic_save(lambda p: venv.save(str(p)), stem.with_name(stem.name + ".vecnormalize.pkl"))
+        record = {**config, "algo": "ppo", "residual": False, "timesteps": 0, "seed": args.seed,
+                  "scenarios": list(args.scenarios), "env_kwargs": dict(args.env_kwargs),
+                  "imitation": {"expert": args.expert, "expert_for": dict(args.expert_for),
+                                "history": history}, "wall_time_s": wall, "command": cmd}
+        atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
+                    stem.with_name(stem.name + ".json"))
+
+    (run / "rounds").mkdir(exist_ok=True)
     t0 = time.time()
     history = []
     for r in range(args.rounds + 1):
@@ -189,19 +206,10 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
         print(f"round {r}: {history[-1]['completed']}/{n} completed "
               f"({'network' if r else 'expert'}), {len(data_obs)} samples, loss {loss:.4f}",
               file=sys.stderr)
+        save(run / "rounds" / f"round{r}", history, time.time() - t0)  # to pick a round by
     wall = time.time() - t0
-    cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
     (run / "command.txt").write_text(cmd + "\n")
-    config = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
-              "versions": versions()}
     (run / "config.json").write_text(json.dumps(config, indent=1))
-    atomic_save(lambda p: model.save(str(p)), run / "model.zip")
-    atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
-    record = {**config, "algo": "ppo", "residual": False, "timesteps": 0, "seed": args.seed,
-              "scenarios": list(args.scenarios), "env_kwargs": dict(args.env_kwargs),
-              "imitation": {"expert": args.expert, "expert_for": dict(args.expert_for),
-                                 "history": history}, "wall_time_s": wall,
-              "command": cmd}
-    (run / "model.json").write_text(json.dumps(record, indent=1))
+    save(run / "model", history, wall)
     venv.close()
     return run

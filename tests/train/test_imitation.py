@@ -36,6 +36,12 @@ def test_dagger_fits_the_expert_and_writes_a_loadable_deterministic_model(tmp_pa
     p1 = PPO.load(run / "model.zip", device="cpu").policy.state_dict()
     p2 = PPO.load(again / "model.zip", device="cpu").policy.state_dict()
     assert all(torch.equal(p1[k], p2[k]) for k in p1)
+    # each round's network is kept, loadable; the last round's is the final model
+    r0 = PPO.load(run / "rounds" / "round0.zip", device="cpu").policy.state_dict()
+    r1 = PPO.load(run / "rounds" / "round1.zip", device="cpu").policy.state_dict()
+    assert all(torch.equal(p1[k], r1[k]) for k in p1)
+    assert not all(torch.equal(r0[k], r1[k]) for k in r0)
+    assert load_model(run / "rounds" / "round0.zip", env).predict(obs)[0].shape == (2,)
 
 
 def test_bad_arguments_are_named_before_anything_is_written(tmp_path):
