@@ -1,4 +1,4 @@
-"""One training run: a run folder, SB3 callbacks, atomic checkpoints, resume.
+"""One training run: a run folder, SB3 callbacks (``train.callbacks``), atomic checkpoints, resume.
 
 A run folder holds ``config.json`` (resolved arguments and hyperparameters), ``command.txt``,
 ``versions.json`` (packages, hardware), ``monitor/`` (episode logs), ``checkpoints/``,
@@ -146,105 +146,28 @@ def atomic_save(save, path: Path) -> None:
 
 
 def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
-    from stable_baselines3.common.callbacks import BaseCallback, CallbackList, EvalCallback
+    from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    class AtomicCheckpoint(BaseCallback):
-        """Save model + VecNormalize every ``freq`` steps via temp file + rename."""
+    from train.callbacks import (
+        AtomicCheckpoint,
+        CriticWarmup,
+        FreezeObsNormalization,
+        SaveBestSidecars,
+    )
 
-        def __init__(self, freq: int) -> None:
-            super().__init__()
-            self.freq = freq
-            self.stop_requested = False
+    def record(model) -> dict[str, Any]:
+        return model_record(args, hp, model)
 
-        def _on_step(self) -> bool:
-            if self.freq and self.num_timesteps % self.freq < self.training_env.num_envs:
-                save_checkpoint(self.model, run, model_record(args, hp, self.model))
-            return not self.stop_requested
-
-    class SaveBestSidecars(BaseCallback):
-        """On a new best evaluation (after EvalCallback wrote best_model.zip): its VecNormalize
-        statistics and a record, so that best_model.zip loads like model.zip."""
-
-        def _on_step(self) -> bool:
-            venv = self.model.get_env()
-            if hasattr(venv, "obs_rms"):
-                atomic_save(lambda p: venv.save(str(p)), run / f"{BEST_NAME}.vecnormalize.pkl")
-            record = {**model_record(args, hp, self.model),
-                      "best_mean_reward": float(self.parent.best_mean_reward)}
-            atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
-                        run / f"{BEST_NAME}.json")
-            return True
-
-    class CriticWarmup(BaseCallback):
-        """The updates on the first ``steps`` timesteps of a run (rollouts that end at or before
-        it) train the value function only: the actor's parameters (policy network, action head,
-        log-std) are frozen, then released.
-
-        For ``--init-from`` a model whose actor is good but whose critic is not (an imitation:
-        ``train.imitation`` fits the actor only): PPO's first updates with an untrained critic
-        follow noise advantages and can undo what the actor knew.
-        """
-
-        def __init__(self, steps: int) -> None:
-            super().__init__()
-            self.steps = steps
-            self.frozen = False
-
-        def _actor_parameters(self):
-            pol = self.model.policy
-            return [*pol.mlp_extractor.policy_net.parameters(), *pol.action_net.parameters(),
-                    pol.log_std]
-
-        def _set_frozen(self, frozen: bool) -> None:
-            for p in self._actor_parameters():
-                p.requires_grad_(not frozen)
-                p.grad = None
-            self.frozen = frozen
-
-        def _on_training_start(self) -> None:
-            self._set_frozen(self.num_timesteps < self.steps)
-
-        def _on_rollout_end(self) -> None:  # before each update
-            if self.frozen and self.num_timesteps > self.steps:
-                self._set_frozen(False)
-
-        def _on_training_end(self) -> None:
-            if self.frozen:
-                self._set_frozen(False)
-
-        def _on_step(self) -> bool:
-            return True
-
-    class FreezeObsNormalization(BaseCallback):
-        """Keeps the VecNormalize observation statistics at their values when training starts:
-        after every step they are set back (so every save holds them exactly; the step's own
-        observations were normalised with them updated by that one batch of ``n_envs``
-        samples). The return statistics still update."""
-
-        def __init__(self, rms) -> None:  # the statistics as loaded, before learn()'s reset
-            super().__init__()
-            self.rms, self.saved = rms, (rms.mean.copy(), rms.var.copy(), rms.count)
-
-        def _restore(self) -> None:  # in place: the eval env shares the object
-            rms = self.rms
-            rms.mean, rms.var, rms.count = self.saved[0].copy(), self.saved[1].copy(), self.saved[2]
-
-        def _on_training_start(self) -> None:
-            self._restore()  # learn()'s first reset has updated them
-
-        def _on_step(self) -> bool:
-            self._restore()
-            return True
-
-    ckpt = AtomicCheckpoint(args.checkpoint_freq)
+    ckpt = AtomicCheckpoint(args.checkpoint_freq,
+                            lambda model: save_checkpoint(model, run, record(model)))
     cbs = []
     if hp.get("freeze_obs_normalization") and venv_norm is not None:
         # first in the list: the saves below see the kept statistics
         cbs.append(FreezeObsNormalization(venv_norm.obs_rms))
     cbs.append(ckpt)
-    if hp.get("critic_warmup_steps"):  # a resumed run inside the warm-up stays in it
+    if hp.get("critic_warmup_steps"):
         cbs.append(CriticWarmup(int(hp["critic_warmup_steps"])))
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
@@ -259,8 +182,8 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
                                   n_eval_episodes=args.eval_episodes * len(args.scenarios),
                                   eval_freq=max(1, args.eval_freq // n_envs), log_path=str(run),
                                   best_model_save_path=str(run),
-                                  callback_on_new_best=SaveBestSidecars(), deterministic=True,
-                                  verbose=0)
+                                  callback_on_new_best=SaveBestSidecars(run / BEST_NAME, record),
+                                  deterministic=True, verbose=0)
         best = run / f"{BEST_NAME}.json"
         if args.resume and best.is_file():  # a resumed run keeps its best so far
             evaluation.best_mean_reward = json.loads(best.read_text())["best_mean_reward"]
