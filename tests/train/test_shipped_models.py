@@ -10,7 +10,7 @@ from train.__main__ import main
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
 
-@pytest.mark.parametrize("name", ["ppo_default", "residual_default"])
+@pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo"])
 def test_shipped_model_evaluates(tmp_path, name):
     model = MODELS / f"{name}.zip"
     assert model.is_file() and (MODELS / f"{name}.json").is_file()
@@ -27,7 +27,7 @@ def test_shipped_model_evaluates(tmp_path, name):
     assert runs[0][0]["policy"] == name and metrics["steps"] > 0
     # and they do the job on this small (0.2 x 0.1 m) ceiling sawtooth: the path completed
     # with the paper's Fig. 7 bound, tracking error < 4 mm (SPEC §7), on the scan segments
-    # (measured 0.77 mm for PPO, 0.18 mm for the residual policy)
+    # (measured 0.77 mm for PPO, 0.18 mm for the residual policy, 0.16 mm for the distilled one)
     assert metrics["success"] is True and metrics["termination_reason"] == "completed"
     assert metrics["max_cross_track_scan_mm"] < 4.0
 
@@ -40,3 +40,12 @@ def test_shipped_imitation_completes_wall_pulse(tmp_path):
           "--out", str(tmp_path)])
     rec = json.loads((tmp_path / "results.json").read_text())[0]
     assert rec["metrics"]["success"] is True  # the PID's is False: lost_path at 28.2 s
+
+
+def test_shipped_distillation_says_which_expert_taught_which_preset():
+    record = json.loads((MODELS / "distilled_pid_ppo.json").read_text())
+    imitation = record["imitation"]
+    assert imitation["expert"] == "pid"
+    assert imitation["expert_for"] == {"wall-sawtooth": "models/ppo_default.zip",
+                                       "wall-pulse": "models/ppo_default.zip"}
+    assert len(imitation["history"]) == record["round"] + 1 == 13
