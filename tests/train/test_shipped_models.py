@@ -10,7 +10,8 @@ from train.__main__ import main
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
 
-@pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo"])
+@pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo",
+                                  "ppo_from_distilled"])
 def test_shipped_model_evaluates(tmp_path, name):
     model = MODELS / f"{name}.zip"
     assert model.is_file() and (MODELS / f"{name}.json").is_file()
@@ -27,7 +28,8 @@ def test_shipped_model_evaluates(tmp_path, name):
     assert runs[0][0]["policy"] == name and metrics["steps"] > 0
     # and they do the job on this small (0.2 x 0.1 m) ceiling sawtooth: the path completed
     # with the paper's Fig. 7 bound, tracking error < 4 mm (SPEC §7), on the scan segments
-    # (measured 0.77 mm for PPO, 0.18 mm for the residual policy, 0.16 mm for the distilled one)
+    # (measured 0.77 mm for PPO, 0.18 mm for the residual policy, 0.16 mm for the distilled one,
+    # 0.17 mm for PPO from it)
     assert metrics["success"] is True and metrics["termination_reason"] == "completed"
     assert metrics["max_cross_track_scan_mm"] < 4.0
 
