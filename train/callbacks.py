@@ -6,14 +6,13 @@ Imports stable-baselines3: ``train.training`` imports this module only when a ru
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback
 
-from train.training import atomic_save
+from train.training import save_model_files
 
 
 class AtomicCheckpoint(BaseCallback):
@@ -41,15 +40,9 @@ class SaveBestSidecars(BaseCallback):
         self.stem, self.record = stem, record
 
     def _on_step(self) -> bool:
-        venv = self.model.get_env()
-        stem = self.stem
-        if hasattr(venv, "obs_rms"):
-            atomic_save(lambda p: venv.save(str(p)), stem.with_name(stem.name
-                                                                    + ".vecnormalize.pkl"))
         record = {**self.record(self.model),
                   "best_mean_reward": float(self.parent.best_mean_reward)}
-        atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
-                    stem.with_name(stem.name + ".json"))
+        save_model_files(self.stem, None, self.model.get_env(), record)
         return True
 
 

@@ -34,7 +34,7 @@ import numpy as np
 
 from train.algorithms import build_model, load_hyperparams, make_env_fn
 from train.policies import BUILTIN_POLICIES, make_policy_factory
-from train.training import atomic_save, versions
+from train.training import save_model_files, versions
 
 
 @dataclass
@@ -42,7 +42,7 @@ class ImitateArgs:
     """Arguments of one imitation run."""
 
     expert: str = "pursuit"  # policy imitated: 'pid', 'pid-paper', 'pursuit' or a model file
-    expert_for: dict = field(default_factory=dict)  # preset -> another expert on that preset
+    expert_for: dict[str, str] = field(default_factory=dict)  # preset -> its own expert
     scenarios: tuple[str, ...] = ("wall-pulse",)  # presets drawn at every reset
     rounds: int = 8  # DAgger rounds after the expert's own episodes
     expert_episodes: int = 8  # round 0: the expert's own episodes
@@ -182,14 +182,11 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
 
     def save(stem: Path, history: list[dict[str, Any]], wall: float) -> None:
         """The network as a loadable model: ``stem``.zip, .vecnormalize.pkl and .json."""
-        atomic_save(lambda p: model.save(str(p)), stem.with_name(stem.name + ".zip"))
-        atomic_save(lambda p: venv.save(str(p)), stem.with_name(stem.name + ".vecnormalize.pkl"))
-        record = {**config, "algo": "ppo", "residual": False, "timesteps": 0, "seed": args.seed,
-                  "scenarios": list(args.scenarios), "env_kwargs": dict(args.env_kwargs),
-                  "imitation": {"expert": args.expert, "expert_for": dict(args.expert_for),
-                                "history": history}, "wall_time_s": wall, "command": cmd}
-        atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
-                    stem.with_name(stem.name + ".json"))
+        save_model_files(stem, model, venv, {
+            **config, "algo": "ppo", "residual": False, "timesteps": 0, "seed": args.seed,
+            "scenarios": list(args.scenarios), "env_kwargs": dict(args.env_kwargs),
+            "imitation": {"expert": args.expert, "expert_for": dict(args.expert_for),
+                          "history": history}, "wall_time_s": wall, "command": cmd})
 
     (run / "rounds").mkdir(exist_ok=True)
     t0 = time.time()

@@ -210,17 +210,23 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
             "env_kwargs": dict(args.env_kwargs)}  # train --env: the env the model acts in
 
 
-def save_checkpoint(model, run: Path, record: dict[str, Any]) -> None:
-    """Atomically write ``checkpoints/last.zip``, its VecNormalize statistics and its record
-    (``model_record``: so that the checkpoint loads as what it is, e.g. a residual policy)."""
-    d = run / "checkpoints"
-    d.mkdir(parents=True, exist_ok=True)
-    atomic_save(lambda p: model.save(str(p)), d / f"{CHECKPOINT_NAME}.zip")
-    venv = model.get_env()
+def save_model_files(stem: Path, model, venv, record: dict[str, Any]) -> None:
+    """Atomically write a loadable model: ``<stem>.zip`` (unless ``model`` is None: SB3's
+    ``EvalCallback`` wrote it), ``<stem>.vecnormalize.pkl`` (when ``venv`` normalises) and
+    ``<stem>.json``, its record (``train.policies.load_model`` reads it)."""
+    if model is not None:
+        atomic_save(lambda p: model.save(str(p)), stem.with_name(stem.name + ".zip"))
     if hasattr(venv, "obs_rms"):
-        atomic_save(lambda p: venv.save(str(p)), d / f"{CHECKPOINT_NAME}.vecnormalize.pkl")
+        atomic_save(lambda p: venv.save(str(p)), stem.with_name(stem.name + ".vecnormalize.pkl"))
     atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
-                d / f"{CHECKPOINT_NAME}.json")
+                stem.with_name(stem.name + ".json"))
+
+
+def save_checkpoint(model, run: Path, record: dict[str, Any]) -> None:
+    """``checkpoints/last.*`` (``save_model_files``), with ``model_record``'s record: so that
+    the checkpoint loads as what it is, e.g. a residual policy."""
+    (run / "checkpoints").mkdir(parents=True, exist_ok=True)
+    save_model_files(run / "checkpoints" / CHECKPOINT_NAME, model, model.get_env(), record)
 
 
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
@@ -343,13 +349,11 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
     if resume is not None and (run / "model.json").is_file():
         previous_wall = float(json.loads((run / "model.json").read_text()).get("wall_time_s", 0.0))
     save_checkpoint(model, run, model_record(args, hp, model))
-    atomic_save(lambda p: model.save(str(p)), run / "model.zip")
-    atomic_save(lambda p: venv.save(str(p)), run / "model.vecnormalize.pkl")
     summary = {**model_record(args, hp, model),
                "wall_time_s": wall + previous_wall,  # all sessions of this run
                "fps": (model.num_timesteps - start_steps) / max(wall, 1e-9),  # this session
                "command": commands[0], "resumed_with": commands[1:],
                "interrupted": ckpt.stop_requested}
-    (run / "model.json").write_text(json.dumps({**record, **summary}, indent=1))
+    save_model_files(run / "model", model, venv, {**record, **summary})
     venv.close()
     return run
