@@ -55,6 +55,7 @@ class ControllerConfig:
     velocity_feedforward: bool = True  # add v_ref / v_max to the velocity PI's output
     lag_gain: float = 1.0  # along-track: extra speed per m of lag past lag_set [1/s]; 0: off
     catchup_speed_max: float = 0.15  # cap on the lag-corrected speed target [m/s]
+    lag_lead: float = 0.0  # the lag control acts on the lag predicted this far ahead [s]
     heading_rate_from_gyro: bool = True  # heading D term from -yaw rate (gyro), not d(e)/dt
     gain_scheduling: bool = True  # wall gains where |cos alpha| < schedule_cos, else floor gains
     schedule_cos: float = 0.8  # |cos alpha| below which the wall gains apply [-]
@@ -70,6 +71,7 @@ class ControllerConfig:
         check_range("direction_hysteresis", self.direction_hysteresis, 0.0, math.pi / 2)
         check_range("lag_gain", self.lag_gain, 0.0, 100.0)
         check_range("catchup_speed_max", self.catchup_speed_max, 0.0, 10.0, lo_open=True)
+        check_range("lag_lead", self.lag_lead, 0.0, 10.0)
         check_range("schedule_cos", self.schedule_cos, 0.0, 1.0)
         check_range("schedule_band", self.schedule_band, 0.0, 0.5)
         for name in ("floor_gains", "wall_gains"):

@@ -155,6 +155,8 @@ class TrackingController:
         v_target = v_ref
         if c.lag_gain > 0.0 and v_ref > 0.0:
             along = sign * x  # distance of p_ref ahead along the direction of travel [m]
+            # the lag predicted lag_lead ahead at the closing speed: brakes a catch-up in time
+            along += c.lag_lead * (v_ref - v_dir)
             v_target = min(c.catchup_speed_max,
                            max(0.0, v_ref + c.lag_gain * (along - g.lag_set)))
         gated = abs(e) > c.e_delta_c

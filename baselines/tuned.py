@@ -1,5 +1,11 @@
-"""The shipped controller gains, found by ``python -m train.tune_pid``.
+"""The shipped controller gains.
 
+The wall gains were found by ``python -m train tune-pid`` on the first (ideal) world; the floor
+gains and the switches below were retuned by hand for the calibrated world (``fidelity``,
+docs/REPRODUCTION.md): with 0.1-0.3 mm motion-capture noise the robot can follow p_ref 3 mm
+behind (the paper's regime) instead of 2 cm, if its heading follows the path's line of sight
+(``los_distance = 0``: a 5 cm look-ahead on the segment, which is stable where the bearing of a
+point 3 mm away is not) and the lag control brakes a catch-up in time (``lag_lead``).
 Re-tune after changing the model: ``python -m train.tune_pid --write`` rewrites this file.
 """
 
@@ -7,10 +13,14 @@ from baselines.gains import ControllerConfig, LoopGains
 
 TUNED = ControllerConfig(
     heading_limit=0.8,
+    hold_radius=0.002,
+    speed_filter_tau=0.03,
+    lag_gain=3.0,
+    lag_lead=0.2,
     floor_gains=LoopGains(
         heading_kp=4.0, heading_ki=0.0, heading_kd=0.05,
-        velocity_kp=2.0, velocity_ki=10.0, lag_set=0.02,
-        los_distance=0.06, los_lookahead=0.05,
+        velocity_kp=2.0, velocity_ki=10.0, lag_set=0.003,
+        los_distance=0.0, los_lookahead=0.05,
     ),
     wall_gains=LoopGains(
         heading_kp=0.5, heading_ki=0.0, heading_kd=0.05,

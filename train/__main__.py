@@ -6,6 +6,7 @@
     python -m train evaluate --policy pid --scenario paper-sawtooth-ceiling --episodes 5
     python -m train compare --policies pid models/ppo_default.zip --episodes 3
     python -m train imitate --expert pursuit --scenario wall-pulse   # DAgger into a PPO network
+    python -m train calibrate             # identify the world's unknowns on Fig. 7
     python -m train.tune_pid --write      # re-tune the PID gains
 """
 
@@ -171,6 +172,14 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
     _add_eval_args(c, many=True)
 
+    k = sub.add_parser("calibrate", help="identify the fidelity model's unknown parameters on "
+                       "the paper's Fig. 7 (the ceiling sawtooth) with the PID",
+                       formatter_class=DefaultsHelpFormatter)
+    k.add_argument("--seeds", type=_positive("--seeds"), default=3,
+                   help="episodes per grid point (seeds 0 .. N-1)")
+    k.add_argument("--quick", action="store_true", help="small grids: a smoke run of the method")
+    k.add_argument("--out", default=None, help="folder for calibration.json")
+
     from train.sweep import add_arguments as add_sweep_arguments
 
     add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray",
@@ -290,6 +299,10 @@ def main(argv: list[str] | None = None) -> int:
                          paper_tables=a.command == "evaluate")
         except ValueError as exc:
             p.error(str(exc))
+    elif a.command == "calibrate":
+        from train.calibrate import CalibrateArgs, calibrate
+
+        calibrate(CalibrateArgs(seeds=a.seeds, quick=a.quick, out=a.out))
     elif a.command == "sweep":
         from train.sweep import cli as sweep_cli
 

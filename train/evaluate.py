@@ -116,6 +116,7 @@ def episode_metrics(trace: Trace, info: dict[str, Any], reason: str | None, trun
         "rms_cross_track_scan_mm": _mm(on_scan(ct, lambda x: math.sqrt(float(np.mean(x * x))))),
         "max_cross_track_mm": float(1000 * ct.max()),
         "max_tracking_error_mm": float(1000 * trace.array("tracking_error").max()),
+        "max_tracking_error_scan_mm": _mm(on_scan(trace.array("tracking_error"), np.max)),
         "max_abs_heading_scan_rad": on_scan(np.abs(he), np.max),
         "mean_adhesion_ref_N": float(fr.mean()),
         "max_abs_force_error_N": float(ef.max()),

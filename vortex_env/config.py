@@ -12,124 +12,24 @@ This module imports neither gymnasium nor pymunk.
 from __future__ import annotations
 
 import dataclasses
-import difflib
-import json
 import math
-import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
-T = TypeVar("T")
+from vortex_env.validation import (  # noqa: F401  (re-exported: importable from here)
+    check_choice,
+    check_int,
+    check_range,
+    from_dict,
+    load_file,
+    replace,
+    unknown_key_error,
+)
 
 #: standard gravity [m/s^2]
 G = 9.81
-
-
-def check_range(
-    name: str,
-    value: float,
-    lo: float = -math.inf,
-    hi: float = math.inf,
-    *,
-    lo_open: bool = False,
-    hi_open: bool = False,
-) -> float:
-    """Return ``value`` as float if it lies in the interval, else raise ``ValueError`` naming it.
-
-    Only real numbers pass (int, float, numpy scalars): a string such as ``"0.5"`` or a bool is an
-    error here rather than a ``TypeError`` deep in the physics later.
-    """
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a number, got {value!r}")
-    v = float(value)
-    bad = (
-        not math.isfinite(v)
-        or (v <= lo if lo_open else v < lo)
-        or (v >= hi if hi_open else v > hi)
-    )
-    if bad:
-        left = "(" if lo_open else "["
-        right = ")" if hi_open else "]"
-        raise ValueError(f"{name}={value!r} is out of range; allowed {left}{lo}, {hi}{right}")
-    return v
-
-
-def check_int(name: str, value: Any, lo: int, hi: int) -> int:
-    """Return ``value`` if it is an integer in ``[lo, hi]``, else raise ``ValueError`` naming it."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name} must be an integer, got {value!r}")
-    if not lo <= value <= hi:
-        raise ValueError(f"{name}={value!r} is out of range; allowed integers [{lo}, {hi}]")
-    return int(value)
-
-
-def check_choice(name: str, value: Any, choices: tuple) -> Any:
-    """Raise ``ValueError`` naming ``name`` unless ``value`` is one of ``choices``."""
-    if value not in choices:
-        raise ValueError(f"{name}={value!r} is not allowed; choose one of {list(choices)}")
-    return value
-
-
-def unknown_key_error(kind: str, key: str, valid: list[str]) -> ValueError:
-    """The error for an unknown key, with the nearest valid name suggested."""
-    near = difflib.get_close_matches(key, valid, n=1)
-    hint = f"; did you mean {near[0]!r}?" if near else "."
-    return ValueError(f"unknown {kind} {key!r}{hint} Valid: {sorted(valid)}")
-
-
-def from_dict(cls: type[T], data: Mapping[str, Any] | None, *, kind: str | None = None) -> T:
-    """Build dataclass ``cls`` from ``data``; nested dataclass fields accept nested mappings."""
-    data = dict(data or {})
-    names = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
-    kind = kind or f"{cls.__name__} field"
-    kwargs = {}
-    for key, value in data.items():
-        if key not in names:
-            raise unknown_key_error(kind, key, list(names))
-        default = names[key].default_factory  # type: ignore[misc]
-        if isinstance(value, Mapping) and default is not dataclasses.MISSING:
-            sub = default()
-            if dataclasses.is_dataclass(sub):
-                value = from_dict(type(sub), value, kind=f"{key} field")
-        kwargs[key] = value
-    return cls(**kwargs)
-
-
-def load_file(path: str | Path) -> dict[str, Any]:
-    """Plain data from a ``.yaml``/``.yml`` or ``.json`` file (YAML read with ``safe_load``)."""
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"config file {str(path)!r} does not exist")
-    text = path.read_text()
-    if path.suffix in (".yaml", ".yml"):
-        import yaml
-
-        try:
-            data = yaml.safe_load(text)
-        except yaml.YAMLError as exc:  # a !!python tag, bad syntax: not plain values
-            raise ValueError(f"config file {str(path)!r}: not plain YAML values: {exc}") from exc
-    elif path.suffix == ".json":
-        data = json.loads(text)
-    else:
-        raise ValueError(f"config file {str(path)!r}: suffix {path.suffix!r} is not one of "
-                         "['.yaml', '.yml', '.json']")
-    if data is None:
-        return {}
-    if not isinstance(data, Mapping):
-        raise ValueError(f"config file {str(path)!r} must hold a mapping, not "
-                         f"{type(data).__name__}")
-    return dict(data)
-
-
-def replace(obj: T, **changes: Any) -> T:
-    """``dataclasses.replace`` that rejects unknown names with a suggestion."""
-    valid = [f.name for f in dataclasses.fields(obj)]  # type: ignore[arg-type]
-    for key in changes:
-        if key not in valid:
-            raise unknown_key_error(f"{type(obj).__name__} field", key, valid)
-    return dataclasses.replace(obj, **changes)  # type: ignore[type-var]
 
 
 @dataclass(frozen=True)
@@ -150,6 +50,10 @@ class RobotConfig:
     max_wheel_speed: float = 0.18  # wheel ground speed at the servo's 57 rpm [m/s] (assumed)
     servo_tau: float = 0.03  # servo speed response time constant [s] (assumed)
     stick_speed: float = 1e-3  # slip speed below which a wheel counts as sticking [m/s] (assumed)
+    # the d'Alembert force -m a of the chassis' acceleration at the CM height moves load between
+    # the wheels like any in-plane force (peaks of ~2 m/s^2 move ~14 % of a wheel's load)
+    inertial_load_transfer: bool = True
+    pitch_tau: float = 0.02  # lag of that load shift: the chassis rocking on its tyres [s]
 
     def __post_init__(self) -> None:
         check_range("robot.mass", self.mass, 0, lo_open=True)
@@ -172,6 +76,10 @@ class RobotConfig:
         check_range("robot.max_wheel_speed", self.max_wheel_speed, 0, 10, lo_open=True)
         check_range("robot.servo_tau", self.servo_tau, 0, 10)
         check_range("robot.stick_speed", self.stick_speed, 0, 1, lo_open=True)
+        check_range("robot.pitch_tau", self.pitch_tau, 1e-4, 1.0)
+        if not isinstance(self.inertial_load_transfer, bool):
+            raise ValueError(f"robot.inertial_load_transfer={self.inertial_load_transfer!r} "
+                             "must be true or false")
 
     @property
     def half_diagonal(self) -> float:
@@ -186,13 +94,26 @@ class RobotConfig:
 
 @dataclass(frozen=True)
 class EDFConfig:
-    """The electric ducted fan: throttle to adhesion force (SPEC §1)."""
+    """The electric ducted fan: throttle to adhesion force (SPEC §1), its ripple and start-up."""
 
     f_max: float = 70.0  # adhesion force at full throttle [N] (assumed; 64 % gives ~36 N)
     exponent: float = 1.5  # steady state F = f_max * T**exponent [-] (assumed)
-    tau: float = 0.10  # first-order time constant of the force [s] (assumed)
+    tau: float = 0.10  # first-order time constant of the force [s] (identified on Fig. 7's
+    # first throttle peak: ``python -m train calibrate``)
     delay: float = 0.03  # transport delay from throttle to force [s] (assumed)
     power_max: float = 350.0  # electrical power at full throttle [W] (assumed, for energy_J)
+    # momentum theory: the induced power of a fan making thrust F is ~ F**1.5, so the electrical
+    # power is power_max (F / f_max)**power_exponent = power_max T**(exponent power_exponent)
+    power_exponent: float = 1.5  # [-] (momentum theory)
+    # thrust ripple: the force is multiplied by (1 + ripple r), r a unit-variance
+    # Ornstein-Uhlenbeck process of correlation time ripple_tau (turbulence in the skirt gap)
+    ripple: float = 0.005  # relative standard deviation of the thrust ripple [-] (assumed:
+    # 0.18 N at 36 N)
+    ripple_tau: float = 0.05  # correlation time of the ripple [s] (assumed)
+    # start-up as in the paper's experiments: the fan starts at rest and the onboard adhesion
+    # PI spins it up while the robot is held in place; the path starts when it is released
+    spinup_hold: float = 1.5  # time the robot is held while the fan spins up [s] (assumed: the
+    # PI settles in < 1 s); 0: start at the steady state of F_ref (spun up before the episode)
 
     def __post_init__(self) -> None:
         check_range("edf.f_max", self.f_max, 0, lo_open=True)
@@ -200,6 +121,10 @@ class EDFConfig:
         check_range("edf.tau", self.tau, 0, 10)
         check_range("edf.delay", self.delay, 0, 1)
         check_range("edf.power_max", self.power_max, 0)
+        check_range("edf.power_exponent", self.power_exponent, 0.5, 3)
+        check_range("edf.ripple", self.ripple, 0, 0.5)
+        check_range("edf.ripple_tau", self.ripple_tau, 1e-3, 10)
+        check_range("edf.spinup_hold", self.spinup_hold, 0, 30)
 
 
 @dataclass(frozen=True)
@@ -212,7 +137,9 @@ class AdhesionControlConfig:
 
     kp: float = 0.004  # proportional gain [1/N] (assumed, tuned)
     ki: float = 0.08  # integral gain [1/(N s)] (assumed, tuned)
-    feedforward: bool = True  # add the steady-state throttle of F_ref to the PI output
+    # add the steady-state throttle of F_ref to the PI output (an addition to the paper's loop,
+    # Fig. 4, which is a PI alone: the calibrated world uses the paper's loop)
+    feedforward: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.feedforward, bool):
@@ -224,17 +151,115 @@ class AdhesionControlConfig:
 
 @dataclass(frozen=True)
 class SensorConfig:
-    """Sensor noise (SPEC §1); every draw comes from the env's one seeded generator."""
+    """The robot's sensors (SPEC §1); every draw comes from the env's one seeded generator.
 
-    position_sigma: float = 0.0005  # motion-capture position noise, per axis [m] (assumed)
-    yaw_sigma: float = 0.002  # motion-capture yaw noise [rad] (assumed)
+    White noise on every reading; the motion capture's latency; the vibration the EDF induces in
+    the IMU, the gyro and the load cells (a unit-variance Ornstein-Uhlenbeck process per signal,
+    of correlation time ``vibration_tau``, scaled by the throttle: the fan's speed); and the
+    tether's load cell (noise and a per-episode bias per body axis). ``noise=False`` (a scenario
+    field) switches every random error off; the latency stays.
+    """
+
+    position_sigma: float = 0.0005  # motion-capture position noise, per axis [m] (identified
+    # on Fig. 7's tracking and heading errors; optical systems: 0.05-0.5 mm)
+    yaw_sigma: float = 0.001  # motion-capture yaw noise [rad] (assumed: 0.1 mm on markers
+    # 0.15 m apart gives sqrt(2) 0.1 / 150 ~ 1 mrad)
+    # from the robot's pose to the controller's reading (camera exposure, processing and the
+    # radio link); fractional control periods are interpolated linearly
+    mocap_latency: float = 0.0  # motion-capture latency [s] (identified on Fig. 7; camera
+    # systems 5-20 ms, plus the radio link)
     gyro_sigma: float = 0.005  # yaw-rate gyro noise [rad/s] (assumed)
     imu_sigma: float = 0.002  # IMU roll/pitch noise [rad] (assumed)
     load_cell_sigma: float = 0.4  # load-cell force noise [N] (assumed, Fig. 7's +-1 N band)
+    vibration_tau: float = 0.02  # correlation time of the EDF-induced vibration [s] (assumed)
+    imu_vibration: float = 0.02  # IMU roll/pitch vibration at full throttle, std [rad]
+    # (identified on Fig. 7's e_F band, which F_ref's deviations dominate)
+    gyro_vibration: float = 0.05  # gyro vibration at full throttle, std [rad/s] (assumed)
+    load_cell_vibration: float = 0.5  # load-cell vibration at full throttle, std [N] (assumed:
+    # of the order of the white noise)
+    tether_sigma: float = 0.05  # tether load-cell noise per body axis, std [N] (assumed: a
+    # 5 kg S-beam cell with a 24-bit amplifier, ~0.1 % of full scale)
+    tether_bias: float = 0.2  # tether load-cell bias per body axis: U(-x, x) per episode [N]
+    # (assumed: the zero drift of such a cell between tares)
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            check_range(f"sensors.{f.name}", getattr(self, f.name), 0, 1)
+        for name in ("position_sigma", "yaw_sigma", "gyro_sigma", "imu_sigma",
+                     "load_cell_sigma", "imu_vibration", "gyro_vibration",
+                     "load_cell_vibration", "tether_sigma", "tether_bias"):
+            check_range(f"sensors.{name}", getattr(self, name), 0, 1 if "sigma" in name
+                        and "load_cell" not in name and "tether" not in name else 10)
+        check_range("sensors.mocap_latency", self.mocap_latency, 0, 0.5)
+        check_range("sensors.vibration_tau", self.vibration_tau, 1e-3, 10)
+
+    @property
+    def vibrates(self) -> bool:
+        """True when any vibration amplitude is positive."""
+        return bool(self.imu_vibration or self.gyro_vibration or self.load_cell_vibration)
+
+
+@dataclass(frozen=True)
+class ServoConfig:
+    """The wheel servos' imperfections beyond their first-order lag (``robot.servo_tau``).
+
+    Per wheel: the side's command is quantised to the servo's speed resolution and zeroed
+    inside a dead band, multiplied by the wheel's own gain (radius tolerance and calibration:
+    ``U(1 - gain_mismatch, 1 + gain_mismatch)`` per wheel and episode), and limited by the
+    torque-speed line of the motor, ``|v| <= no_load_speed (1 - torque / stall_torque)``, with
+    the torque the wheel's friction force times its radius in the last physics step.
+    """
+
+    # XL430-class servo: 0.229 rev/min per unit at r = 0.03 m: 0.229 * 2 pi / 60 * 0.03
+    speed_quantum: float = 0.00072  # speed resolution of the command [m/s] (XL430 class:
+    # 0.229 rev/min per unit at r = 0.03 m); 0: continuous
+    dead_band: float = 0.00072  # |command| below this gives no motion [m/s] (assumed: one unit)
+    gain_mismatch: float = 0.02  # per-wheel gain half-width [-] (assumed: +-0.6 mm on the
+    # 30 mm wheel radius and the servos' calibration)
+    stall_torque: float = 1.4  # motor stall torque [N m] (XL430-W250 class at 11.1 V); inf: no
+    # torque-speed limit
+    no_load_speed: float = 0.192  # wheel ground speed with no load [m/s] (61 rev/min at r)
+
+    def __post_init__(self) -> None:
+        check_range("servo.speed_quantum", self.speed_quantum, 0, 0.1)
+        check_range("servo.dead_band", self.dead_band, 0, 0.1)
+        check_range("servo.gain_mismatch", self.gain_mismatch, 0, 0.5)
+        if self.stall_torque != math.inf:
+            check_range("servo.stall_torque", self.stall_torque, 0, 1e3, lo_open=True)
+        check_range("servo.no_load_speed", self.no_load_speed, 0, 10, lo_open=True)
+
+    @classmethod
+    def off(cls) -> ServoConfig:
+        """Ideal servos: continuous commands, equal gains, no torque limit."""
+        return cls(speed_quantum=0.0, dead_band=0.0, gain_mismatch=0.0, stall_torque=math.inf)
+
+
+@dataclass(frozen=True)
+class ContactConfig:
+    """Wheel-surface contact beyond Coulomb's law: lateral creep and friction over the panel.
+
+    *Creep*: a rolling wheel under a side load F_y drifts sideways at the slip angle
+    ``F_y / (cornering_stiffness N)`` (the linear range of a tyre's side force), so a robot
+    driving across a wall at speed v crabs down-slope at ``v m g / (cornering_stiffness N)``;
+    a wheel at rest does not creep. *Friction field*: mu_s and mu_k are multiplied by
+    ``1 + mu_variation f(x, y)``, f a seeded, smooth, unit-variance random field (a sum of
+    ``MU_FIELD_MODES`` plane waves of wavelength ``mu_length``), drawn per episode.
+    """
+
+    cornering_stiffness: float = 20.0  # side force per load per rad of slip [1/rad] (assumed:
+    # small solid rubber wheels, stiffer for their load than car tyres at 10-20); inf: no creep
+    mu_variation: float = 0.03  # relative std of mu over the panel [-] (assumed)
+    mu_length: float = 0.2  # wavelength of the friction field [m] (assumed)
+
+    def __post_init__(self) -> None:
+        if self.cornering_stiffness != math.inf:
+            check_range("contact.cornering_stiffness", self.cornering_stiffness, 0, 1e4,
+                        lo_open=True)
+        check_range("contact.mu_variation", self.mu_variation, 0, 0.3)
+        check_range("contact.mu_length", self.mu_length, 0.01, 100)
+
+    @classmethod
+    def off(cls) -> ContactConfig:
+        """Pure Coulomb contact with one mu everywhere."""
+        return cls(cornering_stiffness=math.inf, mu_variation=0.0)
 
 
 @dataclass(frozen=True)
@@ -381,6 +406,8 @@ class PhysicsConfig:
     sensors: SensorConfig = field(default_factory=SensorConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     tether: TetherConfig = field(default_factory=TetherConfig)
+    servo: ServoConfig = field(default_factory=ServoConfig)
+    contact: ContactConfig = field(default_factory=ContactConfig)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -393,6 +420,24 @@ class PhysicsConfig:
     def from_dict(cls, data: Mapping[str, Any] | None) -> PhysicsConfig:
         """Build from nested plain data; unknown keys raise with a suggestion."""
         return from_dict(cls, data)
+
+    def ideal(self) -> PhysicsConfig:
+        """This config with every non-ideality of the fidelity model off (``fidelity="ideal"``).
+
+        Off: the motion capture's latency, the EDF's vibration (IMU, gyro, load cells) and thrust
+        ripple, the tether load cell's noise and bias (the observation then has the true pull),
+        the spin-up hold, the servos' quantisation, dead band, gain mismatch and torque limit,
+        lateral creep, the friction field and inertial load transfer. Kept as configured: the
+        white sensor noise, masses, friction, the fan's curve and lags, the adhesion PI.
+        """
+        return replace(
+            self,
+            robot=replace(self.robot, inertial_load_transfer=False),
+            edf=replace(self.edf, ripple=0.0, spinup_hold=0.0),
+            sensors=replace(self.sensors, mocap_latency=0.0, imu_vibration=0.0,
+                            gyro_vibration=0.0, load_cell_vibration=0.0, tether_sigma=0.0,
+                            tether_bias=0.0),
+            servo=ServoConfig.off(), contact=ContactConfig.off())
 
     @classmethod
     def from_file(cls, path: str | Path) -> PhysicsConfig:

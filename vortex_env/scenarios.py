@@ -19,6 +19,9 @@ from vortex_env.config import check_choice, check_range, from_dict, load_file, u
 from vortex_env.physics.tether import TETHER_KINDS  # the tether models (one list of them)
 
 PATH_KINDS = ("sawtooth", "pulse")
+#: "calibrated": the fidelity model identified on the paper's Fig. 7 (docs/REPRODUCTION.md);
+#: "ideal": every non-ideality of it off (``PhysicsConfig.ideal``)
+FIDELITY_LEVELS = ("calibrated", "ideal")
 ADHESION_MODES = ("auto", "agent")
 REFERENCE_MODES = ("time", "progress")
 
@@ -52,6 +55,7 @@ class ScenarioConfig:
     noise: bool = True  # sensor noise on
     obstacles: tuple[Mapping[str, Any], ...] = ()  # obstacle dicts, surface coordinates [m]
     time_limit_factor: float = 1.5  # episode time limit / trajectory duration [-]
+    fidelity: str = "calibrated"  # "calibrated" world or "ideal" (non-idealities off)
 
     def __post_init__(self) -> None:
         check_choice("path", self.path, PATH_KINDS)
@@ -86,6 +90,7 @@ class ScenarioConfig:
             if not isinstance(ob, Mapping):
                 raise ValueError(f"obstacles entry {ob!r} must be a dict")
         check_range("time_limit_factor", self.time_limit_factor, 1.0, 100.0)
+        check_choice("fidelity", self.fidelity, FIDELITY_LEVELS)
 
     @property
     def alpha(self) -> float:

@@ -139,12 +139,13 @@ def test_turning_on_a_wall_costs_down_slope_slip():
 
 
 def test_edf_energy_is_power_times_time():
-    # 350 W * T^1.5 at T = 0.64 (F = 70 * 0.512 = 35.84 N): 179.2 W, so 179.2 J in 1 s
+    # momentum theory: P = 350 W * (F / F_max)^1.5; at T = 0.64, F / F_max = 0.64^1.5 = 0.512
+    # (35.84 N), so P = 350 * 0.512^1.5 = 350 * 0.366357 = 128.225 W: 128.225 J in 1 s
     w, thr = make_world(0, 35.84)
     assert thr == pytest.approx(0.64, abs=1e-6)
     for _ in range(int(round(1.0 / DT))):
         w.step(0.0, 0.0, thr)
-    assert w.throttle_energy == pytest.approx(350.0 * 0.64**1.5 * 1.0, rel=1e-6)
+    assert w.throttle_energy == pytest.approx(128.225, rel=1e-5)
 
 
 @pytest.mark.parametrize("physics_dt", [0.005, 0.0025, 0.001])

@@ -29,7 +29,7 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     step_info,
     termination,
 )
-from vortex_env.envs.layout import plan_layout
+from vortex_env.envs.layout import plan_layout, warn_if_turns_slide
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
@@ -156,7 +156,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"render_mode={render_mode!r}; choose None or one of "
                              f"{self.metadata['render_modes']}")
         self.render_mode = render_mode
-        self.physics_cfg = as_config(PhysicsConfig, physics)
+        #: the physics given to the constructor; ``physics_cfg`` is it under the fidelity level
+        self.physics_given = as_config(PhysicsConfig, physics)
+        self.physics_cfg = self.physics_given
         self.task_cfg = as_config(TaskConfig, task)
         self.reward_cfg = as_config(RewardConfig, reward)
         self.randomization_cfg = as_config(RandomizationConfig, randomization)
@@ -187,7 +189,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         """Make scenario ``sc`` the env's, with its layout (path, trajectory, task, panel,
         tether, start pose); on an error (the planner's, or a tether that cannot reach the
         start) nothing is changed."""
-        lay = plan_layout(sc, self.physics_cfg, self.task_cfg)
+        physics = self.physics_given.ideal() if sc.fidelity == "ideal" else self.physics_given
+        lay = plan_layout(sc, physics, self.task_cfg)
+        warn_if_turns_slide(sc, physics)
+        self.physics_cfg = physics
         self.scenario, self.path, self.trajectory, self.task = (sc, lay.path, lay.trajectory,
                                                                 lay.task)
         self.max_steps, self.panel, self.start_pose = lay.max_steps, lay.panel, lay.start_pose
@@ -217,14 +222,20 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         tether = make_tether(sc.tether, cfg.tether, anchor=self.tether_anchor,
                              length=self.tether_length)
         # a fresh world each episode: no solver warm-start or contact state leaks between episodes
-        self.world = World(cfg, surface, obstacles=sc.obstacles, tether=tether)
+        self.world = World(cfg, surface, obstacles=sc.obstacles, tether=tether, rng=rng,
+                           panel=self.panel)
         nominal = self.physics_cfg
         self._f_ref0 = reference_force(
             critical_force(nominal.robot.mass, nominal.robot.mu_static, sc.alpha,
                            nominal.sim.gravity), sc.k_comp)
-        throttle0 = self.world.edf.throttle_for(self._f_ref0)
+        spinup = cfg.edf.spinup_hold
+        # at rest, to be spun up while the robot is held; else spun up before the episode
+        throttle0 = 0.0 if spinup > 0.0 else self.world.edf.throttle_for(self._f_ref0)
         self.world.reset((x0, y0), yaw0, throttle0)
-        self.sensors = Sensors(cfg.sensors, cfg.robot, rng, enabled=sc.noise)
+        if spinup > 0.0:
+            self.world.hold(spinup)
+        self.sensors = Sensors(cfg.sensors, cfg.robot, rng, enabled=sc.noise,
+                               control_dt=cfg.sim.control_dt)
         self.adhesion = AdhesionController(nominal.adhesion_control, nominal.edf,
                                            cfg.sim.control_dt)
         self.adhesion.reset(self._f_ref0, throttle0)
@@ -243,13 +254,15 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                              sc.k_comp)  # [kg], [-], [m/s^2], [-]
         self._speed_limit = speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity,
                                         self.panel)  # [m/s]
+        self._max_steps = self.max_steps + self.world.held_steps  # the time limit [steps]
+        self._has_tether = self.world.tether.name != "none"
         self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
         self._speed_meas = 0.0
         self.f_ref = self._measured_f_ref()
         self._obs_list = O.observation_list(self._reading, self.task, self._lookahead, 0.0,
-                                            self.f_ref, self.throttle, self.world.tether.pull)
+                                            self.f_ref, self.throttle, self._tether_reading())
         state = body_state(self.world.robot._cbody)
         rx, ry = self.task.reference()
         err = math.hypot(state[0] - rx, state[1] - ry)
@@ -299,6 +312,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             self.throttle = 0.5 * (act[2] + 1.0)
         else:
             self.throttle = self.adhesion(self._reading.f_va, self.f_ref)
+        held = world.held_steps > 0  # this period is part of the spin-up: the robot is held
         world.step(act[0], act[1], self.throttle)
         self.steps += 1
         x, y, yaw, vx, vy, w = state = body_state(world.robot._cbody)
@@ -306,24 +320,27 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         pos = (x, y)
         f_va = world.edf.force
         if reason is None:
-            advanced = task.advance(pos)
-            cov_gain = task.update_coverage(pos)
+            if held:  # the trajectory starts when the robot is released
+                advanced, cov_gain = 0, 0.0
+            else:
+                advanced = task.advance(pos)
+                cov_gain = task.update_coverage(pos)
             self._reading = r = self.sensors.read(x, y, yaw, w, self._alpha, f_va,
-                                                  self._gravity)
+                                                  self._gravity, world.edf.throttle)
             px, py = self._prev_xy
             self._speed_meas = ((r.x - px) * _cos(r.yaw)
                                 + (r.y - py) * _sin(r.yaw)) / self._control_dt
             self._prev_xy = (r.x, r.y)
             self.f_ref = f_ref = self._measured_f_ref()
             self._obs_list = O.observation_list(r, task, self._lookahead, self._speed_meas,
-                                                f_ref, self.throttle, world.tether.pull)
+                                                f_ref, self.throttle, self._tether_reading())
         else:
             advanced, cov_gain = 0, 0.0
         idx = task.idx
         rx, ry = task._px[idx], task._py[idx]  # p_ref
         err = _hypot(x - rx, y - ry)  # tracking error
         twist = yaw - self.yaw0
-        if reason is None:
+        if reason is None and not held:
             reason = termination(world, task, self.panel, self.cfg.tether, self.task_cfg, x, y,
                                  twist, err)
         e_delta = heading_error(x, y, yaw, rx, ry, err)
@@ -333,7 +350,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
             self._prev_action, edf_throttle, self.cfg.edf.exponent, reason, self.reward_cfg)
         self._prev_action = act  # float32 values (the action was rounded on entry)
-        truncated = reason is None and self.steps >= self.max_steps
+        truncated = reason is None and self.steps >= self._max_steps
         if reason is not None or truncated:
             self._end_reason = reason or "truncated"
         info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
@@ -387,7 +404,13 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _read(self):
         x, y, yaw, _, _, w = body_state(self.world.robot._cbody)
-        return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity)
+        return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity,
+                                 self.world.edf.throttle)
+
+    def _tether_reading(self) -> tuple[float, float]:
+        """The tether load cell's reading of the pull, surface frame [N] (zero: no tether)."""
+        px, py = self.world.tether.pull
+        return self.sensors.tether_reading(px, py, self.world.robot.yaw, self._has_tether)
 
     def _measured_f_ref(self) -> float:
         """F_ref from the IMU angles with the nominal mass and friction (the robot's own model)."""

@@ -5,6 +5,7 @@ change it), a pure function of the configs."""
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -12,6 +13,7 @@ import numpy as np
 from vortex_env import paths
 from vortex_env.config import PhysicsConfig, TaskConfig
 from vortex_env.envs.task import CoverageTask
+from vortex_env.physics.adhesion import sliding_margin
 from vortex_env.scenarios import ScenarioConfig
 
 
@@ -66,3 +68,17 @@ def plan_layout(sc: ScenarioConfig, physics: PhysicsConfig, task_cfg: TaskConfig
                   panel=(lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m),
                   tether_anchor=(float(anchor[0]), float(anchor[1])), tether_length=length,
                   start_pose=(float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0])))
+
+
+def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig) -> None:
+    """Warn (``UserWarning``) when sliding friction at F_ref cannot hold the robot on this
+    inclination: it holds at rest, but every skid-steer turn slides it away down-slope
+    (``physics.adhesion.sliding_margin`` < 0). Raising ``k_comp`` is the remedy."""
+    r, g = physics.robot, physics.sim.gravity
+    margin = sliding_margin(r.mass, r.mu_static, r.mu_kinetic, sc.alpha, sc.k_comp, g)
+    if margin < 0.0:
+        warnings.warn(
+            f"inclination_deg={sc.inclination_deg:g} with k_comp={sc.k_comp:g}: sliding "
+            f"friction at F_ref falls {-margin:.2f} N short of gravity's in-plane pull, so a "
+            "turning (skidding) robot slides away down-slope; raise k_comp", UserWarning,
+            stacklevel=4)

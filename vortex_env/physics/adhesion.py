@@ -48,6 +48,20 @@ def reference_force(f_c: float, k_comp: float) -> float:
     return f_c * (k_comp + 1.0)
 
 
+def sliding_margin(mass: float, mu_static: float, mu_kinetic: float, alpha: float,
+                   k_comp: float, g: float = G) -> float:
+    """What sliding friction holds beyond gravity's in-plane pull at F_ref [N]:
+    ``mu_k (F_ref + m g cos(alpha)) - m g sin(alpha)``, with ``F_ref = F_c (K + 1)`` and F_c
+    from ``mu_static`` (Eq. 1-2, as the robot computes it).
+
+    Negative: a robot that skids (every skid-steer turn does) slides away down-slope, though it
+    holds at rest. With the SPEC's mu 0.6 / 0.5 and K = 0.66 this is so from 26.6 to 40.7 deg,
+    where F_c is small or zero but gravity's in-plane part is not.
+    """
+    f_ref = reference_force(critical_force(mass, mu_static, alpha, g), k_comp)
+    return mu_kinetic * (f_ref + mass * g * math.cos(alpha)) - mass * g * math.sin(alpha)
+
+
 def load_cell_reading(f_va: float, edf_mass: float, phi: float, theta: float,
                       noise: float = 0.0, g: float = G) -> float:
     """What the two load cells read [N]: ``F_S = F_VA + m' g cos(phi) cos(theta) + noise``.
@@ -86,7 +100,8 @@ class EDF:
 
     Steady state ``F = f_max T**exponent``; the force follows it through a transport delay
     ``delay`` [s] and a first-order lag ``tau`` [s], integrated exactly at the physics step ``dt``.
-    The throttle is saturated to [0, 1] on input.
+    The throttle is saturated to [0, 1] on input. ``gain`` multiplies the lagged force (the
+    world sets it to ``1 + ripple r`` for the thrust ripple; 1: none).
     """
 
     def __init__(self, cfg: EDFConfig, dt: float) -> None:
@@ -98,6 +113,8 @@ class EDF:
         self._f_max = cfg.f_max  # [N] (the config is frozen: read once for step())
         self._exponent = cfg.exponent  # [-]
         self.force = 0.0  # current adhesion force F_VA [N]
+        self.lagged = 0.0  # the force of the lag alone, before the ripple gain [N]
+        self.gain = 1.0  # ripple factor on the lagged force [-]
         self.throttle = 0.0  # last commanded throttle [0-1]
         self.reset(0.0)
 
@@ -116,7 +133,8 @@ class EDF:
         self._queue.clear()
         self._queue.extend([t] * (self._n_delay + 1))
         self.throttle = t
-        self.force = self.steady_force(t)
+        self.force = self.lagged = self.steady_force(t)
+        self.gain = 1.0
 
     def step(self, throttle: float) -> float:
         """Advance one physics step with the commanded ``throttle``; return the new force [N]."""
@@ -128,7 +146,14 @@ class EDF:
         queue = self._queue
         queue.append(t)  # maxlen drops the oldest: queue[0] is the delayed command
         target = self._f_max * queue[0] ** self._exponent
-        force = self.force
+        force = self.lagged
         force += (target - force) * self._alpha
+        self.lagged = force
+        force *= self.gain  # x * 1.0 == x: no ripple, the lagged force itself
         self.force = force
         return force
+
+    def power(self, power_max: float, power_exponent: float) -> float:
+        """Electrical power [W]: ``power_max (F_steady(T) / f_max)**power_exponent`` at the
+        current throttle (momentum theory: power ~ thrust**1.5)."""
+        return power_max * self.throttle ** (self._exponent * power_exponent)

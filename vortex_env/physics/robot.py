@@ -6,13 +6,25 @@ Design (top-down friction the way pymunk's ``examples/tank.py`` does it, per whe
   body per wheel (``wheel_mass``, part of the total mass) pinned rigidly to the chassis at the
   wheel's contact point ``(+-a, +-b)``; chassis mass and inertia are reduced so that the assembly
   has the robot's total mass and yaw inertia;
-* one kinematic *control body* per side, whose velocity is the commanded ground velocity of that
-  side's wheels, ``v_side * heading`` (the servo speed times the unit heading vector);
-* one friction ``PivotJoint`` per wheel between the wheel body and its side's control body, both
+* one kinematic *control body* per wheel, whose velocity is that wheel's commanded ground
+  velocity, ``v_i * heading`` (its servo's speed times the unit heading vector), plus its
+  lateral creep (below);
+* one friction ``PivotJoint`` per wheel between the wheel body and its control body, both
   anchored at the bodies' origins, with ``max_bias = 0`` (velocity only) and ``max_force`` = the
   wheel's Coulomb limit ``mu N_i``. The control body never rotates and its anchor is its origin,
   so its position does not matter: the joint drives the wheel's velocity towards the commanded
   one.
+
+Servos (``ServoConfig``): each wheel's servo follows its side's command, quantised to the speed
+resolution, zeroed in the dead band and multiplied by the wheel's gain (``wheel_gains``: radius
+tolerance and calibration), through a first-order lag ``servo_tau``; with a finite
+``stall_torque`` its speed is limited by the torque-speed line, the torque being the wheel's
+friction impulse of the last physics step times the wheel radius over the step.
+
+Creep (``ContactConfig.cornering_stiffness``): a rolling wheel under a side load drifts sideways
+at the slip angle ``beta = F_y / (C N)`` (F_y the external in-plane force's body-y part, N the
+total normal force: each wheel's share of both is its load's share), so its control body also
+moves at ``beta |v_i|`` along the body's y axis. A wheel at rest does not creep.
 
 Why a body per wheel: a friction pivot anchored at an off-centre point of the chassis has a
 non-isotropic effective mass (the lever arm couples rotation), and pymunk clamps the accumulated
@@ -35,8 +47,10 @@ Normal loads: ``N = F_VA + m g cos(alpha) - F_pull`` in total (F_pull: tether pu
 surface), each wheel ``N/4`` plus the load transfer of the in-plane forces acting at the
 centre-of-mass height ``h`` (gravity's in-plane part and the tether's in-plane pull): a force
 ``(F_x, F_y)`` in the body frame moves ``F_x h / (4 a)`` onto each front wheel (off each rear
-one) and ``F_y h / (4 b)`` onto each left wheel. Inertial (d'Alembert) load transfer is
-neglected: at the robot's accelerations (< 1 m/s^2) it is < 1 % of the load. A wheel with
+one) and ``F_y h / (4 b)`` onto each left wheel. With ``robot.inertial_load_transfer`` the
+chassis' own acceleration counts too, as the d'Alembert force ``-m a`` at the CM height (``a``
+from the velocity change over the last physics step): the ceiling sawtooth's start-stop peaks of
+~2 m/s^2 move ~14 % of a wheel's load (5.5 N each there). A wheel with
 ``N_i <= 0`` has lifted and carries no friction; its negative load is not moved onto the others
 (tipping is not modelled), so their limits then sum to more than ``mu N``: this happens only
 below ``N = m g h / a`` (9.6 N on a wall), far under the 36 N that holds the robot at all.
@@ -57,7 +71,7 @@ import math
 import pymunk
 from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=7,<8)
 
-from vortex_env.config import RobotConfig, SimConfig
+from vortex_env.config import ContactConfig, RobotConfig, ServoConfig, SimConfig
 
 #: fraction of the static limit a wheel's last impulse must reach for it to break away [-]
 SATURATION = 0.999
@@ -66,7 +80,7 @@ SATURATION = 0.999
 WHEEL_SIGNS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
 
 #: the attributes holding cffi pointers, rebuilt after unpickling
-_C_HANDLES = ("_cbody", "_cleft", "_cright", "_cjoints")
+_C_HANDLES = ("_cbody", "_ccontrols", "_cjoints")
 
 # the Chipmunk calls of the per-physics-step code, bound once
 _get_angle = cp.cpBodyGetAngle
@@ -78,12 +92,25 @@ _get_impulse = cp.cpConstraintGetImpulse
 _cos, _sin = math.cos, math.sin
 
 
+def _limit(target: float, lim: float) -> float:
+    """``target`` [m/s] clipped to ``[-lim, lim]`` (``lim`` < 0 counts as 0)."""
+    if lim < 0.0:
+        lim = 0.0
+    if target > lim:
+        return lim
+    return -lim if target < -lim else target
+
+
 class Robot:
     """The robot's bodies and joints in ``space``, and its servo and wheel-load state."""
 
     def __init__(self, space: pymunk.Space, cfg: RobotConfig, sim: SimConfig,
-                 position: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0) -> None:
+                 position: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0, *,
+                 servo: ServoConfig | None = None, contact: ContactConfig | None = None,
+                 wheel_gains: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)) -> None:
         self.cfg = cfg
+        self.servo = servo = servo if servo is not None else ServoConfig.off()
+        self.contact = contact = contact if contact is not None else ContactConfig.off()
         self.dt = sim.physics_dt  # physics step [s]
         self._servo_alpha = 1.0 - math.exp(-self.dt / cfg.servo_tau) if cfg.servo_tau > 0 else 1.0
         a, b = cfg.wheel_a, cfg.wheel_b
@@ -95,24 +122,22 @@ class Robot:
         )
         self.shape.friction = 0.0  # wheel friction is the joints' job; collisions are smooth
         self.shape.elasticity = 0.0
-        self.control_left = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        self.control_right = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        # one kinematic control body per wheel: its velocity is that wheel's ground velocity
+        self.controls = [pymunk.Body(body_type=pymunk.Body.KINEMATIC) for _ in WHEEL_SIGNS]
         self.wheel_offsets = tuple((sx * a, sy * b) for sx, sy in WHEEL_SIGNS)  # [m] body frame
         self.wheels: list[pymunk.Body] = []
         self.joints: list[pymunk.PivotJoint] = []  # friction joints, FL FR RL RR
         pins = []
-        for sx, sy in WHEEL_SIGNS:
+        for (sx, sy), control in zip(WHEEL_SIGNS, self.controls):
             # a disc, free to spin on its pivot, so its own inertia is not part of the yaw inertia
             wheel = pymunk.Body(mw, mw * cfg.wheel_radius**2 / 2)
             pins.append(pymunk.PivotJoint(self.body, wheel, (sx * a, sy * b), (0.0, 0.0)))
-            control = self.control_left if sy > 0 else self.control_right
             joint = pymunk.PivotJoint(wheel, control, (0.0, 0.0), (0.0, 0.0))
             joint.max_bias = 0.0
             joint.max_force = 0.0
             self.wheels.append(wheel)
             self.joints.append(joint)
-        space.add(self.body, self.shape, self.control_left, self.control_right, *self.wheels,
-                  *pins, *self.joints)
+        space.add(self.body, self.shape, *self.controls, *self.wheels, *pins, *self.joints)
         self._bind()
         self._max_force = [0.0, 0.0, 0.0, 0.0]  # the friction joints' max_force, as last set [N]
         # constants of pre_step (the config is frozen)
@@ -120,8 +145,25 @@ class Robot:
         self._four_a = 4.0 * a  # [m]
         self._four_b = 4.0 * b  # [m]
         self._com_height = cfg.com_height  # [m]
+        self._mass = cfg.mass if cfg.inertial_load_transfer else 0.0  # d'Alembert mass [kg]
+        self._pitch_alpha = 1.0 - math.exp(-self.dt / cfg.pitch_tau)  # [-]
         self._mu_static, self._mu_kinetic = cfg.mu_static, cfg.mu_kinetic  # [-]
         self._stick2 = cfg.stick_speed * cfg.stick_speed  # [m^2/s^2]
+        # servo model (ServoConfig): per-wheel gains, quantum, dead band, torque-speed line
+        if len(wheel_gains) != 4 or not all(0.0 < g < 10.0 for g in wheel_gains):
+            raise ValueError(f"wheel_gains={wheel_gains!r} must be 4 gains in (0, 10)")
+        self.wheel_gains = tuple(float(g) for g in wheel_gains)  # [-] FL FR RL RR
+        self._quantum = servo.speed_quantum  # [m/s]
+        self._dead_band = servo.dead_band  # [m/s]
+        # torque-speed line: |v| <= v0 - (v0 r / (stall dt)) * impulse; inf stall: no limit
+        self._torque_limited = servo.stall_torque != math.inf
+        self._no_load_speed = servo.no_load_speed  # [m/s]
+        self._droop = (servo.no_load_speed * cfg.wheel_radius / (servo.stall_torque * self.dt)
+                       if self._torque_limited else 0.0)  # [m/s per N s of impulse]
+        # lateral creep: slip angle = side force / (cornering_stiffness N) [1/N]
+        self._creep = 1.0 / contact.cornering_stiffness  # 0.0 for inf: no creep
+        #: per-wheel multiplier of mu (the friction field at the wheel), set by the world [-]
+        self.mu_scale = [1.0, 1.0, 1.0, 1.0]
         self.wheel_loads = [0.0, 0.0, 0.0, 0.0]  # normal load N_i per wheel, FL FR RL RR [N]
         self.wheel_sliding = [False] * 4
         self.normal_force = 0.0  # total normal force N [N]
@@ -130,8 +172,7 @@ class Robot:
     def _bind(self) -> None:
         """The C handles the per-physics-step code uses (see the module docstring)."""
         self._cbody = self.body._body
-        self._cleft = self.control_left._body
-        self._cright = self.control_right._body
+        self._ccontrols = tuple(c._body for c in self.controls)
         self._cjoints = tuple(joint._constraint for joint in self.joints)
 
     def __getstate__(self) -> dict:
@@ -157,11 +198,14 @@ class Robot:
             wheel.angle = yaw
             wheel.velocity = (0.0, 0.0)
             wheel.angular_velocity = 0.0
-        for c in (self.control_left, self.control_right):
+        for c in self.controls:
             c.position = position
             c.velocity = (0.0, 0.0)
         self.cmd_left = self.cmd_right = 0.0  # commanded wheel ground speeds [m/s]
-        self.v_left = self.v_right = 0.0  # servo (actual) wheel ground speeds [m/s]
+        self.targets = [0.0, 0.0, 0.0, 0.0]  # each servo's target speed [m/s] FL FR RL RR
+        self.v_wheels = [0.0, 0.0, 0.0, 0.0]  # servo (actual) wheel ground speeds [m/s]
+        self._v_prev = (0.0, 0.0)  # chassis velocity of the last physics step [m/s]
+        self._inertial = (0.0, 0.0)  # filtered d'Alembert force -m a, world frame [N]
         self.wheel_sliding = [False] * 4
 
     def command(self, left: float, right: float) -> None:
@@ -170,8 +214,27 @@ class Robot:
         # = max(-1.0, min(1.0, x)) (the same result, NaN included), without the builtins
         left = left if left < 1.0 else 1.0
         right = right if right < 1.0 else 1.0
-        self.cmd_left = (left if left > -1.0 else -1.0) * vmax
-        self.cmd_right = (right if right > -1.0 else -1.0) * vmax
+        self.cmd_left = cl = (left if left > -1.0 else -1.0) * vmax
+        self.cmd_right = cr = (right if right > -1.0 else -1.0) * vmax
+        q, dead = self._quantum, self._dead_band
+        if q:  # the servo's speed resolution
+            cl, cr = round(cl / q) * q, round(cr / q) * q
+        if dead:
+            cl = 0.0 if -dead < cl < dead else cl
+            cr = 0.0 if -dead < cr < dead else cr
+        g0, g1, g2, g3 = self.wheel_gains
+        t = self.targets
+        t[0], t[1], t[2], t[3] = cl * g0, cr * g1, cl * g2, cr * g3
+
+    @property
+    def v_left(self) -> float:
+        """Mean ground speed of the left wheels' servos [m/s]."""
+        return 0.5 * (self.v_wheels[0] + self.v_wheels[2])
+
+    @property
+    def v_right(self) -> float:
+        """Mean ground speed of the right wheels' servos [m/s]."""
+        return 0.5 * (self.v_wheels[1] + self.v_wheels[3])
 
     @property
     def lifted(self) -> list[bool]:
@@ -190,32 +253,69 @@ class Robot:
         Args:
             normal_force: total normal force N pressing the wheels on [N].
             inplane_force: in-plane external force acting at the CM height, world frame [N]
-                (gravity's in-plane part plus the tether's in-plane pull), for load transfer.
+                (gravity's in-plane part plus the tether's in-plane pull), for load transfer
+                and creep.
         """
         # Speed: this runs 4 times per env step. The constants are the instance's (set in
-        # __init__), the cffi functions module globals, and the four wheels' loads and slips
-        # written out: the same float operations in the same order as a loop over (+-a, +-b).
+        # __init__), the cffi functions module globals, and the four wheels written out.
         alpha = self._servo_alpha
-        v_left = self.v_left
-        v_right = self.v_right
-        v_left = v_left + (self.cmd_left - v_left) * alpha
-        v_right = v_right + (self.cmd_right - v_right) * alpha
-        self.v_left = v_left
-        self.v_right = v_right
+        v = self.v_wheels
+        t0, t1, t2, t3 = self.targets
+        cjoints = self._cjoints
+        if self._torque_limited:
+            # the torque-speed line, with last step's friction impulse as the wheel's load
+            v0, droop = self._no_load_speed, self._droop
+            lims = [v0 - droop * _get_impulse(j) for j in cjoints]
+            t0 = _limit(t0, lims[0])
+            t1 = _limit(t1, lims[1])
+            t2 = _limit(t2, lims[2])
+            t3 = _limit(t3, lims[3])
+        v0 = v[0] + (t0 - v[0]) * alpha
+        v1 = v[1] + (t1 - v[1]) * alpha
+        v2 = v[2] + (t2 - v[2]) * alpha
+        v3 = v[3] + (t3 - v[3]) * alpha
+        v[0], v[1], v[2], v[3] = v0, v1, v2, v3
         cbody = self._cbody
         angle = _get_angle(cbody)
         c = _cos(angle)
         s = _sin(angle)
-        lc = v_left * c
-        ls = v_left * s
-        rc = v_right * c
-        rs = v_right * s
-        _set_velocity(self._cleft, (lc, ls))
-        _set_velocity(self._cright, (rc, rs))
+        fx_w, fy_w = inplane_force
+        vel = _get_velocity(cbody)
+        vx = vel.x
+        vy = vel.y
+        m = self._mass
+        if m:  # d'Alembert: -m a acts at the CM height like the external forces
+            # through the chassis' pitch/roll lag on its tyres (a first-order filter): the
+            # solver's velocity steps are impulsive, a real chassis' load shift is not
+            px, py = self._v_prev
+            k = m / self.dt
+            ix, iy = self._inertial
+            f = self._pitch_alpha
+            ix += (-k * (vx - px) - ix) * f
+            iy += (-k * (vy - py) - iy) * f
+            self._inertial = (ix, iy)
+            fx_w += ix
+            fy_w += iy
+            self._v_prev = (vx, vy)
+        fx = c * fx_w + s * fy_w  # body frame
+        fy = -s * fx_w + c * fy_w
+        # lateral creep of a rolling wheel: body-y velocity beta |v_i|, beta the slip angle
+        beta = self._creep * (-s * inplane_force[0] + c * inplane_force[1]) / normal_force \
+            if self._creep and normal_force > 0.0 else 0.0
+        if beta:
+            c0, c1, c2, c3 = beta * abs(v0), beta * abs(v1), beta * abs(v2), beta * abs(v3)
+            g = ((v0 * c - c0 * s, v0 * s + c0 * c), (v1 * c - c1 * s, v1 * s + c1 * c),
+                 (v2 * c - c2 * s, v2 * s + c2 * c), (v3 * c - c3 * s, v3 * s + c3 * c))
+        else:
+            g = ((v0 * c, v0 * s), (v1 * c, v1 * s), (v2 * c, v2 * s), (v3 * c, v3 * s))
+        cc = self._ccontrols
+        _set_velocity(cc[0], g[0])
+        _set_velocity(cc[1], g[1])
+        _set_velocity(cc[2], g[2])
+        _set_velocity(cc[3], g[3])
         self.normal_force = normal_force
         loads = self.wheel_loads
         max_force = self._max_force
-        cjoints = self._cjoints
         if not normal_force > 0.0:  # off the surface: no load, no friction on any wheel
             for i in range(4):
                 loads[i] = 0.0
@@ -223,37 +323,31 @@ class Robot:
                     max_force[i] = 0.0
                     _set_max_force(cjoints[i], 0.0)
             return
-        fx_w, fy_w = inplane_force
-        fx = c * fx_w + s * fy_w  # body frame
-        fy = -s * fx_w + c * fy_w
         h = self._com_height
         dx = fx * h / self._four_a
         dy = fy * h / self._four_b
         base = normal_force / 4.0
-        vel = _get_velocity(cbody)
-        vx = vel.x
-        vy = vel.y
         w = _get_angular_velocity(cbody)
         # per wheel (FL FR RL RR, at (+-a, +-b)): load base +- dx +- dy; slip = the chassis'
         # velocity at the contact point, offset R(psi) (+-a, +-b) from the centre, minus the
-        # side's commanded ground velocity
+        # wheel's commanded ground velocity
         a = self._a
         b = self._b
         ca = c * a
         sa = s * a
         cb = c * b
         sb = s * b
-        sx = vx - w * (sa + cb) - lc
-        sy = vy + w * (ca - sb) - ls
+        sx = vx - w * (sa + cb) - g[0][0]
+        sy = vy + w * (ca - sb) - g[0][1]
         slip_fl = sx * sx + sy * sy
-        sx = vx - w * (sa - cb) - rc
-        sy = vy + w * (ca + sb) - rs
+        sx = vx - w * (sa - cb) - g[1][0]
+        sy = vy + w * (ca + sb) - g[1][1]
         slip_fr = sx * sx + sy * sy
-        sx = vx - w * (-sa + cb) - lc
-        sy = vy + w * (-ca - sb) - ls
+        sx = vx - w * (-sa + cb) - g[2][0]
+        sy = vy + w * (-ca - sb) - g[2][1]
         slip_rl = sx * sx + sy * sy
-        sx = vx - w * (-sa - cb) - rc
-        sy = vy + w * (-ca + sb) - rs
+        sx = vx - w * (-sa - cb) - g[3][0]
+        sy = vy + w * (-ca + sb) - g[3][1]
         slip_rr = sx * sx + sy * sy
         loads[0] = n_fl = base + dx + dy
         loads[1] = n_fr = base + dx - dy
@@ -263,6 +357,7 @@ class Robot:
         stick2 = self._stick2
         mu_s = self._mu_static
         mu_k = self._mu_kinetic
+        mu_scale = self.mu_scale
         i = -1
         for n_i, slip2 in ((n_fl, slip_fl), (n_fr, slip_fr), (n_rl, slip_rl), (n_rr, slip_rr)):
             i += 1
@@ -277,7 +372,7 @@ class Robot:
                 cap = max_force[i] * self.dt
                 slipping = cap <= 0.0 or _get_impulse(cjoints[i]) >= SATURATION * cap
             sliding_flags[i] = slipping
-            f = (mu_k if slipping else mu_s) * n_i
+            f = (mu_k if slipping else mu_s) * n_i * mu_scale[i]
             if f != max_force[i]:
                 max_force[i] = f
                 _set_max_force(cjoints[i], f)

@@ -19,8 +19,11 @@ from collections.abc import Sequence
 import pymunk
 from pymunk.autogeometry import convex_decomposition
 
+import numpy as np
+
 from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
+from vortex_env.physics.friction_field import FrictionField
 from vortex_env.physics.robot import Robot, cp
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether
@@ -87,18 +90,41 @@ def _needs_wrapper(space: pymunk.Space) -> bool:
 
 
 class World:
-    """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period."""
+    """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period.
+
+    ``rng`` draws the episode's physical randomness of the fidelity model: the wheels' servo
+    gains (``servo.gain_mismatch``), the friction field over ``panel`` (``contact.mu_variation``)
+    and the EDF's thrust ripple (``edf.ripple``, one draw per control period); without ``rng``
+    those are off. ``hold(seconds)`` holds the robot in place (a hand on it) while the fan spins
+    up: the fan and the clock run, the robot's bodies do not move.
+    """
 
     def __init__(self, cfg: PhysicsConfig, surface: Surface, *, obstacles: Sequence[dict] = (),
-                 tether: object | None = None) -> None:
+                 tether: object | None = None, rng: np.random.Generator | None = None,
+                 panel: tuple[float, float, float, float] | None = None) -> None:
         self.cfg = cfg
         self.surface = surface
         self.space = pymunk.Space()
         self.space.iterations = cfg.sim.solver_iterations
         self.space.collision_slop = COLLISION_SLOP
         self.space.gravity = surface.gravity_vector
-        self.robot = Robot(self.space, cfg.robot, cfg.sim)
+        gains = (1.0, 1.0, 1.0, 1.0)
+        mismatch = cfg.servo.gain_mismatch
+        if rng is not None and mismatch > 0.0:
+            gains = tuple(rng.uniform(1.0 - mismatch, 1.0 + mismatch, 4).tolist())
+        self.robot = Robot(self.space, cfg.robot, cfg.sim, servo=cfg.servo, contact=cfg.contact,
+                           wheel_gains=gains)
+        self.friction_field: FrictionField | None = None
+        if rng is not None and cfg.contact.mu_variation > 0.0 and panel is not None:
+            self.friction_field = FrictionField(cfg.contact.mu_variation, cfg.contact.mu_length,
+                                                panel, rng)
         self.edf = EDF(cfg.edf, cfg.sim.physics_dt)
+        # thrust ripple: an Ornstein-Uhlenbeck state (unit variance), one step per control period
+        self._rng = rng if cfg.edf.ripple > 0.0 else None
+        rho = math.exp(-cfg.sim.control_dt / cfg.edf.ripple_tau)
+        self._ripple_rho, self._ripple_kick = rho, math.sqrt(1.0 - rho * rho)
+        self._ripple = float(rng.standard_normal()) if self._rng is not None else 0.0
+        self.held_steps = 0  # control periods the robot is still held in place [-]
         self.obstacle_shapes = obstacle_shapes(self.space.static_body, obstacles)
         if self.obstacle_shapes:
             self.space.add(*self.obstacle_shapes)
@@ -135,7 +161,9 @@ class World:
         self.time = 0.0
         self.fault = None
         self.throttle_energy = 0.0
+        self.held_steps = 0
         self.tether.reset(self)
+        self._update_friction()
         # wheel loads and friction limits of the resting robot, so readings at reset are real
         m = self.cfg.robot.mass
         gx, gy = self.surface.gravity_vector
@@ -143,8 +171,52 @@ class World:
         n = self.edf.force + m * self.surface.g_normal - self.tether.normal_pull
         self.robot.pre_step(n, (m * gx + px, m * gy + py))
 
+    def hold(self, seconds: float) -> None:
+        """Hold the robot in place for the next ``seconds`` [s] (whole control periods)."""
+        self.held_steps = int(round(seconds / self.cfg.sim.control_dt))
+
+    @property
+    def held(self) -> bool:
+        """True while the robot is held in place (the spin-up of ``hold``)."""
+        return self.held_steps > 0
+
+    def _update_friction(self) -> None:
+        """The friction field's value under each wheel, for the next control period."""
+        field = self.friction_field
+        if field is None:
+            return
+        x, y = self.robot.position
+        yaw = self.robot.yaw
+        c, s = math.cos(yaw), math.sin(yaw)
+        scale = self.robot.mu_scale
+        for i, (ox, oy) in enumerate(self.robot.wheel_offsets):
+            scale[i] = field.at(x + c * ox - s * oy, y + s * ox + c * oy)
+
+    def _step_held(self, throttle: float) -> None:
+        """A control period of the spin-up: the fan and the clock run, the robot is held."""
+        edf = self.edf
+        dt = self.cfg.sim.physics_dt
+        for _ in range(self._substeps):
+            edf.step(throttle)
+        edf_cfg = self.cfg.edf
+        self.throttle_energy += self._substeps * dt * edf.power(edf_cfg.power_max,
+                                                                edf_cfg.power_exponent)
+        m = self.cfg.robot.mass
+        # what the surface would have to give without the hand [N] (info's normal force)
+        self.robot.normal_force = (edf.force + m * self.surface.g_normal
+                                   - self.tether.normal_pull)
+        self.held_steps -= 1
+        self.time += self.cfg.sim.control_dt
+
     def step(self, left: float, right: float, throttle: float) -> None:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
+        if self._rng is not None:  # thrust ripple, once per control period
+            self._ripple = (self._ripple_rho * self._ripple
+                            + self._ripple_kick * float(self._rng.standard_normal()))
+            self.edf.gain = 1.0 + self.cfg.edf.ripple * self._ripple
+        if self.held_steps > 0:
+            self._step_held(throttle)
+            return
         robot, edf, tether = self.robot, self.edf, self.tether
         robot.command(left, right)
         sim = self.cfg.sim
@@ -182,10 +254,12 @@ class World:
                 fast = not _needs_wrapper(space)
             if energy is None:
                 edf_cfg = self.cfg.edf
-                energy = edf_cfg.power_max * edf.throttle ** edf_cfg.exponent * dt
+                energy = edf.power(edf_cfg.power_max, edf_cfg.power_exponent) * dt
             total_energy += energy
         self.throttle_energy = total_energy
         self.time += sim.control_dt
+        if self.friction_field is not None:
+            self._update_friction()
         if self._cold:
             space.iterations = sim.solver_iterations
             self._cold = False

@@ -1,0 +1,291 @@
+"""The fidelity model's non-idealities, each against a value worked out by hand.
+
+Sensors (latency, vibration, the tether's load cell), servos (quantum, dead band, gains,
+torque-speed line), contact (creep, the friction field), the EDF (spin-up, ripple), inertial load
+transfer and the sliding margin.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from vortex_env.config import (
+    G,
+    ContactConfig,
+    EDFConfig,
+    PhysicsConfig,
+    RobotConfig,
+    SensorConfig,
+    ServoConfig,
+    SimConfig,
+    replace,
+)
+from vortex_env.physics.adhesion import EDF, sliding_margin
+from vortex_env.physics.friction_field import FrictionField
+from vortex_env.physics.sensors import Sensors
+from vortex_env.physics.surface import Surface
+from vortex_env.physics.world import World
+
+QUIET = SensorConfig(position_sigma=0.0, yaw_sigma=0.0, gyro_sigma=0.0, imu_sigma=0.0,
+                     load_cell_sigma=0.0, imu_vibration=0.0, gyro_vibration=0.0,
+                     load_cell_vibration=0.0, tether_sigma=0.0, tether_bias=0.0)
+
+
+# --------------------------------------------------------------------------- sensors
+def test_mocap_latency_is_a_delay_of_one_and_a_half_periods():
+    """30 ms at T_s = 20 ms: the reading is the mean of the poses 1 and 2 periods ago; the
+    position x_k = k mm then reads (k - 1.5) mm (once the buffer holds 3 poses)."""
+    s = Sensors(replace(QUIET, mocap_latency=0.03), RobotConfig(), np.random.default_rng(0),
+                control_dt=0.02)
+    got = [s.read(0.001 * k, 0.0, 0.0, 0.0, math.pi, 30.0, G).x for k in range(6)]
+    assert got[0] == 0.0  # the first pose, until the delay line has filled
+    for k in range(2, 6):
+        assert got[k] == pytest.approx(0.001 * (k - 1.5), abs=1e-15)
+
+
+def test_whole_period_latency_returns_the_pose_that_many_periods_ago():
+    s = Sensors(replace(QUIET, mocap_latency=0.04), RobotConfig(), np.random.default_rng(0),
+                control_dt=0.02)
+    got = [s.read(0.0, 0.002 * k, 0.01 * k, 0.0, math.pi, 30.0, G) for k in range(5)]
+    assert (got[4].y, got[4].yaw) == pytest.approx((0.002 * 2, 0.01 * 2), abs=1e-15)
+
+
+def test_default_noise_levels_measured_from_readings():
+    """The calibrated defaults, measured: position sigma per axis and the load cells' white
+    noise plus vibration (on the ceiling at throttle 0.64: sqrt(0.4^2 + (0.64 * 0.5)^2) =
+    0.512 N)."""
+    cfg = SensorConfig()
+    s = Sensors(cfg, RobotConfig(), np.random.default_rng(5), control_dt=0.02)
+    r = [s.read(0.1, -0.2, 0.4, 0.0, math.pi, 36.0, G, 0.64) for _ in range(6000)]
+    xs = np.array([v.x for v in r])
+    f_s = np.array([v.load_cells for v in r])
+    assert np.std(xs) == pytest.approx(cfg.position_sigma, rel=0.08)
+    want = math.hypot(cfg.load_cell_sigma, 0.64 * cfg.load_cell_vibration)
+    assert np.std(f_s) == pytest.approx(want, rel=0.08)
+
+
+def test_vibration_scales_with_throttle_and_has_its_correlation_time():
+    """IMU vibration 0.02 rad at full throttle, read at throttle 0.5: std 0.01 rad; its
+    lag-one autocorrelation is exp(-T_s / tau) = exp(-0.02 / 0.02) = 0.368."""
+    cfg = replace(QUIET, imu_vibration=0.02, vibration_tau=0.02)
+    s = Sensors(cfg, RobotConfig(), np.random.default_rng(2), control_dt=0.02)
+    phi = np.array([s.read(0.0, 0.0, 0.0, 0.0, math.pi, 30.0, G, 0.5).phi for _ in range(20000)])
+    err = np.remainder(phi - math.pi + math.pi, 2 * math.pi) - math.pi  # true roll is pi
+    assert np.std(err) == pytest.approx(0.01, rel=0.08)
+    rho = np.corrcoef(err[:-1], err[1:])[0, 1]
+    assert rho == pytest.approx(math.exp(-1.0), abs=0.03)
+    still = Sensors(cfg, RobotConfig(), np.random.default_rng(2), control_dt=0.02)
+    assert abs(still.read(0.0, 0.0, 0.0, 0.0, math.pi, 30.0, G, 0.0).phi) == pytest.approx(math.pi)
+
+
+def test_tether_load_cell_bias_noise_and_absent_cable():
+    cfg = replace(QUIET, tether_sigma=0.05, tether_bias=0.2)
+    s = Sensors(cfg, RobotConfig(), np.random.default_rng(9), control_dt=0.02)
+    bx, by = s.tether_bias
+    assert abs(bx) <= 0.2 and abs(by) <= 0.2 and (bx, by) != (0.0, 0.0)
+    assert s.tether_reading(3.0, -1.0, 0.7, present=False) == (0.0, 0.0)
+    # yaw pi/2: body x is world y, body y is world -x
+    reads = np.array([s.tether_reading(3.0, -1.0, math.pi / 2) for _ in range(8000)])
+    mean = reads.mean(axis=0)
+    assert mean == pytest.approx((3.0 - by, -1.0 + bx), abs=4 * 0.05 / math.sqrt(8000))
+    assert reads.std(axis=0) == pytest.approx((0.05, 0.05), rel=0.08)
+    off = Sensors(cfg, RobotConfig(), np.random.default_rng(9), enabled=False)
+    assert off.tether_reading(3.0, -1.0, 0.7) == (3.0, -1.0)
+
+
+# --------------------------------------------------------------------------- servos
+def _world(physics: PhysicsConfig, alpha: float = 0.0, rng=None) -> World:
+    w = World(physics, Surface(alpha, G), rng=rng, panel=(-5.0, -5.0, 5.0, 5.0))
+    w.reset((0.0, 0.0), 0.0, 0.64)
+    return w
+
+
+def test_servo_quantum_and_dead_band():
+    """Quantum 0.72 mm/s: 0.123 of 0.18 m/s = 22.14 mm/s is 30.75 units, sent as 31 units =
+    22.32 mm/s. Dead band 2 mm/s: 0.01 of 0.18 = 1.8 mm/s = 2.5 units, rounded to 2 units =
+    1.44 mm/s, inside the band: 0."""
+    servo = ServoConfig(speed_quantum=0.00072, dead_band=0.002, gain_mismatch=0.0,
+                        stall_torque=math.inf)
+    w = _world(PhysicsConfig(servo=servo))
+    w.robot.command(0.123, 0.01)
+    assert w.robot.targets == pytest.approx([0.02232, 0.0, 0.02232, 0.0], abs=1e-12)
+
+
+def test_wheel_gains_multiply_each_wheels_target():
+    rng = np.random.default_rng(3)
+    servo = ServoConfig(speed_quantum=0.0, dead_band=0.0, gain_mismatch=0.02)
+    w = _world(PhysicsConfig(servo=servo), rng=rng)
+    gains = w.robot.wheel_gains
+    assert all(0.98 <= g <= 1.02 for g in gains) and len(set(gains)) == 4
+    w.robot.command(0.5, -0.5)
+    assert w.robot.targets == pytest.approx([0.09 * gains[0], -0.09 * gains[1],
+                                             0.09 * gains[2], -0.09 * gains[3]], rel=1e-12)
+
+
+def test_torque_speed_line_slows_a_robot_climbing_a_wall():
+    """Full command straight up a vertical wall: each wheel carries a quarter of the weight,
+    21.68 / 4 = 5.42 N, a torque of 5.42 * 0.03 = 0.163 N m, so the servo's speed is limited
+    to 0.192 (1 - 0.163 / 1.4) = 0.1697 m/s, below the commanded 0.18 m/s."""
+    servo = ServoConfig(speed_quantum=0.0, dead_band=0.0, gain_mismatch=0.0, stall_torque=1.4,
+                        no_load_speed=0.192)
+    physics = PhysicsConfig(servo=servo, contact=ContactConfig.off())
+    w = World(physics, Surface(math.pi / 2, G))
+    w.reset((0.0, 0.0), math.pi / 2, 0.9)  # facing up-slope, F_VA = 70 * 0.9^1.5 = 59.8 N
+    for _ in range(50):
+        w.step(1.0, 1.0, 0.9)
+    y0 = w.robot.position[1]
+    for _ in range(50):
+        w.step(1.0, 1.0, 0.9)
+    speed = (w.robot.position[1] - y0) / 1.0
+    torque = 2.21 * G / 4 * 0.03
+    assert speed == pytest.approx(0.192 * (1 - torque / 1.4), rel=0.01)
+    assert speed < 0.175
+
+
+# --------------------------------------------------------------------------- contact
+def test_creep_crabs_a_robot_driving_across_a_wall_down_slope():
+    """Across a vertical wall at 0.06 m/s with F_VA = 70 * 0.8^1.5 = 50.09 N (N = 50.09 N):
+    slip angle m g / (C N) = 21.68 / (20 * 50.09) = 0.02164 rad, so it drifts down at
+    0.06 * 0.02164 = 1.30 mm/s: 3.90 mm in 3 s. Without creep it does not drift."""
+    drops = {}
+    for stiffness in (20.0, math.inf):
+        physics = PhysicsConfig(servo=ServoConfig.off(),
+                                contact=ContactConfig(cornering_stiffness=stiffness,
+                                                      mu_variation=0.0))
+        w = World(physics, Surface(math.pi / 2, G))
+        w.reset((0.0, 0.0), 0.0, 0.8)  # facing along +x: across the wall
+        for _ in range(25):
+            w.step(1 / 3, 1 / 3, 0.8)  # 0.06 m/s
+        y0 = w.robot.position[1]
+        for _ in range(150):  # 3 s
+            w.step(1 / 3, 1 / 3, 0.8)
+        drops[stiffness] = y0 - w.robot.position[1]
+    assert drops[20.0] == pytest.approx(0.06 * 2.21 * G / (20 * 70 * 0.8**1.5) * 3.0, rel=0.1)
+    assert abs(drops[math.inf]) < 2e-4
+
+
+def test_friction_field_has_unit_variance_and_is_seeded():
+    f = FrictionField(0.03, 0.2, (0.0, 0.0, 3.0, 2.0), np.random.default_rng(11))
+    rng = np.random.default_rng(0)
+    pts = rng.uniform((0, 0), (30.0, 20.0), (20000, 2))
+    assert np.std(f.unit_field(pts[:, 0], pts[:, 1])) == pytest.approx(1.0, rel=0.1)
+    # the table holds 1 + variation f at its grid points (cell 0.02 m)
+    for x, y in ((0.0, 0.0), (1.24, 0.5), (2.98, 1.96)):
+        assert f.at(x, y) == pytest.approx(1.0 + 0.03 * float(f.unit_field(x, y)), abs=1e-12)
+    g = FrictionField(0.03, 0.2, (0.0, 0.0, 3.0, 2.0), np.random.default_rng(11))
+    assert g.at(1.1, 0.7) == f.at(1.1, 0.7)
+
+
+# --------------------------------------------------------------------------- EDF
+def test_spin_up_from_rest_follows_delay_and_lag():
+    """From rest at constant throttle 0.64 (steady 35.84 N): after the 30 ms delay and one
+    time constant tau = 0.1 s, exactly 1 - 1/e = 63.2 % of it: 22.655 N."""
+    edf = EDF(EDFConfig(tau=0.1, delay=0.03), 0.005)
+    edf.reset(0.0)
+    n = int(round((0.03 + 0.1) / 0.005))
+    for _ in range(n):
+        f = edf.step(0.64)
+    assert f == pytest.approx(35.84 * (1 - math.exp(-1.0)), rel=1e-9)
+
+
+def test_held_robot_does_not_move_while_the_fan_spins_up():
+    """On the ceiling the fan starts at rest (the robot would fall) and the robot is held for
+    spinup_hold = 1.5 s = 75 control periods, whatever the wheels are told."""
+    physics = PhysicsConfig(edf=EDFConfig(spinup_hold=1.5))
+    w = World(physics, Surface(math.pi, G))
+    w.reset((0.2, 0.1), 0.3, 0.0)
+    w.hold(1.5)
+    assert w.held_steps == 75
+    for _ in range(75):
+        assert w.held
+        w.step(1.0, -1.0, 0.7)
+    assert not w.held and w.robot.position == (0.2, 0.1) and w.robot.yaw == 0.3
+    assert w.edf.force > 30.0 and w.time == pytest.approx(1.5)
+
+
+def test_thrust_ripple_has_its_relative_size():
+    physics = PhysicsConfig(edf=EDFConfig(ripple=0.01, ripple_tau=0.05))
+    w = World(physics, Surface(0.0, G), rng=np.random.default_rng(4))
+    w.reset((0.0, 0.0), 0.0, 0.64)
+    ratios = []
+    for _ in range(4000):
+        w.step(0.0, 0.0, 0.64)
+        ratios.append(w.edf.force / w.edf.lagged - 1.0)
+    assert np.std(ratios) == pytest.approx(0.01, rel=0.12)
+
+
+# --------------------------------------------------------------------------- load transfer
+def test_inertial_load_transfer_unloads_the_front_wheels_when_accelerating():
+    """Floor, N = 40 N, the chassis' speed steps by 0.01 m/s in one 5 ms physics step: a =
+    2 m/s^2, -m a = -4.42 N, through the pitch filter (1 - exp(-0.005 / 0.02) = 0.2212):
+    -0.9776 N at h = 0.04 m, so each front wheel loses 0.9776 * 0.04 / (4 * 0.09) = 0.1086 N."""
+    w = World(PhysicsConfig(), Surface(0.0, G))
+    w.reset((0.0, 0.0), 0.0, 0.64)
+    robot = w.robot
+    robot.pre_step(40.0, (0.0, 0.0))
+    assert robot.wheel_loads == pytest.approx([10.0] * 4)
+    robot.body.velocity = (0.01, 0.0)
+    robot.pre_step(40.0, (0.0, 0.0))
+    d = 2.21 * 2.0 * (1 - math.exp(-0.25)) * 0.04 / 0.36
+    assert robot.wheel_loads == pytest.approx([10 - d, 10 - d, 10 + d, 10 + d], abs=1e-9)
+    assert d == pytest.approx(0.1086, abs=1e-4)
+
+
+# --------------------------------------------------------------------------- sliding margin
+def test_sliding_margin_hand_values():
+    """30 deg: F_c = 0 (Eq. 1 is negative), N = m g cos 30 = 18.776 N, mu_k N = 9.388 N
+    against m g sin 30 = 10.840 N: -1.452 N. Vertical wall: F_ref = 1.66 m g / 0.6 = 59.98 N,
+    0.5 * 59.98 - 21.68 = 8.31 N."""
+    mg = 2.21 * G
+    assert sliding_margin(2.21, 0.6, 0.5, math.radians(30), 0.66) == pytest.approx(
+        0.5 * mg * math.cos(math.radians(30)) - mg * 0.5, abs=1e-9)
+    assert sliding_margin(2.21, 0.6, 0.5, math.radians(30), 0.66) == pytest.approx(-1.452,
+                                                                                    abs=1e-3)
+    assert sliding_margin(2.21, 0.6, 0.5, math.pi / 2, 0.66) == pytest.approx(
+        0.5 * 1.66 * mg / 0.6 - mg, abs=1e-9)
+
+
+def test_a_slope_where_turns_slide_warns_and_a_wall_does_not():
+    import warnings
+
+    import gymnasium as gym
+
+    with pytest.warns(UserWarning, match="inclination_deg=30 with k_comp=0.66"):
+        gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=30.0).close()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=90.0).close()
+
+
+# --------------------------------------------------------------------------- fidelity switch
+def test_ideal_switches_every_non_ideality_off_and_keeps_the_rest():
+    cal = PhysicsConfig()
+    ideal = cal.ideal()
+    assert ideal.sensors.mocap_latency == 0.0 and not ideal.sensors.vibrates
+    assert (ideal.sensors.tether_sigma, ideal.sensors.tether_bias) == (0.0, 0.0)
+    assert (ideal.edf.ripple, ideal.edf.spinup_hold) == (0.0, 0.0)
+    assert ideal.servo == ServoConfig.off() and ideal.contact == ContactConfig.off()
+    assert not ideal.robot.inertial_load_transfer
+    assert ideal.sensors.position_sigma == cal.sensors.position_sigma
+    assert ideal.edf.tau == cal.edf.tau and ideal.adhesion_control == cal.adhesion_control
+    assert cal.edf.spinup_hold > 0 and cal.sensors.mocap_latency > 0
+
+
+def test_fidelity_keyword_reaches_the_env_and_is_validated():
+    import gymnasium as gym
+
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
+    env.reset(seed=0)
+    assert not env.unwrapped.world.held and env.unwrapped.physics_cfg.sensors.mocap_latency == 0
+    env.close()
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env.reset(seed=0)
+    assert env.unwrapped.world.held  # the calibrated world starts with the spin-up
+    env.close()
+    with pytest.raises(ValueError, match="fidelity='real'"):
+        gym.make("vortex_env:VortexSawtooth-v0", fidelity="real")
+
+

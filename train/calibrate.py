@@ -1,0 +1,153 @@
+"""Identify the fidelity model's unknown parameters on the paper's Fig. 7 alone.
+
+``python -m train calibrate`` runs the reference controller (``baselines.PIDPolicy``, the shipped
+gains) on the ceiling sawtooth (``paper-sawtooth-ceiling``, Fig. 7) for every point of a grid of
+the unknowns, scores each point by its distance to Fig. 7's figures, and prints the table and the
+best point. Fig. 8 (the floor pulse) is not used: it is the prediction the fit is judged by
+(``python -m train evaluate --policy pid --scenario paper-pulse-floor``).
+
+The unknowns come in two groups that act on different figures, fitted one after the other (each
+group's grid with the other group at its values so far):
+
+* *force*: ``edf.tau`` (the fan's time constant) and ``sensors.imu_vibration`` (the EDF's
+  vibration in the IMU: F_ref is computed from the measured tilt, and the paper names
+  "measurement noise and induced vibrations" as the cause of its deviations) set the first
+  throttle peak and the e_F band;
+* *motion*: ``sensors.position_sigma`` and ``sensors.mocap_latency`` set the tracking and heading
+  errors.
+
+The paper gives bounds ("under 4 mm", "does not exceed 0.1 rad", "approximately +-1 N") and two
+values (the 70 % first peak, the 64 % throttle); :data:`TARGETS` turns each into the value fitted
+to and the scale of a unit miss. Every other parameter of the model keeps its documented default.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vortex_env.config import PhysicsConfig, replace
+
+SCENARIO = "paper-sawtooth-ceiling"
+
+#: Fig. 7's figures as fit targets: metric -> (value fitted to, scale of a unit miss, the paper)
+TARGETS: dict[str, tuple[float, float, str]] = {
+    "max_tracking_error_scan_mm": (3.0, 1.0, "tracking error stays under 4 mm"),
+    "max_abs_heading_scan_rad": (0.08, 0.02, "heading within +-0.1 rad on the scan segments"),
+    "p95_abs_force_error_N": (0.8, 0.2, "e_F at approximately +-1 N"),
+    "first_peak_throttle": (0.70, 0.01, "an overshoot at around 70 % at the beginning"),
+}
+#: the metrics each group is scored on
+GROUP_METRICS = {
+    "force": ("p95_abs_force_error_N", "first_peak_throttle"),
+    "motion": ("max_tracking_error_scan_mm", "max_abs_heading_scan_rad"),
+}
+#: the grids: group -> {parameter "section.field": values}
+GRIDS: dict[str, dict[str, tuple[float, ...]]] = {
+    "force": {"edf.tau": (0.10, 0.125, 0.15, 0.175, 0.20),
+              "sensors.imu_vibration": (0.0, 0.005, 0.01, 0.015, 0.02)},
+    "motion": {"sensors.position_sigma": (0.0001, 0.0002, 0.0003, 0.0004, 0.0005),
+               "sensors.mocap_latency": (0.0, 0.01, 0.02, 0.04)},
+}
+#: the small grids of ``--quick`` (a smoke run of the method, not a fit)
+QUICK_GRIDS: dict[str, dict[str, tuple[float, ...]]] = {
+    "force": {"edf.tau": (0.10, 0.20), "sensors.imu_vibration": (0.01,)},
+    "motion": {"sensors.position_sigma": (0.0001, 0.0003), "sensors.mocap_latency": (0.02,)},
+}
+
+
+@dataclass
+class CalibrateArgs:
+    """Arguments of ``python -m train calibrate``."""
+
+    seeds: int = 3  # episodes per grid point (seeds 0 .. seeds-1)
+    quick: bool = False  # the small grids (a smoke run of the method)
+    out: str | None = None  # folder for calibration.json; None: print only
+    start: dict[str, float] = field(default_factory=dict)  # starting values by "section.field"
+
+
+def with_values(physics: PhysicsConfig, values: dict[str, float]) -> PhysicsConfig:
+    """``physics`` with ``{"section.field": value}`` set (``section`` a PhysicsConfig field)."""
+    for key, value in values.items():
+        section, _, name = key.partition(".")
+        physics = replace(physics, **{section: replace(getattr(physics, section),
+                                                       **{name: value})})
+    return physics
+
+
+def score(metrics: dict[str, float], keys: tuple[str, ...]) -> float:
+    """Sum of squared misses of the mean metrics ``metrics`` on ``keys``, in units of
+    :data:`TARGETS`' scales [-]."""
+    return float(sum(((metrics[k] - TARGETS[k][0]) / TARGETS[k][1]) ** 2 for k in keys))
+
+
+def fig7_metrics(physics: PhysicsConfig, seeds: int) -> dict[str, float]:
+    """Mean over ``seeds`` episodes of the PID on Fig. 7's scenario in world ``physics``."""
+    from baselines import PIDPolicy
+    from train.evaluate import make_env, rollout
+
+    env = make_env(SCENARIO, physics=physics)
+    policy = PIDPolicy(env)
+    runs = [rollout(env, policy, seed)[0] for seed in range(seeds)]
+    env.close()
+    keys = (*TARGETS, "max_cross_track_scan_mm", "mean_adhesion_ref_N", "mean_throttle")
+    out = {k: float(np.mean([r[k] for r in runs])) for k in keys}
+    out["completed"] = float(np.mean([r["success"] for r in runs]))
+    return out
+
+
+def fit_group(physics: PhysicsConfig, grid: dict[str, tuple[float, ...]],
+              keys: tuple[str, ...], seeds: int, log: list[dict[str, Any]]
+              ) -> dict[str, float]:
+    """The grid point of the least :func:`score` on ``keys`` (an incomplete run never wins)."""
+    best, best_score = None, math.inf
+    names = list(grid)
+    for point in itertools.product(*(grid[n] for n in names)):
+        values = dict(zip(names, point))
+        m = fig7_metrics(with_values(physics, values), seeds)
+        s = score(m, keys) if m["completed"] == 1.0 else math.inf
+        log.append({"values": values, "metrics": m, "score": s})
+        print("  " + "  ".join(f"{n}={v:g}" for n, v in values.items())
+              + "  " + "  ".join(f"{k}={m[k]:.3f}" for k in keys) + f"  score={s:.2f}",
+              flush=True)
+        if s < best_score:
+            best, best_score = values, s
+    if best is None:
+        raise RuntimeError("no grid point completed every episode; widen the grid")
+    return best
+
+
+def calibrate(args: CalibrateArgs) -> dict[str, Any]:
+    """Fit the force group, then the motion group; print and return the fit."""
+    grids = QUICK_GRIDS if args.quick else GRIDS
+    physics = with_values(PhysicsConfig(), args.start)
+    log: list[dict[str, Any]] = []
+    chosen: dict[str, float] = dict(args.start)
+    for group in ("force", "motion"):
+        print(f"{group} group on {SCENARIO}, {args.seeds} seed(s) per point:", flush=True)
+        best = fit_group(physics, grids[group], GROUP_METRICS[group], args.seeds, log)
+        chosen.update(best)
+        physics = with_values(physics, best)
+    final = fig7_metrics(physics, args.seeds)
+    print("\nidentified on Fig. 7:")
+    for k, v in chosen.items():
+        print(f"  {k} = {v:g}")
+    print("\nFig. 7 with them (mean over seeds) against the paper:")
+    for k, (target, _, paper) in TARGETS.items():
+        print(f"  {k}: {final[k]:.3f} (fitted to {target:g}; paper: {paper})")
+    for k in ("max_cross_track_scan_mm", "mean_adhesion_ref_N", "mean_throttle", "completed"):
+        print(f"  {k}: {final[k]:.3f}")
+    result = {"scenario": SCENARIO, "seeds": args.seeds, "targets": TARGETS,
+              "identified": chosen, "fig7": final, "grid": log}
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "calibration.json").write_text(json.dumps(result, indent=1))
+        print(f"wrote {out / 'calibration.json'}")
+    return result
