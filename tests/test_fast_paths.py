@@ -320,7 +320,10 @@ def test_sensor_read_is_the_composition_of_imu_angles_load_cells_and_g2(enabled)
     yaw at +-pi, g = 0, NaN alpha or yaw, and alpha/g changing between calls."""
     robot = RobotConfig()
     m_edf = robot.edf_mass
-    sensors = Sensors(SensorConfig(), robot, np.random.default_rng(7), enabled=enabled)
+    # the white-noise core: no latency, no vibration (tests/physics/test_fidelity.py has them)
+    white = SensorConfig(mocap_latency=0.0, imu_vibration=0.0, gyro_vibration=0.0,
+                         load_cell_vibration=0.0, tether_bias=0.0)
+    sensors = Sensors(white, robot, np.random.default_rng(7), enabled=enabled)
     twin = np.random.default_rng(7)
     sigma = sensors.sigma.tolist()
     worst = 0.0
@@ -367,8 +370,8 @@ def test_adhesion_feedforward_is_steady_throttle(edf):
     output is the feed-forward itself (finite f_ref). Without feed-forward, ff = 0."""
     rng = np.random.default_rng(404)
     dt = 0.02
-    ctrl = AdhesionController(AdhesionControlConfig(), edf, dt)
-    bare = AdhesionController(AdhesionControlConfig(kp=0.0, ki=0.0), edf, dt)
+    ctrl = AdhesionController(AdhesionControlConfig(feedforward=True), edf, dt)
+    bare = AdhesionController(AdhesionControlConfig(kp=0.0, ki=0.0, feedforward=True), edf, dt)
     off = AdhesionController(AdhesionControlConfig(feedforward=False), edf, dt)
     for f_ref in _forces(rng, edf.f_max):
         ff = steady_throttle(f_ref, edf)

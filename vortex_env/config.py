@@ -98,7 +98,7 @@ class EDFConfig:
 
     f_max: float = 70.0  # adhesion force at full throttle [N] (assumed; 64 % gives ~36 N)
     exponent: float = 1.5  # steady state F = f_max * T**exponent [-] (assumed)
-    tau: float = 0.10  # first-order time constant of the force [s] (identified on Fig. 7's
+    tau: float = 0.125  # first-order time constant of the force [s] (identified on Fig. 7's
     # first throttle peak: ``python -m train calibrate``)
     delay: float = 0.03  # transport delay from throttle to force [s] (assumed)
     power_max: float = 350.0  # electrical power at full throttle [W] (assumed, for energy_J)
@@ -160,19 +160,19 @@ class SensorConfig:
     field) switches every random error off; the latency stays.
     """
 
-    position_sigma: float = 0.0005  # motion-capture position noise, per axis [m] (identified
+    position_sigma: float = 0.0002  # motion-capture position noise, per axis [m] (identified
     # on Fig. 7's tracking and heading errors; optical systems: 0.05-0.5 mm)
     yaw_sigma: float = 0.001  # motion-capture yaw noise [rad] (assumed: 0.1 mm on markers
     # 0.15 m apart gives sqrt(2) 0.1 / 150 ~ 1 mrad)
     # from the robot's pose to the controller's reading (camera exposure, processing and the
     # radio link); fractional control periods are interpolated linearly
-    mocap_latency: float = 0.0  # motion-capture latency [s] (identified on Fig. 7; camera
+    mocap_latency: float = 0.02  # motion-capture latency [s] (identified on Fig. 7; camera
     # systems 5-20 ms, plus the radio link)
     gyro_sigma: float = 0.005  # yaw-rate gyro noise [rad/s] (assumed)
     imu_sigma: float = 0.002  # IMU roll/pitch noise [rad] (assumed)
     load_cell_sigma: float = 0.4  # load-cell force noise [N] (assumed, Fig. 7's +-1 N band)
     vibration_tau: float = 0.02  # correlation time of the EDF-induced vibration [s] (assumed)
-    imu_vibration: float = 0.02  # IMU roll/pitch vibration at full throttle, std [rad]
+    imu_vibration: float = 0.01  # IMU roll/pitch vibration at full throttle, std [rad]
     # (identified on Fig. 7's e_F band, which F_ref's deviations dominate)
     gyro_vibration: float = 0.05  # gyro vibration at full throttle, std [rad/s] (assumed)
     load_cell_vibration: float = 0.5  # load-cell vibration at full throttle, std [N] (assumed:
@@ -396,6 +396,15 @@ class RewardConfig:
         check_range("reward.cross_track_scale", self.cross_track_scale, 0, 10, lo_open=True)
 
 
+#: the first model's values of the parameters the calibration changed (``PhysicsConfig.ideal``):
+#: motion capture 0.5 mm / 2 mrad, fan time constant 0.1 s, adhesion PI with feed-forward
+IDEAL_VALUES: dict[str, dict[str, Any]] = {
+    "sensors": {"position_sigma": 0.0005, "yaw_sigma": 0.002},
+    "edf": {"tau": 0.10},
+    "adhesion_control": {"feedforward": True},
+}
+
+
 @dataclass(frozen=True)
 class PhysicsConfig:
     """Everything the physics layer needs: robot, fan, adhesion PI, sensors, steps, tether."""
@@ -422,22 +431,27 @@ class PhysicsConfig:
         return from_dict(cls, data)
 
     def ideal(self) -> PhysicsConfig:
-        """This config with every non-ideality of the fidelity model off (``fidelity="ideal"``).
+        """The world before the fidelity model (``fidelity="ideal"``): this config with every
+        non-ideality off and the calibrated parameters at their first values.
 
         Off: the motion capture's latency, the EDF's vibration (IMU, gyro, load cells) and thrust
         ripple, the tether load cell's noise and bias (the observation then has the true pull),
         the spin-up hold, the servos' quantisation, dead band, gain mismatch and torque limit,
-        lateral creep, the friction field and inertial load transfer. Kept as configured: the
-        white sensor noise, masses, friction, the fan's curve and lags, the adhesion PI.
+        lateral creep, the friction field and inertial load transfer. Back to the first model's
+        values (:data:`IDEAL_VALUES`): the motion capture's white noise, the fan's time constant
+        and the adhesion PI's feed-forward. Every other field is kept as configured. Results and
+        models from before 2026-12-21 were made in this world.
         """
+        sensors = replace(self.sensors, mocap_latency=0.0, imu_vibration=0.0,
+                          gyro_vibration=0.0, load_cell_vibration=0.0, tether_sigma=0.0,
+                          tether_bias=0.0, **IDEAL_VALUES["sensors"])
         return replace(
             self,
             robot=replace(self.robot, inertial_load_transfer=False),
-            edf=replace(self.edf, ripple=0.0, spinup_hold=0.0),
-            sensors=replace(self.sensors, mocap_latency=0.0, imu_vibration=0.0,
-                            gyro_vibration=0.0, load_cell_vibration=0.0, tether_sigma=0.0,
-                            tether_bias=0.0),
-            servo=ServoConfig.off(), contact=ContactConfig.off())
+            edf=replace(self.edf, ripple=0.0, spinup_hold=0.0, **IDEAL_VALUES["edf"]),
+            adhesion_control=replace(self.adhesion_control,
+                                     **IDEAL_VALUES["adhesion_control"]),
+            sensors=sensors, servo=ServoConfig.off(), contact=ContactConfig.off())
 
     @classmethod
     def from_file(cls, path: str | Path) -> PhysicsConfig:

@@ -109,7 +109,7 @@ def test_policy_predict_batch_and_agent_throttle():
 
 def test_policy_state_is_per_episode_like_a_recurrent_model():
     pol = PIDPolicy(PhysicsConfig())
-    ob = _obs(0.02, 0.0)
+    ob = _obs(0.004, 0.0)  # p_ref 4 mm ahead: the speed target (0.1 m/s) is not saturated
     first, _ = pol.predict(ob)
     second, _ = pol.predict(ob)
     assert not np.array_equal(first, second)  # the integrators moved

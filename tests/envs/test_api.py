@@ -47,7 +47,7 @@ def test_info_values_at_reset_and_after_ten_steps():
     """paper-sawtooth-ceiling: area 0.6 x 0.1 m at (0, 0), zeta 0.05 m, so line 1 is y = 0.025;
     A1'' = A1 - (P_offset + S_offset) = (0 - 0.15 - 0.30, 0.025) = (-0.45, 0.025), the next
     waypoint A1' = (-0.15, 0.025) is straight ahead along +x: yaw 0 (SPEC §5, §7)."""
-    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
     u = env.unwrapped
     _, info = env.reset(seed=0)
     np.testing.assert_allclose(u.path.waypoints[0], (-0.45, 0.025), atol=1e-12)
@@ -196,7 +196,7 @@ def test_rejected_reset_options_change_nothing():
 
 
 def test_bad_actions():
-    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
     env.reset(seed=0)
     with pytest.raises(ValueError, match="shape"):
         env.step(np.zeros(3))
@@ -209,7 +209,7 @@ def test_bad_actions():
 
 
 def test_step_after_the_episode_ended_raises():
-    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
     env.reset(seed=0)
     env.unwrapped.max_steps = 2  # truncated at the second step
     assert env.step(np.zeros(2))[3] is False
@@ -327,7 +327,7 @@ def test_domain_randomisation_reaches_the_physics():
     values are the episode's config, the pymunk bodies' mass and the fan's force curve."""
     from vortex_env.config import PhysicsConfig
 
-    env = gym.make("vortex_env:VortexSawtooth-v0", randomize=True, tether="none")
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", randomize=True, tether="none")
     u = env.unwrapped
     f_ref0 = 2.21 * 9.81 * 1.66  # nominal F_ref on the ceiling: the robot's own model [N]
     drawn = []
@@ -354,10 +354,10 @@ def test_domain_randomisation_reaches_the_physics():
     assert drawn[0][0] != drawn[1][0] and drawn[0][1] != drawn[1][1]
     _, info = env.reset(seed=0)
     assert (info["randomized"]["mass"], info["randomized"]["edf_f_max"]) == drawn[0]
-    plain = gym.make("vortex_env:VortexSawtooth-v0", tether="none")
+    plain = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", tether="none")
     _, info = plain.reset(seed=0)
     assert "randomized" not in info
-    assert plain.unwrapped.cfg == PhysicsConfig()
+    assert plain.unwrapped.cfg == PhysicsConfig().ideal()
     bodies = sum(b.mass for b in plain.unwrapped.world.space.bodies if b.body_type == 0)
     assert bodies == pytest.approx(2.21, rel=1e-9)
     assert info["throttle"] == pytest.approx((f_ref0 / 70.0) ** (2 / 3), rel=1e-9)

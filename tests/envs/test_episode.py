@@ -86,7 +86,7 @@ def test_reversing_off_the_floor_panel_is_off_surface():
     so it crosses -0.85 at t = 0.6 / 0.18 + 0.03 = 3.363 s, in the 169th control step
     (3.36 s: 0.5994 m travelled; 3.38 s: 0.603 m). Straight driving on the floor has no slip.
     lost_distance 10 m keeps "lost_path" out of the way (p_ref runs on along +x); no cable."""
-    env = gym.make("vortex_env:VortexPulse-v0", noise=False, tether="none",
+    env = gym.make("vortex_env:VortexPulse-v0", fidelity="ideal", noise=False, tether="none",
                    task={"lost_distance": 10})
     _, info = env.reset(seed=0)
     assert env.unwrapped.panel[0] == pytest.approx(-0.85, abs=1e-12)

@@ -30,7 +30,7 @@ def test_ceiling_agent_throttle_zero_detaches_at_the_hand_step(tether, hand_step
     (t = 0.10 s) has 1.66 e^-0.7 m g = 0.824 m g: detached.
     Lumped tether: the 0.3 m ceiling sag of 0.06 kg/m cable pulls 0.177 N off the surface, more
     than step 4's margin 21.83 - 21.68 = 0.148 N: detached one step earlier, at step 4."""
-    env = gym.make("vortex_env:VortexSawtooth-v0", adhesion="agent", tether=tether)
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", adhesion="agent", tether=tether)
     env.reset(seed=0)
     mg = 2.21 * 9.81
     pull = 0.3 * 0.06 * 9.81 if tether == "lumped" else 0.0
@@ -50,7 +50,7 @@ def test_ceiling_agent_throttle_zero_detaches_at_the_hand_step(tether, hand_step
 
 
 def test_start_attached_at_f_ref():
-    _, info = gym.make("vortex_env:VortexSawtooth-v0").reset(seed=0)
+    _, info = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal").reset(seed=0)
     assert info["adhesion_ref"] == __import__("pytest").approx(2.21 * 9.81 * 1.66, abs=0.3)
     assert abs(info["adhesion_force"] - 2.21 * 9.81 * 1.66) < 0.05
     assert math.isclose(info["throttle"], (2.21 * 9.81 * 1.66 / 70) ** (2 / 3), rel_tol=1e-6)

@@ -17,6 +17,7 @@ def _view(frame: np.ndarray) -> np.ndarray:
 
 
 def _make(env_id: str = "vortex_env:VortexSawtooth-v0", **kwargs):
+    kwargs.setdefault("fidelity", "ideal")  # no spin-up hold: the robot moves from step 1
     env = gym.make(env_id, render_mode="rgb_array", **kwargs)
     env.reset(seed=0)
     return env
@@ -116,8 +117,9 @@ def test_human_mode_runs_headless(monkeypatch):
 def test_header_shows_integer_overrides_and_the_last_frame_says_how_it_ended():
     from vortex_env.envs.render.hud import scenario_name
 
-    env = gym.make("vortex_env:VortexSawtooth-v0", area_yaw_deg=30, render_mode="rgb_array")
-    assert scenario_name(env.unwrapped) == "paper-sawtooth-ceiling (area_yaw_deg=30)"
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", area_yaw_deg=30, render_mode="rgb_array")
+    assert scenario_name(env.unwrapped) == ("paper-sawtooth-ceiling (area_yaw_deg=30, "
+                                            "fidelity=ideal)")
     frames = []
     for limit in (None, 1):  # the same first step, going on / truncated there
         env.reset(seed=0)

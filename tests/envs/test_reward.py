@@ -38,7 +38,7 @@ def test_following_the_path_beats_spinning():
 
 
 def test_reward_is_weighted_sum_of_terms():
-    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
     env.reset(seed=0)
     _, r, _, _, info = env.step(np.array([0.2, 0.2], dtype=np.float32))
     from vortex_env.envs.reward import weighted_sum
@@ -58,7 +58,7 @@ def test_reward_is_weighted_sum_of_terms():
 
 
 def test_progress_reference_waits_for_the_robot():
-    env = gym.make("vortex_env:VortexSawtooth-v0", reference="progress", noise=False)
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", reference="progress", noise=False)
     env.reset(seed=0)
     for _ in range(200):
         env.step(np.zeros(2, dtype=np.float32))
@@ -66,7 +66,7 @@ def test_progress_reference_waits_for_the_robot():
     pause = int(round(1.0 / 0.02))  # the 1 s pause at A1'' is held for its duration
     # standing still, p_ref only runs ahead to the reach radius (2 cm at 1.2 mm per point)
     assert pause <= task.idx <= pause + int(0.02 / (0.06 * 0.02)) + 2
-    timed = gym.make("vortex_env:VortexSawtooth-v0", noise=False)
+    timed = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", noise=False)
     timed.reset(seed=0)
     for _ in range(200):
         timed.step(np.zeros(2, dtype=np.float32))

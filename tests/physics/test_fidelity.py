@@ -269,8 +269,12 @@ def test_ideal_switches_every_non_ideality_off_and_keeps_the_rest():
     assert (ideal.edf.ripple, ideal.edf.spinup_hold) == (0.0, 0.0)
     assert ideal.servo == ServoConfig.off() and ideal.contact == ContactConfig.off()
     assert not ideal.robot.inertial_load_transfer
-    assert ideal.sensors.position_sigma == cal.sensors.position_sigma
-    assert ideal.edf.tau == cal.edf.tau and ideal.adhesion_control == cal.adhesion_control
+    # the first model's values of what the calibration changed
+    assert (ideal.sensors.position_sigma, ideal.sensors.yaw_sigma) == (0.0005, 0.002)
+    assert ideal.edf.tau == 0.1 and ideal.adhesion_control.feedforward
+    # the rest kept: the fan's curve, the masses, friction, the load cells' white noise
+    assert (ideal.edf.f_max, ideal.robot.mass, ideal.robot.mu_static) == (70.0, 2.21, 0.6)
+    assert ideal.sensors.load_cell_sigma == cal.sensors.load_cell_sigma
     assert cal.edf.spinup_hold > 0 and cal.sensors.mocap_latency > 0
 
 

@@ -10,7 +10,9 @@ from vortex_env.physics.adhesion import critical_force
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.world import World
 
-CFG = PhysicsConfig()
+# the ideal world (no servo, contact or EDF non-idealities, fan time constant 0.1 s: the values
+# these hand numbers were worked out for; tests/physics/test_fidelity.py has the others)
+CFG = PhysicsConfig().ideal()
 R = CFG.robot
 DT = CFG.sim.control_dt
 

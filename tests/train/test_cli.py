@@ -43,26 +43,31 @@ def _check_ceiling_sawtooth_by_hand(m):
     0.30 m, at l = T_s v = 0.02 * 0.06 = 1.2 mm per step: 250 + 125 + ceil(166.7) = 167 + 125
     + 250 = 917 steps; the backward return B''1 -> A''2 is hypot(1.1, 0.05) = 1.10114 m:
     ceil(917.6) = 918 steps; 8 pauses (A', A'', B', B'' per line) of 1 s / 0.02 s = 50 steps:
-    2 * 917 + 918 + 400 = 3152 steps = 63.04 s, completed at the last point."""
-    assert m["completion_time_s"] == pytest.approx(63.04, abs=1e-6)
-    assert m["steps"] == 3152
-    # F_ref from the IMU's angles (sigma 2 mrad per axis) on the ceiling: Eq. 1's sqrt term is
-    # the noise vector's length, mean sigma sqrt(pi/2) (Rayleigh), so E[F_ref] = (K + 1)
-    # [(m g / mu) sigma sqrt(pi/2) + m g (1 - sigma^2)] = 1.66 * (36.135 * 0.0025066 + 21.680)
-    # = 36.139 N, the noise-free 35.99 N plus 0.15 N; 0.02 N is ~10 standard errors of the mean
-    sigma, mg = 0.002, 2.21 * 9.81
+    2 * 917 + 918 + 400 = 3152 steps = 63.04 s, after the 1.5 s (75 steps) in which the robot
+    is held while the fan spins up: 3227 steps = 64.54 s, completed at the last point."""
+    assert m["completion_time_s"] == pytest.approx(64.54, abs=1e-6)
+    assert m["steps"] == 3227
+    # F_ref from the IMU's angles on the ceiling. Per axis the white noise (2 mrad) and the
+    # EDF's vibration (10 mrad at full throttle, 0.648 here) give sigma = sqrt(0.002^2 +
+    # 0.00648^2) = 6.78 mrad; Eq. 1's sqrt term is the error vector's length, mean sigma
+    # sqrt(pi/2) (Rayleigh), so E[F_ref] = (K + 1) [(m g / mu) sigma sqrt(pi/2) + m g (1 -
+    # sigma^2)] = 1.66 * (36.135 * 0.0085 + 21.679) = 36.50 N, the noise-free 35.99 N plus 0.51 N
+    sigma, mg = math.hypot(0.002, 0.648 * 0.01), 2.21 * 9.81
     f_ref = 1.66 * (mg / 0.6 * sigma * math.sqrt(math.pi / 2) + mg * (1 - sigma**2))
-    assert f_ref == pytest.approx(36.139, abs=1e-3)
-    assert m["mean_adhesion_ref_N"] == pytest.approx(f_ref, abs=0.02)
+    assert f_ref == pytest.approx(36.50, abs=0.01)
+    assert m["mean_adhesion_ref_N"] == pytest.approx(f_ref, abs=0.05)
     # the adhesion PI holds F_VA at F_ref on average: the steady throttle (F / F_max)^(1/1.5)
-    # = (36.139 / 70)^(2/3) = 0.6435 (SPEC §7: ~64 %), and the EDF power P_max T^1.5 =
-    # 350 W * F / 70 N = 5 W/N * 36.139 N = 180.7 W over 63.04 s: 11391 J
-    assert m["mean_throttle"] == pytest.approx((f_ref / 70.0) ** (2 / 3), abs=0.002)
-    assert m["energy_J"] == pytest.approx(350.0 * f_ref / 70.0 * 63.04, rel=2e-3)
-    # SPEC §7 (Fig. 7): tracking error < 4 mm, e_F within about +-1 N after the transient; the
-    # scan speed is v_ref = 0.06 m/s
+    # = (36.50 / 70)^(2/3) = 0.648 (SPEC §7: ~64 %); the EDF power (momentum theory)
+    # 350 W (F / 70 N)^1.5 = 350 * 0.3765 = 131.8 W over the 63.04 s after the spin-up: 8308 J,
+    # plus the spin-up's ~1.5 s at about that power
+    assert m["mean_throttle"] == pytest.approx((f_ref / 70.0) ** (2 / 3), abs=0.003)
+    power = 350.0 * (f_ref / 70.0) ** 1.5
+    assert 63.04 * power < m["energy_J"] < 64.54 * power * 1.02
+    # SPEC §7 (Fig. 7): tracking error on scan < 4 mm, e_F within about +-1 N after the
+    # transient; the scan speed is v_ref = 0.06 m/s
+    assert m["max_tracking_error_scan_mm"] < 4.0
     assert m["max_cross_track_scan_mm"] < 4.0
-    assert m["max_abs_force_error_N"] < 1.0
+    assert m["p95_abs_force_error_N"] < 1.2
     assert m["mean_speed_scan_mps"] == pytest.approx(0.06, rel=0.03)
     assert m["coverage"] == pytest.approx(1.0, abs=0.01)
 

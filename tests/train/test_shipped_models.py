@@ -7,7 +7,17 @@ import pytest
 
 from train.__main__ import main
 
+#: shipped models trained in the calibrated world (the default since 2026-12-21)
+CALIBRATED: set[str] = set()
 MODELS = Path(__file__).resolve().parents[2] / "models"
+
+
+def _world_of(name: str) -> list[str]:
+    """The ``--env`` of the world a shipped model was trained in: the models from before the
+    calibrated world (CHANGELOG 2026-12-21, README) are checked in ``fidelity="ideal"``."""
+    record = json.loads((MODELS / f"{name}.json").read_text())
+    trained = record.get("args", {}).get("env_kwargs", {}).get("fidelity")
+    return [] if trained or name in CALIBRATED else ["--env", "fidelity=ideal"]
 
 
 @pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo",
@@ -21,7 +31,8 @@ def test_shipped_model_evaluates(tmp_path, name):
     runs = []
     for d in ("a", "b"):
         main(["evaluate", "--policy", str(model), "--scenario", "paper-sawtooth-ceiling",
-              "--episodes", "1", "--out", str(tmp_path / d), "--env", "area_length=0.2"])
+              "--episodes", "1", "--out", str(tmp_path / d), "--env", "area_length=0.2",
+              *_world_of(name)])
         runs.append(json.loads((tmp_path / d / "results.json").read_text()))
     assert runs[0] == runs[1]  # deterministic evaluation
     metrics = runs[0][0]["metrics"]
@@ -39,7 +50,7 @@ def test_shipped_imitation_completes_wall_pulse(tmp_path):
     record = json.loads((MODELS / "imitation_wall_pulse.json").read_text())
     assert record["algo"] == "ppo" and record["imitation"]["expert"] == "pursuit"
     main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
-          "--out", str(tmp_path)])
+          "--out", str(tmp_path), *_world_of("imitation_wall_pulse")])
     rec = json.loads((tmp_path / "results.json").read_text())[0]
     assert rec["metrics"]["success"] is True  # the PID's is False: lost_path at 28.2 s
 

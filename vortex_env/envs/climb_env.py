@@ -254,7 +254,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                              sc.k_comp)  # [kg], [-], [m/s^2], [-]
         self._speed_limit = speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity,
                                         self.panel)  # [m/s]
-        self._max_steps = self.max_steps + self.world.held_steps  # the time limit [steps]
+        self._hold_steps = self.world.held_steps  # the spin-up's steps, beyond max_steps [-]
         self._has_tether = self.world.tether.name != "none"
         self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
         self._reading = self._read()
@@ -350,7 +350,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
             self._prev_action, edf_throttle, self.cfg.edf.exponent, reason, self.reward_cfg)
         self._prev_action = act  # float32 values (the action was rounded on entry)
-        truncated = reason is None and self.steps >= self._max_steps
+        truncated = reason is None and self.steps >= self.max_steps + self._hold_steps
         if reason is not None or truncated:
             self._end_reason = reason or "truncated"
         info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
