@@ -4,7 +4,7 @@
     python -m train --quick               # the whole pipeline in about a minute
     python -m train train --algo residual --timesteps 200000
     python -m train evaluate --policy pid --scenario paper-sawtooth-ceiling --episodes 5
-    python -m train compare --policies pid models/ppo_default.zip --episodes 3
+    python -m train compare --policies pid ppo_default --episodes 3   # a shipped model by name
     python -m train imitate --expert pursuit --scenario wall-pulse   # DAgger into a PPO network
     python -m train.tune_pid --write      # re-tune the PID gains
 """
@@ -52,6 +52,13 @@ def _scenario(text: str) -> str:
 _PY_LITERALS = {"True": True, "False": False, "None": None}
 #: the named policies, for the help texts
 _NAMED = ", ".join(f"'{n}'" for n in BUILTIN_POLICIES)
+
+
+def _policy_help(files: str = "or a model .zip") -> str:
+    """The help text of a policy argument: the named policies, the shipped models' names."""
+    from train.policies import shipped_models
+
+    return f"{_NAMED}, a shipped model ({', '.join(shipped_models())}) {files}"
 
 
 def _env_kwarg(text: str) -> tuple[str, object]:
@@ -117,7 +124,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--resume", metavar="RUN_DIR", help="continue a run from its last checkpoint")
     t.add_argument("--init-from", metavar="MODEL",
                    help="start from a trained model's weights and VecNormalize statistics "
-                        "(fine-tuning, e.g. on another mix); a new run, timesteps from 0")
+                        "(a .zip or a shipped model's name, e.g. ppo_default; fine-tuning, e.g. "
+                        "on another mix); a new run, timesteps from 0")
     t.add_argument("--env", dest="env", action="append", type=_env_kwarg, default=[],
                    metavar="KEY=VALUE", help="gymnasium.make kwarg of the training and evaluation "
                    "envs, e.g. adhesion=agent (a model trained so is evaluated with it too)")
@@ -134,7 +142,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
                                    formatter_class=DefaultsHelpFormatter)
-    m.add_argument("--expert", default=M.expert, help=f"{_NAMED} or a model .zip")
+    m.add_argument("--expert", default=M.expert, help=_policy_help())
     m.add_argument("--expert-for", dest="expert_for", action="append", type=_expert_for,
                    default=[], metavar="PRESET=POLICY",
                    help="another expert on that preset (repeatable)")
@@ -163,12 +171,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("evaluate", help="evaluate one policy on seeded episodes",
                                    formatter_class=DefaultsHelpFormatter)
-    e.add_argument("--policy", required=True, help=f"{_NAMED} or a model .zip")
+    e.add_argument("--policy", required=True, help=_policy_help())
     _add_eval_args(e, many=False)
 
     c = sub.add_parser("compare", help="several policies on the same seeds, one table",
                                    formatter_class=DefaultsHelpFormatter)
-    c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
+    c.add_argument("--policies", nargs="+", required=True, help=_policy_help("or model files"))
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments
@@ -207,13 +215,11 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     from train.evaluate import evaluate, write_results
 
     # what would fail after the episodes, checked before them: no finished work is thrown away
-    from train.policies import BUILTIN_POLICIES
+    from train.policies import check_policy
     from train.report import compare_table, paper_table, write_csv
 
     for spec in policies:
-        if spec not in BUILTIN_POLICIES and not Path(spec).is_file():
-            raise ValueError(f"--policy {spec!r}: no such model file (or one of "
-                             f"{', '.join(BUILTIN_POLICIES)})")
+        check_policy(spec, "--policy" if len(policies) == 1 else "--policies")
     for flag, folder in (("--out", a.out), ("--plot", a.plot), ("--video", a.video)):
         if folder and Path(folder).exists() and not Path(folder).is_dir():
             raise ValueError(f"{flag} {folder!r} is a file; give a folder")

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from train.algorithms import build_model, load_hyperparams, make_env_fn
-from train.policies import BUILTIN_POLICIES, make_policy_factory
+from train.policies import check_policy, make_policy_factory
 from train.training import save_model_files, versions
 
 
@@ -41,7 +41,7 @@ from train.training import save_model_files, versions
 class ImitateArgs:
     """Arguments of one imitation run."""
 
-    expert: str = "pursuit"  # policy imitated: 'pid', 'pid-paper', 'pursuit' or a model file
+    expert: str = "pursuit"  # policy imitated: 'pid', 'pursuit', ..., a shipped name or a file
     expert_for: dict[str, str] = field(default_factory=dict)  # preset -> its own expert
     scenarios: tuple[str, ...] = ("wall-pulse",)  # presets drawn at every reset
     rounds: int = 8  # DAgger rounds after the expert's own episodes
@@ -79,11 +79,9 @@ class ImitateArgs:
             if s not in self.scenarios:
                 raise ValueError(f"--expert-for {s}=...: {s!r} is not one of the --scenario "
                                  f"presets {list(self.scenarios)}")
-        for flag, spec in (("--expert", self.expert),
-                           *((f"--expert-for {s}=", e) for s, e in self.expert_for.items())):
-            if spec not in BUILTIN_POLICIES and not Path(spec).is_file():
-                raise ValueError(f"{flag}{'' if flag.endswith('=') else ' '}{spec!r}: no such "
-                                 f"model file (or one of {', '.join(BUILTIN_POLICIES)})")
+        check_policy(self.expert, "--expert")
+        for s, spec in self.expert_for.items():
+            check_policy(spec, f"--expert-for {s}")
 
 
 def _fit(model, venv, obs: np.ndarray, actions: np.ndarray, epochs: int, batch_size: int,

@@ -1,13 +1,18 @@
-"""Policies by name: ``pid``, ``pid-paper``, ``pursuit``, or a trained model file; all with
-``predict()``.
+"""Policies by name: ``pid``, ``pid-paper``, ``pursuit``, a shipped model's name
+(``ppo_default``, ...: :func:`shipped_models`), or a trained model file; all with ``predict()``.
 
 A trained model is a stable-baselines3 ``.zip``; beside it may lie ``<stem>.vecnormalize.pkl``
 (observation normalisation statistics) and ``<stem>.json`` (its run record, which says whether it
 is a residual policy and the residual scale). Model files are pickles: load only trusted ones.
+
+The shipped models are the repository's ``models/`` folder; a wheel carries them as package data
+in ``train/models/`` (pyproject.toml maps the one to the other), so their names resolve from any
+folder, in a clone or not.
 """
 
 from __future__ import annotations
 
+import difflib
 import json
 import pickle
 from collections.abc import Callable
@@ -22,6 +27,59 @@ from baselines import ControllerConfig, PIDPolicy, PIDPursuitPolicy, PursuitPoli
 BUILTIN_POLICIES = ("pid", "pid-paper", "pursuit", "pid+pursuit")
 #: default bound on the residual correction, as a fraction of the action range [-]
 RESIDUAL_SCALE = 0.3
+#: the package's folder; in a wheel the shipped models are in its ``models/`` (package data)
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def shipped_model_dir() -> Path:
+    """The folder of the shipped models: ``train/models/`` of an installed wheel, else (a clone:
+    a checkout or an editable install) the repository's ``models/``, beside ``train/``."""
+    packaged = _PACKAGE / "models"
+    if packaged.is_dir() or not (_PACKAGE.parent / "pyproject.toml").is_file():
+        return packaged
+    return _PACKAGE.parent / "models"
+
+
+def shipped_models() -> dict[str, Path]:
+    """The shipped models by name (the file's stem: ``ppo_default``, ``residual_default``, ...)
+    -> their ``.zip``, whose sidecars lie beside it."""
+    return {p.stem: p for p in sorted(shipped_model_dir().glob("*.zip"))}
+
+
+def find_model(spec: str | Path) -> Path | None:
+    """The model file ``spec`` names: a shipped model if it is one's name (from any folder),
+    else ``spec`` as a path if it is a file; None if neither."""
+    shipped = shipped_models().get(str(spec))
+    if shipped is not None:
+        return shipped
+    path = Path(spec)
+    return path if path.is_file() else None
+
+
+def unknown_policy_error(spec: str | Path, flag: str = "--policy") -> ValueError:
+    """The error for a ``spec`` that names no policy: it lists the shipped models' names and
+    the named policies, with the nearest one as a hint."""
+    names = list(shipped_models())
+    near = difflib.get_close_matches(str(spec), names + list(BUILTIN_POLICIES), n=1)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    return ValueError(f"{flag} {str(spec)!r}: no such model file, nor a shipped model's name "
+                      f"(shipped models: {', '.join(names) or 'none found'}; named policies: "
+                      f"{', '.join(BUILTIN_POLICIES)}){hint}")
+
+
+def resolve_model(spec: str | Path, flag: str = "--policy") -> Path:
+    """:func:`find_model`, or a ``ValueError`` naming ``flag`` and listing the allowed names."""
+    path = find_model(spec)
+    if path is None:
+        raise unknown_policy_error(spec, flag)
+    return path
+
+
+def check_policy(spec: str, flag: str = "--policy") -> None:
+    """A ``ValueError`` (naming ``flag``) unless ``spec`` is a named policy, a shipped model's
+    name or a model file."""
+    if spec not in BUILTIN_POLICIES:
+        resolve_model(spec, flag)
 
 
 class ResidualComposer:
@@ -88,8 +146,8 @@ def sidecars(model_path: Path) -> tuple[Path, Path]:
 def trained_env_kwargs(spec: str) -> dict[str, Any]:
     """The ``gymnasium.make`` kwargs a model was trained with (``train --env``, recorded in its
     ``.json``), so that it is evaluated on the env it acts in; ``{}`` for the PID or no record."""
-    path = Path(spec)
-    if spec in BUILTIN_POLICIES or not path.is_file():
+    path = None if spec in BUILTIN_POLICIES else find_model(spec)
+    if path is None:
         return {}
     return dict(read_record(sidecars(path)[1]).get("env_kwargs") or {})
 
@@ -111,13 +169,11 @@ def read_record(path: Path) -> dict[str, Any]:
 
 
 def load_model(path: str | Path, env: Any) -> LearnedPolicy:
-    """Load a trained model for ``env``; a clear ``ValueError`` if it is corrupt or mismatched."""
+    """Load a trained model (a file, or a shipped model's name) for ``env``; a clear
+    ``ValueError`` if there is no such model, or it is corrupt or mismatched."""
     from stable_baselines3 import PPO, SAC
 
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"--policy {str(path)!r}: no such model file "
-                         f"(or one of {', '.join(BUILTIN_POLICIES)})")
+    path = resolve_model(path)
     norm_path, record_path = sidecars(path)
     record = read_record(record_path)
     algo = record.get("algo") or ("sac" if "sac" in path.name else "ppo")
@@ -161,8 +217,9 @@ def make_policy_factory(spec: str) -> tuple[
         str, Callable[[Any], PIDPolicy | PursuitPolicy | PIDPursuitPolicy | LearnedPolicy]]:
     """``spec`` -> (name, factory(env) -> policy).
 
-    ``spec`` is one of :data:`BUILTIN_POLICIES` or a model file (its name is the file's stem;
-    the factory loads it for the env, see :func:`load_model`).
+    ``spec`` is one of :data:`BUILTIN_POLICIES`, a shipped model's name or a model file (its
+    name is the file's stem; the factory loads it for the env, see :func:`load_model`, and
+    raises a ``ValueError`` that lists the names if ``spec`` is none of them).
     """
     if spec == "pid":
         return "pid", lambda env: PIDPolicy(env)
@@ -173,5 +230,11 @@ def make_policy_factory(spec: str) -> tuple[
         return "pursuit", lambda env: PursuitPolicy(env)
     if spec == "pid+pursuit":  # the PID on scan lines, pursuit at the corners (an experiment)
         return "pid+pursuit", lambda env: PIDPursuitPolicy(env)
-    name = Path(spec).stem
-    return name, lambda env: load_model(spec, env)
+    return Path(spec).stem, lambda env: load_model(spec, env)
+
+
+def load_policy(spec: str, env: Any) -> Any:
+    """The policy ``spec`` names, for ``env``, with SB3's ``predict()``: ``"pid"`` (and the
+    other :data:`BUILTIN_POLICIES`), a shipped model's name (``"ppo_default"``, ...:
+    :func:`shipped_models`) or a model file's path. A shipped name works from any folder."""
+    return make_policy_factory(spec)[1](env)

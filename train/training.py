@@ -35,7 +35,7 @@ from train.algorithms import (
     vec_env_class,
 )
 from train.algorithms import RANGES as HP_RANGES
-from train.policies import RESIDUAL_SCALE, sidecars
+from train.policies import RESIDUAL_SCALE, resolve_model, sidecars
 
 CHECKPOINT_NAME = "last"
 BEST_NAME = "best_model"  # SB3 EvalCallback's file name
@@ -62,7 +62,7 @@ class TrainArgs:
     tensorboard: bool = False  # also write TensorBoard logs
     progress_bar: bool = True  # SB3's progress bar
     resume: str | None = None  # run folder to continue from its last checkpoint
-    init_from: str | None = None  # model .zip whose weights + VecNormalize stats start a new run
+    init_from: str | None = None  # model .zip (or shipped name) whose weights + stats start a run
     torch_threads: int = 1  # torch intra-op threads (1 is ~8x faster for 64x64 MLPs on 2 cores)
     env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
 
@@ -87,8 +87,7 @@ class TrainArgs:
                                  "a run, --init-from starts a new one from a model's weights")
             if self.algo == "sac":
                 raise ValueError("--init-from is for --algo ppo or residual (PPO weights)")
-            if not Path(self.init_from).is_file():
-                raise ValueError(f"--init-from {self.init_from!r}: no such model file")
+            resolve_model(self.init_from, "--init-from")  # a file or a shipped model's name
         for s in self.scenarios:
             if s not in SCENARIOS:
                 from vortex_env.config import unknown_key_error
@@ -291,7 +290,9 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
                         vec_env_cls=vec_env_class(hp))
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
     ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
-    init_norm = sidecars(Path(args.init_from))[0] if args.init_from and resume is None else None
+    init_model = (resolve_model(args.init_from, "--init-from")
+                  if args.init_from and resume is None else None)
+    init_norm = sidecars(init_model)[0] if init_model is not None else None
     if resume is not None and ckpt_norm.is_file():  # any algorithm: the run's statistics
         venv = VecNormalize.load(str(ckpt_norm), venv)
     elif args.algo != "sac" or hp.get("normalize_reward"):
@@ -313,9 +314,9 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
         model = (SAC if args.algo == "sac" else PPO).load(str(ckpt_model), env=venv, device="cpu")
     else:
         model = build_model(args.algo, venv, hp, args.seed, tb)
-        if args.init_from and resume is None:  # weights + optimiser state; hyperparameters: ours
+        if init_model is not None:  # weights + optimiser state; hyperparameters: ours
             try:
-                model.set_parameters(args.init_from, exact_match=True, device="cpu")
+                model.set_parameters(str(init_model), exact_match=True, device="cpu")
             except (ValueError, RuntimeError, KeyError) as exc:
                 raise ValueError(f"--init-from {args.init_from!r} does not fit this run's "
                                  f"observation/action spaces or network: {exc}") from exc
