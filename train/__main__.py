@@ -138,7 +138,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="steps between checkpoints (0: none)")
     t.add_argument("--tensorboard", action="store_true",
                    help="TensorBoard logs in the run folder (needs tensorboard)")
-    t.add_argument("--no-progress", action="store_true", help="no progress bar")
+    t.add_argument("--no-progress", action="store_true",
+                   help="no progress bar (on a terminal) nor progress lines (elsewhere, stderr)")
 
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
                                    formatter_class=DefaultsHelpFormatter)

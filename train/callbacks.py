@@ -1,14 +1,18 @@
 """The SB3 callbacks of a training run (``train.training``): checkpoints, the best model's
-sidecar files, the critic warm-up and frozen observation statistics for ``--init-from``.
+sidecar files, the critic warm-up and frozen observation statistics for ``--init-from``, and
+progress lines for a run whose output is not a terminal.
 
 Imports stable-baselines3: ``train.training`` imports this module only when a run starts.
 """
 
 from __future__ import annotations
 
+import math
+import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from stable_baselines3.common.callbacks import BaseCallback
 
@@ -109,3 +113,88 @@ class FreezeObsNormalization(BaseCallback):
     def _on_step(self) -> bool:
         self._restore()
         return True
+
+
+def progress_bar_draws() -> bool:
+    """Whether SB3's progress bar would draw: it is rich's, on stdout, which draws on a terminal
+    (or in Jupyter) only; elsewhere (a file, a pipe) it shows nothing until the run ends."""
+    from rich.console import Console
+
+    console = Console()
+    return console.is_terminal or console.is_jupyter
+
+
+def _duration(seconds: float) -> str:
+    """``42 s``, ``6 min 38 s``, ``2 h 05 min``."""
+    s = max(0, round(seconds))
+    if s < 60:
+        return f"{s} s"
+    if s < 3600:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s // 3600} h {s % 3600 // 60:02d} min"
+
+
+class ProgressLines(BaseCallback):
+    """One line to ``stream`` (default: stderr) each time the run passes another ``every``
+    fraction of its steps, or ``interval`` seconds after the last line, and one at the end:
+    steps done of the total, fps and time of this session, and the latest periodic evaluation of
+    ``evaluation`` (an ``EvalCallback``; None: none is reported). For runs whose output goes
+    to a file or a pipe, where SB3's progress bar does not draw. ``clock`` is for tests.
+    """
+
+    def __init__(self, evaluation: Any = None, every: float = 0.05, interval: float = 60.0,
+                 clock: Callable[[], float] = time.monotonic, stream: TextIO | None = None,
+                 label: str = "train") -> None:
+        super().__init__()
+        if not 0.0 < every <= 1.0:
+            raise ValueError(f"every={every!r} is out of range; allowed (0, 1]")
+        if not interval > 0.0:
+            raise ValueError(f"interval={interval!r} is out of range; allowed > 0 (seconds)")
+        self.evaluation, self.every, self.interval = evaluation, every, interval
+        self.clock, self.stream, self.label = clock, stream, label
+
+    def _on_training_start(self) -> None:
+        self.start_steps = self.model.num_timesteps
+        self.total = int(self.locals["total_timesteps"])  # SB3's: includes earlier sessions
+        self.t0 = self.last_time = self.clock()
+        self.next_fraction = self.every
+
+    def _fraction(self) -> float:
+        """The fraction of this session's steps done."""
+        return (self.num_timesteps - self.start_steps) / max(1, self.total - self.start_steps)
+
+    def _on_step(self) -> bool:
+        now = self.clock()
+        fraction = self._fraction()
+        # past the total (PPO ends its last rollout): the final line says the rest
+        if fraction < 1.0 and (fraction >= self.next_fraction
+                               or now - self.last_time >= self.interval):
+            self._write(now, fraction)
+        return True
+
+    def _on_training_end(self) -> None:
+        self._write(self.clock(), self._fraction(), final=True)
+
+    def _evaluation_text(self) -> str:
+        ev = self.evaluation
+        if ev is None:
+            return ""
+        if not ev.evaluations_timesteps:
+            return "; no evaluation yet"
+        return (f"; evaluation at {ev.evaluations_timesteps[-1]:,} steps: mean return "
+                f"{float(sum(ev.evaluations_results[-1]) / len(ev.evaluations_results[-1])):.1f}"
+                f" (best {ev.best_mean_reward:.1f})")
+
+    def _write(self, now: float, fraction: float, final: bool = False) -> None:
+        elapsed = now - self.t0
+        done = self.num_timesteps - self.start_steps
+        fps = done / elapsed if elapsed > 0 else 0.0
+        left = (f", ~{_duration((self.total - self.num_timesteps) / fps)} left"
+                if fps > 0 and not final else "")
+        line = (f"{self.label}: {self.num_timesteps:,} / {self.total:,} steps "
+                f"({100 * self.num_timesteps / max(1, self.total):.0f} %), {fps:,.0f} fps, "
+                f"{_duration(elapsed)}{' in all' if final else ' elapsed'}{left}"
+                f"{self._evaluation_text()}")
+        print(line, file=self.stream or sys.stderr, flush=True)
+        self.last_time = now
+        self.next_fraction = (math.floor(fraction / self.every + 1e-9) + 1) * self.every

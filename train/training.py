@@ -60,7 +60,7 @@ class TrainArgs:
     eval_episodes: int = 1  # episodes per scenario at each periodic evaluation
     checkpoint_freq: int = 20_000  # steps between checkpoints (0: off)
     tensorboard: bool = False  # also write TensorBoard logs
-    progress_bar: bool = True  # SB3's progress bar
+    progress_bar: bool = True  # SB3's progress bar on a terminal, else lines on stderr
     resume: str | None = None  # run folder to continue from its last checkpoint
     init_from: str | None = None  # model .zip (or shipped name) whose weights + stats start a run
     torch_threads: int = 1  # torch intra-op threads (1 is ~8x faster for 64x64 MLPs on 2 cores)
@@ -144,7 +144,7 @@ def atomic_save(save, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
+def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: bool):
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
@@ -153,6 +153,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
         AtomicCheckpoint,
         CriticWarmup,
         FreezeObsNormalization,
+        ProgressLines,
         SaveBestSidecars,
     )
 
@@ -166,6 +167,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
         # first in the list: the saves below see the kept statistics
         cbs.append(FreezeObsNormalization(venv_norm.obs_rms))
     cbs.append(ckpt)
+    evaluation = None
     if hp.get("critic_warmup_steps"):
         cbs.append(CriticWarmup(int(hp["critic_warmup_steps"])))
     if args.eval_freq:
@@ -193,6 +195,8 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
                 evaluation.evaluations_results = [list(r) for r in e["results"]]
                 evaluation.evaluations_length = [list(n) for n in e["ep_lengths"]]
         cbs.append(evaluation)
+    if progress_lines:  # after the evaluation: a line at its step reports it
+        cbs.append(ProgressLines(evaluation))
     return CallbackList(cbs), ckpt
 
 
@@ -329,7 +333,11 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
               "n_envs": n_envs, "versions": versions()}
     if resume is None:  # a resumed run keeps the config it was started with
         (run / "config.json").write_text(json.dumps(record, indent=1))
-    callbacks, ckpt = _callbacks(args, run, hp, venv)
+    from train.callbacks import progress_bar_draws
+
+    # the progress bar on a terminal; elsewhere (a file, a pipe), where it does not draw, lines
+    bar = args.progress_bar and progress_bar_draws()
+    callbacks, ckpt = _callbacks(args, run, hp, venv, progress_lines=args.progress_bar and not bar)
     previous = signal.getsignal(signal.SIGINT)
 
     def _stop(signum, frame):  # finish the current step, save, return
@@ -342,7 +350,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
         remaining = max(0, args.timesteps - start_steps)
         progress["learning"] = True
         model.learn(total_timesteps=remaining, callback=callbacks,
-                    reset_num_timesteps=resume is None, progress_bar=args.progress_bar)
+                    reset_num_timesteps=resume is None, progress_bar=bar)
     finally:
         signal.signal(signal.SIGINT, previous)
     wall = time.time() - t0
