@@ -36,3 +36,12 @@ def test_the_wheel_carries_every_module_and_the_shipped_models(tmp_path):
     assert wheel.stat().st_size < MAX_WHEEL_BYTES, wheel.stat().st_size
     assert sdist.stat().st_size > 0
 
+
+def test_ci_smoke_runs_the_installed_wheel_outside_the_clone():
+    ci = (ROOT / ".ci" / "run").read_text()
+    after_tests = ci.split("&& python -m pytest", 1)[1]  # after the README's test command
+    for step in ("python -m build", "pip install -c", ".whl", 'cd "$smoke"',
+                 "vortex_env:VortexSawtooth-v0", "vortex_env:VortexPulse-v0",
+                 "python -m train evaluate --policy ppo_default --episodes 1",
+                 "python -m train --quick"):
+        assert step in after_tests, step
