@@ -175,13 +175,34 @@ def test_bad_override_values_fail_before_running():
 
 
 def test_missing_model_file_is_named(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    grid = sweep.load_grid("paper_comparison")
-    with pytest.raises(ValueError, match=r"models/ppo_default\.zip.*does not exist"):
+    monkeypatch.chdir(tmp_path)  # no models/ here
+    data = yaml.safe_load((sweep.GRID_DIR / "paper_comparison.yaml").read_text())
+    data["algorithms"][1]["model"] = "models/ppo_default.zip"  # a path, relative to the clone
+    grid = sweep.validate_grid(data)
+    with pytest.raises(ValueError, match=r"models/ppo_default\.zip.*does not exist.*nor is it "
+                                         r"a shipped model's name \(distilled_pid_ppo, "):
         sweep.expand(grid)
     trained = sweep.expand(grid, "train", check_envs=False)  # or train them with the budget
     assert {t.key["algo"] for t in trained.trials.values()} == {"ppo", "residual"}
     assert len(trained.cells) == 3 * 4 * 5
+
+
+def test_the_shipped_grid_names_the_shipped_models_and_works_from_any_folder(tmp_path,
+                                                                            monkeypatch):
+    from train.policies import shipped_models
+
+    monkeypatch.chdir(tmp_path)
+    cells = [c for c in sweep.expand(sweep.load_grid("paper_comparison"), check_envs=False).cells
+             if c.kind == "model"]
+    assert {c.info["model"] for c in cells} == {"ppo_default", "residual_default"}
+    assert {c.spec for c in cells} == {str(shipped_models()[n])
+                                       for n in ("ppo_default", "residual_default")}
+    # keyed by file name and content, as a path to the same file is: earlier cells stay done
+    monkeypatch.chdir(sweep.GRID_DIR.parents[1])
+    data = yaml.safe_load((sweep.GRID_DIR / "paper_comparison.yaml").read_text())
+    data["algorithms"][1]["model"] = "models/ppo_default.zip"
+    by_path = {c.hash for c in sweep.expand(sweep.validate_grid(data), check_envs=False).cells}
+    assert {c.hash for c in cells} <= by_path
 
 
 def test_without_ray_the_error_says_how_to_install(monkeypatch):

@@ -16,7 +16,7 @@ seeds: {start: 0, count: 5}
 algorithms:
   - pid
   - algo: ppo
-    model: models/ppo_default.zip
+    model: ppo_default            # a shipped model's name, or a file
     train:
       timesteps: 400000
       seeds: [0]
@@ -24,7 +24,7 @@ algorithms:
       eval_freq: 100000   # SB3 evaluation (reported to Ray Tune as training goes)
       checkpoint_freq: 50000
   - algo: residual
-    model: models/residual_default.zip
+    model: residual_default
     train:
       timesteps: 400000
       seeds: [0]

@@ -290,7 +290,8 @@ def validate_grid(data: Any, source: str = "grid") -> dict:
         if algo in LEARNED_ALGOS and model is None and train is None:
             raise ValueError(f"{where}: {algo!r} needs a 'model' file or a 'train' budget")
         if model is not None and not isinstance(model, str):
-            raise ValueError(f"{where}.model={model!r} must be a file path")
+            raise ValueError(f"{where}.model={model!r} must be a file path or a shipped "
+                             "model's name")
         label = entry.get("name") or algo or Path(model).stem
         if not isinstance(label, str) or not label:
             raise ValueError(f"{where}.name={label!r} must be a non-empty string")

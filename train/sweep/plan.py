@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from train.policies import trained_env_kwargs
+from train.policies import find_model, shipped_models, trained_env_kwargs
 from train.sweep.grid import (
     AXES,
     BUILTIN_POLICIES,
@@ -129,8 +129,9 @@ def _check_envs(cells: list[Cell], source: str) -> None:
 def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -> Plan:
     """The cells and trials of a validated grid. ``learned`` overrides the grid's mode.
 
-    A learned entry with a ``model`` uses that file in mode ``model`` (a missing file is an
-    error naming it); in mode ``train``, or with no ``model``, it is trained with its budget.
+    A learned entry with a ``model`` (a file or a shipped model's name) uses it in mode
+    ``model`` (a missing one is an error naming it); in mode ``train``, or with no ``model``, it
+    is trained with its budget.
     """
     from train.algorithms import load_hyperparams
 
@@ -146,14 +147,16 @@ def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -
         if a["algo"] in BUILTIN_POLICIES or use_model:
             if a["algo"] in BUILTIN_POLICIES:
                 kind, spec, source = "builtin", a["algo"], {"kind": "builtin", "spec": a["algo"]}
-            else:
-                kind, spec = "model", a["model"]
-                if not Path(spec).is_file():
+            else:  # a model file, or a shipped model's name (from any folder)
+                kind, path = "model", find_model(a["model"])
+                if path is None:
                     hint = (f"; or train it with --learned train (budget "
                             f"{a['train']['timesteps']} steps)" if a["train"] else "")
-                    raise ValueError(f"{where}: model file {spec!r} does not exist (relative "
-                                     f"to {Path.cwd()}){hint}")
-                source = {"kind": "model", "file": Path(spec).name, "sha256": model_digest(spec)}
+                    raise ValueError(f"{where}: model file {a['model']!r} does not exist "
+                                     f"(relative to {Path.cwd()}), nor is it a shipped model's "
+                                     f"name ({', '.join(shipped_models())}){hint}")
+                spec = str(path)
+                source = {"kind": "model", "file": path.name, "sha256": model_digest(spec)}
             # a model is evaluated with the env kwargs it was trained with (its run record's
             # ``train --env``), under the cell's own, as ``python -m train compare`` does
             trained = trained_env_kwargs(spec) if kind == "model" else {}
@@ -165,7 +168,7 @@ def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -
                 h = config_hash(key)
                 info = {"hash": h, "source": kind, **axes, "env_kwargs": env_kwargs}
                 if kind == "model":
-                    info["model"] = spec
+                    info["model"] = a["model"]  # as the grid names it
                 cells.append(Cell(h, key, a["name"], scenario, seed, env_kwargs, info, kind, spec))
             continue
         t = a["train"]
