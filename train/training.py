@@ -35,7 +35,7 @@ from train.algorithms import (
     vec_env_class,
 )
 from train.algorithms import RANGES as HP_RANGES
-from train.policies import RESIDUAL_SCALE, sidecars
+from train.policies import RESIDUAL_SCALE, resolve_model, sidecars
 
 CHECKPOINT_NAME = "last"
 BEST_NAME = "best_model"  # SB3 EvalCallback's file name
@@ -60,9 +60,9 @@ class TrainArgs:
     eval_episodes: int = 1  # episodes per scenario at each periodic evaluation
     checkpoint_freq: int = 20_000  # steps between checkpoints (0: off)
     tensorboard: bool = False  # also write TensorBoard logs
-    progress_bar: bool = True  # SB3's progress bar
+    progress_bar: bool = True  # SB3's progress bar on a terminal, else lines on stderr
     resume: str | None = None  # run folder to continue from its last checkpoint
-    init_from: str | None = None  # model .zip whose weights + VecNormalize stats start a new run
+    init_from: str | None = None  # model .zip (or shipped name) whose weights + stats start a run
     torch_threads: int = 1  # torch intra-op threads (1 is ~8x faster for 64x64 MLPs on 2 cores)
     env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
 
@@ -87,8 +87,7 @@ class TrainArgs:
                                  "a run, --init-from starts a new one from a model's weights")
             if self.algo == "sac":
                 raise ValueError("--init-from is for --algo ppo or residual (PPO weights)")
-            if not Path(self.init_from).is_file():
-                raise ValueError(f"--init-from {self.init_from!r}: no such model file")
+            resolve_model(self.init_from, "--init-from")  # a file or a shipped model's name
         for s in self.scenarios:
             if s not in SCENARIOS:
                 from vortex_env.config import unknown_key_error
@@ -145,7 +144,7 @@ def atomic_save(save, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
+def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: bool):
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
@@ -154,6 +153,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
         AtomicCheckpoint,
         CriticWarmup,
         FreezeObsNormalization,
+        ProgressLines,
         SaveBestSidecars,
     )
 
@@ -167,6 +167,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
         # first in the list: the saves below see the kept statistics
         cbs.append(FreezeObsNormalization(venv_norm.obs_rms))
     cbs.append(ckpt)
+    evaluation = None
     if hp.get("critic_warmup_steps"):
         cbs.append(CriticWarmup(int(hp["critic_warmup_steps"])))
     if args.eval_freq:
@@ -194,6 +195,8 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
                 evaluation.evaluations_results = [list(r) for r in e["results"]]
                 evaluation.evaluations_length = [list(n) for n in e["ep_lengths"]]
         cbs.append(evaluation)
+    if progress_lines:  # after the evaluation: a line at its step reports it
+        cbs.append(ProgressLines(evaluation))
     return CallbackList(cbs), ckpt
 
 
@@ -291,7 +294,9 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
                         vec_env_cls=vec_env_class(hp))
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
     ckpt_norm = run / "checkpoints" / f"{CHECKPOINT_NAME}.vecnormalize.pkl"
-    init_norm = sidecars(Path(args.init_from))[0] if args.init_from and resume is None else None
+    init_model = (resolve_model(args.init_from, "--init-from")
+                  if args.init_from and resume is None else None)
+    init_norm = sidecars(init_model)[0] if init_model is not None else None
     if resume is not None and ckpt_norm.is_file():  # any algorithm: the run's statistics
         venv = VecNormalize.load(str(ckpt_norm), venv)
     elif args.algo != "sac" or hp.get("normalize_reward"):
@@ -313,9 +318,9 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
         model = (SAC if args.algo == "sac" else PPO).load(str(ckpt_model), env=venv, device="cpu")
     else:
         model = build_model(args.algo, venv, hp, args.seed, tb)
-        if args.init_from and resume is None:  # weights + optimiser state; hyperparameters: ours
+        if init_model is not None:  # weights + optimiser state; hyperparameters: ours
             try:
-                model.set_parameters(args.init_from, exact_match=True, device="cpu")
+                model.set_parameters(str(init_model), exact_match=True, device="cpu")
             except (ValueError, RuntimeError, KeyError) as exc:
                 raise ValueError(f"--init-from {args.init_from!r} does not fit this run's "
                                  f"observation/action spaces or network: {exc}") from exc
@@ -328,7 +333,11 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
               "n_envs": n_envs, "versions": versions()}
     if resume is None:  # a resumed run keeps the config it was started with
         (run / "config.json").write_text(json.dumps(record, indent=1))
-    callbacks, ckpt = _callbacks(args, run, hp, venv)
+    from train.callbacks import progress_bar_draws
+
+    # the progress bar on a terminal; elsewhere (a file, a pipe), where it does not draw, lines
+    bar = args.progress_bar and progress_bar_draws()
+    callbacks, ckpt = _callbacks(args, run, hp, venv, progress_lines=args.progress_bar and not bar)
     previous = signal.getsignal(signal.SIGINT)
 
     def _stop(signum, frame):  # finish the current step, save, return
@@ -341,7 +350,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
         remaining = max(0, args.timesteps - start_steps)
         progress["learning"] = True
         model.learn(total_timesteps=remaining, callback=callbacks,
-                    reset_num_timesteps=resume is None, progress_bar=args.progress_bar)
+                    reset_num_timesteps=resume is None, progress_bar=bar)
     finally:
         signal.signal(signal.SIGINT, previous)
     wall = time.time() - t0
