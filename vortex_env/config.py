@@ -372,10 +372,31 @@ class RewardConfig:
 
 
 @dataclass(frozen=True)
+class CurvatureConfig:
+    """The curved-surface model (``vortex_env/physics/curved.py``): chassis warp and skirt gap.
+
+    Used only on a cylinder (``surface="cylinder"``); a flat panel never reads them.
+    """
+
+    # radial stiffness of one wheel's tyre: decides when a rigid chassis rests on three wheels
+    # on a cylinder (the fourth lifts below R = 2 k a b |sin 2psi| / N: 9 m at 45 deg, 40 N)
+    wheel_stiffness: float = 2.0e4  # [N/m] (assumed: a 60 mm rubber-tyred wheel, 20 N/mm)
+    skirt_gap: float = 0.010  # nominal skirt-to-surface gap on a flat panel g_0 [m] (assumed)
+    skirt_half_width: float = 0.10  # skirt half-width w_s across the axis [m] (assumed: = b)
+
+    def __post_init__(self) -> None:
+        check_range("curvature.wheel_stiffness", self.wheel_stiffness, 0, 1e8, lo_open=True)
+        check_range("curvature.skirt_gap", self.skirt_gap, 0, 0.1, lo_open=True)
+        check_range("curvature.skirt_half_width", self.skirt_half_width, 0, 1, lo_open=True)
+
+
+@dataclass(frozen=True)
 class PhysicsConfig:
-    """Everything the physics layer needs: robot, fan, adhesion PI, sensors, steps, tether."""
+    """Everything the physics layer needs: robot, fan, adhesion PI, sensors, steps, tether
+    (and the curved-surface model, ``curvature``)."""
 
     robot: RobotConfig = field(default_factory=RobotConfig)
+    curvature: CurvatureConfig = field(default_factory=CurvatureConfig)
     edf: EDFConfig = field(default_factory=EDFConfig)
     adhesion_control: AdhesionControlConfig = field(default_factory=AdhesionControlConfig)
     sensors: SensorConfig = field(default_factory=SensorConfig)
