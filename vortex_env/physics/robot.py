@@ -125,6 +125,9 @@ class Robot:
         self.wheel_loads = [0.0, 0.0, 0.0, 0.0]  # normal load N_i per wheel, FL FR RL RR [N]
         self.wheel_sliding = [False] * 4
         self.normal_force = 0.0  # total normal force N [N]
+        # a curved surface's correction of the loads, (yaw, n_fl, n_fr, n_rl, n_rr) -> loads
+        # (curved.ChassisWarp, set by World on a cylinder); None on a flat panel
+        self.load_model = None
         self.reset(position, yaw)
 
     def _bind(self) -> None:
@@ -259,6 +262,8 @@ class Robot:
         loads[1] = n_fr = base + dx - dy
         loads[2] = n_rl = base - dx + dy
         loads[3] = n_rr = base - dx - dy
+        if self.load_model is not None:  # a cylinder: the rigid chassis' warp (curved.py)
+            n_fl, n_fr, n_rl, n_rr = loads[:] = self.load_model(angle, n_fl, n_fr, n_rl, n_rr)
         sliding_flags = self.wheel_sliding
         stick2 = self._stick2
         mu_s = self._mu_static

@@ -55,6 +55,11 @@ class Surface:
         """In-plane gravity in surface coordinates [m/s^2]: (0, -g sin(alpha))."""
         return (0.0, -self.g_inplane)
 
+    def inclination_at(self, x: float, y: float) -> float:
+        """The inclination at ``(x, y)`` [m]: ``alpha`` [rad] everywhere on a flat panel (a
+        cylinder's varies: ``cylinder.CylinderSurface``)."""
+        return self.alpha
+
 
 def imu_angles(alpha: float, psi: float) -> tuple[float, float]:
     """Roll and pitch ``(phi, theta)`` [rad] of a robot with yaw ``psi`` on a panel ``alpha`` [rad].

@@ -19,8 +19,9 @@ from collections.abc import Sequence
 import pymunk
 from pymunk.autogeometry import convex_decomposition
 
-from vortex_env.config import PhysicsConfig
+from vortex_env.config import PhysicsConfig, replace
 from vortex_env.physics.adhesion import EDF
+from vortex_env.physics.curved import ChassisWarp, adhesion_factor
 from vortex_env.physics.robot import Robot, cp
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether
@@ -87,7 +88,15 @@ def _needs_wrapper(space: pymunk.Space) -> bool:
 
 
 class World:
-    """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period."""
+    """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period.
+
+    On a ``CylinderSurface`` (``cylinder.py``) three things differ from a flat panel: where the
+    inclination varies (a horizontal axis) the in-plane and normal gravity are those at the
+    robot's centre, re-evaluated every physics step (the space's gravity too, so the wheels and
+    chain links feel it); the EDF's force is the flat panel's times ``curved.adhesion_factor``
+    (the skirt's larger gap); and the wheel loads include the rigid chassis' warp
+    (``curved.ChassisWarp`` as ``Robot.load_model``).
+    """
 
     def __init__(self, cfg: PhysicsConfig, surface: Surface, *, obstacles: Sequence[dict] = (),
                  tether: object | None = None) -> None:
@@ -98,7 +107,15 @@ class World:
         self.space.collision_slop = COLLISION_SLOP
         self.space.gravity = surface.gravity_vector
         self.robot = Robot(self.space, cfg.robot, cfg.sim)
-        self.edf = EDF(cfg.edf, cfg.sim.physics_dt)
+        edf_cfg = cfg.edf
+        kappa = getattr(surface, "kappa", 0.0)  # a curved surface's signed curvature [1/m]
+        if kappa:
+            curv = cfg.curvature
+            edf_cfg = replace(edf_cfg, f_max=edf_cfg.f_max * adhesion_factor(
+                surface.radius, curv.skirt_half_width, curv.skirt_gap))
+            self.robot.load_model = ChassisWarp(kappa, surface.axis_angle, cfg.robot.wheel_a,
+                                                cfg.robot.wheel_b, curv.wheel_stiffness)
+        self.edf = EDF(edf_cfg, cfg.sim.physics_dt)
         self.obstacle_shapes = obstacle_shapes(self.space.static_body, obstacles)
         if self.obstacle_shapes:
             self.space.add(*self.obstacle_shapes)
@@ -110,6 +127,8 @@ class World:
         gx, gy = surface.gravity_vector
         self._mg = (m * gx, m * gy)  # in-plane weight [N]
         self._mg_normal = m * surface.g_normal  # weight pressing the robot on [N]
+        # gravity as a function of the position, where it varies (a horizontal cylinder)
+        self._gravity_at = surface.gravity_at if getattr(surface, "varies", False) else None
         # a tether whose pull acts through pymunk joints (the chain) must not be applied again
         self._apply_pull = getattr(self.tether, "applies_force", True)
         self.time = 0.0  # simulated time since reset [s]
@@ -135,13 +154,28 @@ class World:
         self.time = 0.0
         self.fault = None
         self.throttle_energy = 0.0
+        if self._gravity_at is not None:  # before the tether's reset: the chain's links feel it
+            gx, gy, g_normal = self._local_gravity(*position)
+        else:
+            (gx, gy), g_normal = self.surface.gravity_vector, self.surface.g_normal
         self.tether.reset(self)
         # wheel loads and friction limits of the resting robot, so readings at reset are real
         m = self.cfg.robot.mass
-        gx, gy = self.surface.gravity_vector
         px, py = self.tether.pull
-        n = self.edf.force + m * self.surface.g_normal - self.tether.normal_pull
+        n = self.edf.force + m * g_normal - self.tether.normal_pull
         self.robot.pre_step(n, (m * gx + px, m * gy + py))
+
+    def _local_gravity(self, x: float, y: float) -> tuple[float, float, float]:
+        """Gravity at the robot's centre ``(x, y)`` [m] on a surface whose inclination varies:
+        sets the space's in-plane gravity and the weights ``step`` uses [N]; returns
+        ``(g_x, g_y, g_n)`` [m/s^2]."""
+        g = self._gravity_at(x, y)
+        gx, gy, gn = g
+        m = self.cfg.robot.mass
+        cp.cpSpaceSetGravity(self._cspace, (gx, gy))
+        self._mg = (m * gx, m * gy)
+        self._mg_normal = m * gn
+        return g
 
     def step(self, left: float, right: float, throttle: float) -> None:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
@@ -163,7 +197,13 @@ class World:
         isfinite = math.isfinite
         if self._cold:  # no warm start yet: converge the resting contact forces first
             space.iterations = sim.start_iterations
+        local_gravity = self._gravity_at is not None
         for _ in range(self._substeps):
+            if local_gravity:  # the inclination varies: gravity at the robot's centre
+                p = cp.cpBodyGetPosition(cbody)
+                self._local_gravity(p.x, p.y)
+                mgx, mgy = self._mg
+                mg_normal = self._mg_normal
             f_va = edf_step(throttle)  # = edf.force
             tether_update(self, dt)
             n = f_va + mg_normal - tether.normal_pull
