@@ -19,6 +19,12 @@ from vortex_env.config import check_choice, check_range, from_dict, load_file, u
 from vortex_env.physics.tether import TETHER_KINDS  # the tether models (one list of them)
 
 PATH_KINDS = ("sawtooth", "pulse")
+SURFACE_KINDS = ("flat", "cylinder")
+CYLINDER_AXES = ("horizontal", "vertical")  # = physics.cylinder.AXES
+CYLINDER_SIDES = ("outside", "inside")  # = physics.curved.SIDES
+#: the range of a cylinder's radius [m]: from the model's smallest (``cylinder.MIN_RADIUS``: the
+#: robot's body would touch a tighter concave surface) to one that is a flat panel in effect
+RADIUS_RANGE = (0.25, 1e6)
 ADHESION_MODES = ("auto", "agent")
 REFERENCE_MODES = ("time", "progress")
 
@@ -52,6 +58,17 @@ class ScenarioConfig:
     noise: bool = True  # sensor noise on
     obstacles: tuple[Mapping[str, Any], ...] = ()  # obstacle dicts, surface coordinates [m]
     time_limit_factor: float = 1.5  # episode time limit / trajectory duration [-]
+    # curved surfaces (vortex_env/physics/cylinder.py): "flat" (the panel above) or "cylinder";
+    # on a cylinder the robot drives in the unrolled surface and inclination_deg is not used:
+    # the local inclination follows from area_angle_deg and the position
+    surface: str = "flat"  # "flat" or "cylinder"
+    radius: float = 1.88  # cylinder radius R [m] (cylinder only; 1.88 m: a narrow-body fuselage)
+    cylinder_axis: str = "horizontal"  # "horizontal" (fuselage, pipe: x along the axis, y round
+    # it, up-slope at the area) or "vertical" (a tank: x round it, y up; a wall everywhere)
+    cylinder_side: str = "outside"  # "outside" (convex) or "inside" (concave)
+    # circumferential angle of the scan area's centre from the cylinder's top (12 o'clock) [deg],
+    # horizontal axis only: outside 0 crown, 90 side, 180 belly; inside 180 - the inclination
+    area_angle_deg: float = 90.0
 
     def __post_init__(self) -> None:
         check_choice("path", self.path, PATH_KINDS)
@@ -86,10 +103,20 @@ class ScenarioConfig:
             if not isinstance(ob, Mapping):
                 raise ValueError(f"obstacles entry {ob!r} must be a dict")
         check_range("time_limit_factor", self.time_limit_factor, 1.0, 100.0)
+        check_choice("surface", self.surface, SURFACE_KINDS)
+        check_range("radius", self.radius, *RADIUS_RANGE)
+        check_choice("cylinder_axis", self.cylinder_axis, CYLINDER_AXES)
+        check_choice("cylinder_side", self.cylinder_side, CYLINDER_SIDES)
+        check_range("area_angle_deg", self.area_angle_deg, 0.0, 180.0)
 
     @property
     def alpha(self) -> float:
-        """Inclination [rad]."""
+        """Inclination [rad]; on a cylinder: the local inclination at the scan area's centre."""
+        if self.surface == "cylinder":
+            if self.cylinder_axis == "vertical":
+                return math.pi / 2
+            angle = math.radians(self.area_angle_deg)
+            return angle if self.cylinder_side == "outside" else math.pi - angle
         return math.radians(self.inclination_deg)
 
     @classmethod
@@ -122,7 +149,8 @@ _PULSE_PAPER = dict(
     pause=0.0, v_scan=0.06, v_transit=0.06, k_comp=0.66,
 )
 
-#: preset name -> scenario. The paper's Fig. 7 and Fig. 8 experiments and two wall cases.
+#: preset name -> scenario. The paper's Fig. 7 and Fig. 8 experiments, two wall cases and three
+#: curved surfaces (a fuselage's side, a pipe's inside).
 SCENARIOS: dict[str, ScenarioConfig] = {
     # Fig. 7: sawtooth on an inverted flat surface (ceiling)
     "paper-sawtooth-ceiling": ScenarioConfig(inclination_deg=180.0, **_SAWTOOTH_PAPER),
@@ -135,6 +163,22 @@ SCENARIOS: dict[str, ScenarioConfig] = {
     "wall-pulse": ScenarioConfig(
         inclination_deg=90.0, **{**_PULSE_PAPER, "area_length": 1.0, "area_width": 0.6}
     ),
+    # curved surfaces (the paper's future work: its robot exists to inspect aircraft fuselages).
+    # A narrow-body fuselage (R = 1.88 m, e.g. the A320 family's 3.76 m width), robot outside,
+    # axis horizontal; the scan area's centre at 110 deg from the crown, between the side and
+    # the belly, where F_c (Eq. 1) peaks (~121 deg) and the skirt loses adhesion to curvature.
+    # Scan lines along the axis (area_yaw 0): the sawtooth never turns, the pulse turns 90 deg.
+    "fuselage-sawtooth": ScenarioConfig(
+        surface="cylinder", radius=1.88, cylinder_axis="horizontal", cylinder_side="outside",
+        area_angle_deg=110.0, **{**_SAWTOOTH_PAPER, "area_width": 0.2}),
+    "fuselage-pulse": ScenarioConfig(
+        surface="cylinder", radius=1.88, cylinder_axis="horizontal", cylinder_side="outside",
+        area_angle_deg=110.0, **{**_PULSE_PAPER, "area_length": 1.0, "area_width": 0.6}),
+    # inside a drainage pipe of 1.2 m diameter (R = 0.6 m, assumed: a common concrete pipe),
+    # lines along the axis on its lower side, 135 deg from the top (local inclination 45 deg)
+    "pipe-sawtooth": ScenarioConfig(
+        surface="cylinder", radius=0.6, cylinder_axis="horizontal", cylinder_side="inside",
+        area_angle_deg=135.0, **_SAWTOOTH_PAPER),
 }
 
 #: the default scenario of each registered id

@@ -33,9 +33,9 @@ from vortex_env.envs.layout import plan_layout
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
+from vortex_env.envs.surfaces import LocalTiltSensors, make_surface
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
-from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import make_tether
 from vortex_env.physics.world import World
 from vortex_env.scenarios import (
@@ -213,18 +213,20 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             y0 += float(rng.uniform(-r.start_position, r.start_position))
             yaw0 += float(rng.uniform(-r.start_yaw, r.start_yaw))
         self.cfg = cfg
-        surface = Surface(sc.alpha, cfg.sim.gravity)
+        surface = make_surface(sc, cfg.sim.gravity)  # the flat panel, or a cylinder
         tether = make_tether(sc.tether, cfg.tether, anchor=self.tether_anchor,
                              length=self.tether_length)
         # a fresh world each episode: no solver warm-start or contact state leaks between episodes
         self.world = World(cfg, surface, obstacles=sc.obstacles, tether=tether)
         nominal = self.physics_cfg
         self._f_ref0 = reference_force(
-            critical_force(nominal.robot.mass, nominal.robot.mu_static, sc.alpha,
+            critical_force(nominal.robot.mass, nominal.robot.mu_static,
+                           surface.inclination_at(x0, y0),
                            nominal.sim.gravity), sc.k_comp)
         throttle0 = self.world.edf.throttle_for(self._f_ref0)
         self.world.reset((x0, y0), yaw0, throttle0)
         self.sensors = Sensors(cfg.sensors, cfg.robot, rng, enabled=sc.noise)
+        self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
         self.adhesion = AdhesionController(nominal.adhesion_control, nominal.edf,
                                            cfg.sim.control_dt)
         self.adhesion.reset(self._f_ref0, throttle0)

@@ -11,6 +11,7 @@ import numpy as np
 
 from vortex_env import paths
 from vortex_env.config import PhysicsConfig, TaskConfig
+from vortex_env.envs.surfaces import check_unrolled_panel
 from vortex_env.envs.task import CoverageTask
 from vortex_env.scenarios import ScenarioConfig
 
@@ -60,9 +61,11 @@ def plan_layout(sc: ScenarioConfig, physics: PhysicsConfig, task_cfg: TaskConfig
                          f"attachment point); allowed >= {need[k]:.3g} m")
     task = CoverageTask(path, trajectory, task_cfg, sc.reference, sc.zeta)
     m = task_cfg.panel_margin
+    panel = (lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m)
+    check_unrolled_panel(sc, panel)
     d0 = wps[1] - wps[0]
     return Layout(path=path, trajectory=trajectory, task=task,
                   max_steps=int(math.ceil(sc.time_limit_factor * task.n)),
-                  panel=(lo[0] - m, lo[1] - m, hi[0] + m, hi[1] + m),
+                  panel=panel,
                   tether_anchor=(float(anchor[0]), float(anchor[1])), tether_length=length,
                   start_pose=(float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0])))

@@ -1,0 +1,138 @@
+"""The curved-surface presets and ``surface="cylinder"``: the env's contracts (checkers, spaces,
+determinism, pickling) as for the flat presets (test_api.py), the local tilt the IMU and F_ref
+see, the validation of the new fields, and the three-wheel effect in an episode."""
+
+import math
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import vortex_env
+from baselines import PIDPolicy
+from train.evaluate import make_env
+from vortex_env.envs.observation import SIZE
+from vortex_env.physics.adhesion import critical_force, reference_force
+from vortex_env.scenarios import ScenarioConfig
+
+CURVED = ("fuselage-sawtooth", "fuselage-pulse", "pipe-sawtooth")
+COS_ALPHA = 20  # observation entry: cos(alpha) from the IMU
+
+
+def test_the_presets_are_registered_and_flat_stays_the_default():
+    assert set(CURVED) <= set(vortex_env.SCENARIOS)
+    assert ScenarioConfig().surface == "flat"
+    for name in ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse"):
+        assert vortex_env.SCENARIOS[name].surface == "flat"
+    fus = vortex_env.SCENARIOS["fuselage-pulse"]
+    assert (fus.surface, fus.radius, fus.cylinder_axis, fus.cylinder_side) == \
+        ("cylinder", 1.88, "horizontal", "outside")
+    pipe = vortex_env.SCENARIOS["pipe-sawtooth"]
+    assert (pipe.cylinder_side, pipe.radius) == ("inside", 0.6)
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_gymnasium_and_sb3_checkers_pass(name):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gym_check_env(make_env(name).unwrapped, skip_render_check=True)
+        sb3_check_env(make_env(name).unwrapped, warn=True)
+
+
+def _rollout(env, seed, steps):
+    obs, info = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    out = [obs]
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(env.action_space.sample())
+        out += [obs, np.array([r, info["normal_force"], info["wheels_lifted"]])]
+        if term or trunc:
+            obs, info = env.reset()
+    return out
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_same_seed_same_episode_spaces_and_pickling(name):
+    env = make_env(name)
+    assert env.observation_space.shape == (SIZE,) and env.action_space.shape == (2,)
+    a, b, c = (_rollout(make_env(name), s, 300) for s in (3, 3, 4))
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+    env.reset(seed=1)
+    clone = pickle.loads(pickle.dumps(env))
+    assert _rollout(env, 5, 100)[-1].tolist() == _rollout(clone, 5, 100)[-1].tolist()
+
+
+def test_the_imu_and_f_ref_read_the_local_tilt():
+    """fuselage-sawtooth: area 0.6 x 0.2 m at the origin, its centre y_c = 0.1 m at 110 deg
+    from the crown. The sawtooth starts on line 1 at y = 0.025 m, 0.075 m below the centre:
+    alpha = 110 deg + 0.075 / 1.88 rad = 110 + 2.2857 = 112.2857 deg; without noise the IMU's
+    cos(phi) cos(theta) = cos(alpha) = -sin(22.2857 deg) = -0.37923, and F_ref
+    = 1.66 (m g / mu_s sin(alpha) - m g cos(alpha)) = 1.66 (36.1335 * 0.92530 + 21.6801 *
+    0.37923) = 1.66 (33.4345 + 8.2217) = 69.149 N."""
+    env = make_env("fuselage-sawtooth", noise=False)
+    obs, info = env.reset(seed=0)
+    alpha = math.radians(110) + 0.075 / 1.88
+    assert math.degrees(alpha) == pytest.approx(112.2857, abs=1e-4)
+    assert env.unwrapped.world.surface.inclination_at(*info["position"]) == \
+        pytest.approx(alpha, abs=1e-12)
+    assert obs[COS_ALPHA] == pytest.approx(-0.37923, abs=1e-5)
+    f_ref = reference_force(critical_force(2.21, 0.6, alpha), 0.66)
+    assert f_ref == pytest.approx(69.149, abs=1e-3)
+    assert info["adhesion_ref"] == pytest.approx(f_ref, abs=1e-6)
+    # the fan cannot give it: 70 N * 0.78992 (the skirt factor) = 55.2941 N at full throttle
+    assert info["throttle"] == 1.0 and info["adhesion_force"] == pytest.approx(55.2941, abs=1e-3)
+    # and the normal force is F_VA + m g cos(alpha) - the cable's pull off the surface, which the
+    # lumped tether takes at the area centre's inclination (110 deg): 0.3 m of 0.06 kg/m cable
+    # hanging, 0.06 * 9.81 * cos(70 deg) * 0.3 = 0.06039 N: 55.2941 - 21.6801 * 0.37923
+    # - 0.06039 = 47.0121 N
+    assert info["normal_force"] == pytest.approx(47.0121, abs=1e-3)
+
+
+def test_surface_cylinder_keywords_and_their_errors():
+    env = gym.make("vortex_env:VortexSawtooth-v0", surface="cylinder", radius=3.0,
+                   cylinder_axis="vertical", tether="none")
+    _, info = env.reset(seed=0)
+    # a vertical axis: a wall everywhere, F_ref = 1.66 m g / mu_s = 59.982 N (IMU noise aside)
+    assert info["adhesion_ref"] == pytest.approx(59.98, abs=0.3)
+    for kwargs, name in (({"radius": 0.1}, "radius"), ({"cylinder_axis": "slanted"},
+                                                       "cylinder_axis"),
+                         ({"cylinder_side": "top"}, "cylinder_side"),
+                         ({"area_angle_deg": 200.0}, "area_angle_deg"),
+                         ({"surface": "sphere"}, "surface")):
+        with pytest.raises(ValueError, match=name):
+            gym.make("vortex_env:VortexSawtooth-v0", **{"surface": "cylinder", **kwargs})
+    # the unrolled panel (the pulse's lines at y = 0.15 .. 0.75 m plus 0.6 m margins: 1.8 m
+    # round) does not fit round a 0.25 m pipe (1.571 m): named, with the least radius,
+    # 1.8 / (2 pi) = 0.2865 m
+    with pytest.raises(ValueError, match=r"radius=0.25 .*allowed >= 0.286"):
+        gym.make("vortex_env:VortexPulse-v0", surface="cylinder", radius=0.25)
+    gym.make("vortex_env:VortexPulse-v0", surface="cylinder", radius=0.29)  # fits
+
+
+def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lifts_one():
+    """The paper's Section III: along the axis (the sawtooth's lines, no turns) a rigid chassis
+    keeps four wheels down; turning in place through 45 deg it does not."""
+    env = make_env("fuselage-sawtooth")
+    policy = PIDPolicy(env)
+    obs, _ = env.reset(seed=0)
+    lifted = []
+    for _ in range(3000):  # the first line and its return
+        obs, _, term, trunc, info = env.step(policy.predict(obs)[0])
+        lifted.append(info["wheels_lifted"])
+        assert not (term or trunc)
+    assert max(lifted) == 0
+    env = make_env("fuselage-pulse")
+    policy = PIDPolicy(env)
+    obs, _ = env.reset(seed=0)
+    lifted = []
+    while True:
+        obs, _, term, trunc, info = env.step(policy.predict(obs)[0])
+        lifted.append(info["wheels_lifted"])
+        if term or trunc:
+            break
+    assert lifted.count(1) > 10  # three wheels for more than 0.2 s in the corner turn
