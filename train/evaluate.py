@@ -27,7 +27,7 @@ FIRST_PEAK_WINDOW_S = 2.0
 
 TRACE_KEYS = ("time", "x", "y", "ref_x", "ref_y", "heading_error", "speed", "v_ref", "scan",
               "adhesion_force", "adhesion_ref", "throttle", "cross_track_error",
-              "tracking_error", "tether_force", "tether_twist")
+              "tracking_error", "tether_force", "tether_twist", "wheels_lifted", "wheels_sliding")
 
 
 @dataclass
@@ -37,7 +37,7 @@ class Trace:
     ``data`` maps each of :data:`TRACE_KEYS` to its list of values, in the units of the env's
     ``info``: time [s]; x, y, ref_x, ref_y, cross_track_error, tracking_error [m];
     heading_error, tether_twist [rad]; speed, v_ref [m/s]; adhesion_force, adhesion_ref,
-    tether_force [N]; throttle [0-1]; scan a bool.
+    tether_force [N]; throttle [0-1]; scan a bool; wheels_lifted, wheels_sliding counts [-].
     """
 
     data: dict[str, list[float | bool]] = field(
@@ -55,6 +55,9 @@ class Trace:
                   "cross_track_error", "tracking_error", "tether_force", "tether_twist"):
             d[k].append(float(info[k]))
         d["scan"].append(bool(info["scan"]))
+        # (counts; 0, four wheels gripping, where an info dict made by hand has none)
+        d["wheels_lifted"].append(int(info.get("wheels_lifted", 0)))
+        d["wheels_sliding"].append(int(info.get("wheels_sliding", 0)))
 
     def array(self, key: str) -> np.ndarray:
         """The time series ``key`` (one of :data:`TRACE_KEYS`) as an array ``(steps,)``."""
@@ -103,6 +106,7 @@ def episode_metrics(trace: Trace, info: dict[str, Any], reason: str | None, trun
     settled = t > FORCE_SETTLE_S
     ef = np.abs(f - fr)[settled] if settled.any() else np.abs(f - fr)
     early = thr[t <= FIRST_PEAK_WINDOW_S]
+    lifted = trace.array("wheels_lifted")
 
     def on_scan(x: np.ndarray, fn: Callable[[np.ndarray], Any]) -> float | None:
         return float(fn(x[scan])) if scan.any() else None
@@ -128,6 +132,11 @@ def episode_metrics(trace: Trace, info: dict[str, Any], reason: str | None, trun
         "energy_J": float(info["energy"]),
         "max_abs_tether_twist_rad": float(np.abs(trace.array("tether_twist")).max()),
         "max_tether_force_N": float(trace.array("tether_force").max()),
+        # on three wheels (one lifted: a rigid chassis on a curved surface, the paper's Sec. III);
+        # any wheel lifted; the mean share of the wheels in sliding friction
+        "three_wheel_fraction": float(np.mean(lifted == 1)),
+        "wheel_lift_fraction": float(np.mean(lifted >= 1)),
+        "sliding_wheel_fraction": float(np.mean(trace.array("wheels_sliding")) / 4.0),
         "return": total_reward,
         "steps": int(len(t)),
     }

@@ -94,3 +94,25 @@ def test_a_trace_shorter_than_the_settling_time_uses_all_its_force_errors():
     assert m["max_abs_force_error_N"] == pytest.approx(16.0, abs=1e-12)
     # 95th percentile of (1, 6, 16): 6 + 0.9 * (16 - 6) = 15 N
     assert m["p95_abs_force_error_N"] == pytest.approx(15.0, abs=1e-12)
+
+
+def test_wheel_metrics_by_hand():
+    # lifted wheels per step 0, 1, 1, 2, 0, 1, 0, 0: three wheels (exactly one lifted) on 3 of
+    # 8 steps = 0.375, any lifted on 4 of 8 = 0.5; wheels sliding 0, 4, 2, 0, 0, 0, 1, 1: a
+    # mean of 1 wheel of 4 = 0.25
+    lifted = [0, 1, 1, 2, 0, 1, 0, 0]
+    sliding = [0, 4, 2, 0, 0, 0, 1, 1]
+    trace = Trace()
+    for k, t in enumerate(TIME):
+        trace.add({"time": t, "position": (0.1 * k, 0.0), "reference": (0.1 * k, 0.01),
+                   "heading_error": 0.0, "speed": 0.06, "v_ref": 0.06, "scan": SCAN[k],
+                   "adhesion_force": 36.0, "adhesion_ref": 36.0, "throttle": 0.6,
+                   "cross_track_error": 0.0, "tracking_error": 0.0, "tether_force": 0.0,
+                   "tether_twist": 0.0, "wheels_lifted": lifted[k], "wheels_sliding": sliding[k]})
+    m = episode_metrics(trace, INFO, "completed", False, 0.0)
+    assert m["three_wheel_fraction"] == pytest.approx(0.375, abs=1e-12)
+    assert m["wheel_lift_fraction"] == pytest.approx(0.5, abs=1e-12)
+    assert m["sliding_wheel_fraction"] == pytest.approx(0.25, abs=1e-12)
+    # a trace without the counts (made by hand, as above): four wheels down, none sliding
+    m = episode_metrics(_trace(), INFO, "completed", False, 0.0)
+    assert m["three_wheel_fraction"] == m["wheel_lift_fraction"] == 0.0

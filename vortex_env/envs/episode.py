@@ -149,6 +149,7 @@ def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: fl
         "throttle": edf.throttle,
         "normal_force": robot.normal_force,
         "wheels_lifted": robot.n_lifted,
+        "wheels_sliding": robot.wheel_sliding.count(True),  # wheels in sliding friction
         "coverage": task.coverage,
         "tether_force": tether.magnitude,
         "tether_twist": twist,
