@@ -136,3 +136,35 @@ def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lif
         if term or trunc:
             break
     assert lifted.count(1) > 10  # three wheels for more than 0.2 s in the corner turn
+
+
+def test_the_frame_shades_the_unrolled_fuselage_by_its_inclination():
+    """fuselage-pulse: the area's centre (y_c = 0.3 m) at 110 deg; the panel spans the path's
+    bounding box plus 0.6 m. At the panel's left edge (no grid line, area or path there), a
+    pixel row at surface y has the shade of alpha(y) = 110 deg - (y - 0.3) / 1.88 rad: lighter
+    above (towards the side, 90 deg), darker below (towards the belly)."""
+    from vortex_env.envs.render.curved import shade
+
+    env = make_env("fuselage-pulse", render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    view = env.unwrapped._renderer.view
+    x0 = env.unwrapped.panel[0] + 0.03  # 3 cm in from the panel's left edge [m]
+    colours = []
+    for y in (0.85, -0.15):  # alpha = 110 - 16.76 = 93.2 deg and 110 + 13.71 = 123.7 deg
+        # (between the 0.1 m grid lines)
+        alpha = 110.0 - math.degrees((y - 0.3) / 1.88)
+        u, v = (round(c) for c in view.px(x0, y))
+        pixel = frame[v, u].astype(int)
+        assert np.abs(pixel - np.array(shade(alpha))).max() <= 3, (y, alpha, pixel)
+        colours.append(pixel.sum())
+    assert colours[0] > colours[1] + 30  # the belly side is darker
+    # a flat panel keeps its one colour (layout.C["panel"])
+    from vortex_env.envs.render.layout import C
+
+    flat = make_env("wall-pulse", render_mode="rgb_array")
+    flat.reset(seed=0)
+    frame = flat.render()
+    view = flat.unwrapped._renderer.view
+    u, v = (round(c) for c in view.px(flat.unwrapped.panel[0] + 0.03, 0.85))
+    assert tuple(frame[v, u]) == C["panel"]

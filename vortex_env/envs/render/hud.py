@@ -6,6 +6,7 @@ go onto the background once per scenario, the text panel is drawn every frame.
 
 from __future__ import annotations
 
+from vortex_env.envs.render.curved import header_text, info_text
 from vortex_env.envs.render.layout import (
     FONT_HEADER,
     FONT_INFO,
@@ -19,7 +20,6 @@ from vortex_env.envs.render.layout import (
     SIZE,
     TEXT_CACHE_MAX,
     C,
-    surface_text,
 )
 from vortex_env.envs.render.robot import lifted
 from vortex_env.envs.task import KIND_NAMES
@@ -91,7 +91,7 @@ def draw_header(fonts: Fonts, surf, env) -> None:
     sc = env.scenario
     tether = {"none": "no tether", "lumped": "lumped tether", "chain": "chain tether"}.get(
         sc.tether, sc.tether)
-    right = fonts.info.render(f"{surface_text(sc.inclination_deg)}   ·   {tether}", True,
+    right = fonts.info.render(f"{header_text(env)}   ·   {tether}", True,
                               C["muted"])
     surf.blit(right, (SIZE - MARGIN - right.get_width(),
                       (HEADER_H - right.get_height()) // 2 + 2))
@@ -146,7 +146,7 @@ def draw_info(pg, fonts: Fonts, c, env) -> None:
         t_end = task.n * float(task.trajectory.ts)
         n_lifted = sum(lifted(world))
         cols = [
-            [("surface", surface_text(env.scenario.inclination_deg)),
+            [("surface", info_text(env)),
              ("F_VA / F_ref", f"{f:5.1f} / {f_ref:4.1f} N"),
              ("throttle", f"{100 * thr:4.1f} %"),
              ("tether pull", f"{world.tether.magnitude:.2f} N" if env.scenario.tether != "none"

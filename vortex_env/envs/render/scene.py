@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from vortex_env.envs.render.curved import inclination_deg, shade_inclination
 from vortex_env.envs.render.hud import draw_header, draw_legend
 from vortex_env.envs.render.layout import (
     GRID_STEP,
@@ -28,6 +29,7 @@ def build_background(pg, fonts, view, env):
     (ax, ay), (bx, by) = view.px(x0, y1), view.px(x1, y0)
     panel = pg.Rect(round(ax), round(ay), round(bx - ax), round(by - ay))
     pg.draw.rect(bg, C["panel"], panel)
+    shade_inclination(pg, fonts, bg, view, panel, env)  # a cylinder's local inclination
     for gx in np.arange(math.ceil(x0 / GRID_STEP), math.floor(x1 / GRID_STEP) + 1):
         u = view.px(gx * GRID_STEP, 0.0)[0]
         pg.draw.line(bg, C["grid"], (u, panel.top), (u, panel.bottom - 1))
@@ -44,7 +46,7 @@ def build_background(pg, fonts, view, env):
     for shape in parse_obstacles(path.obstacles):
         pg.draw.polygon(bg, C["obstacle"], view.pxa(shape.outline()).tolist())
     _draw_scale_bar(pg, fonts, bg, view, panel, x1 - x0)
-    _draw_slope(pg, fonts, bg, panel, env.scenario.inclination_deg, env.cfg.sim.gravity)
+    _draw_slope(pg, fonts, bg, panel, inclination_deg(env), env.cfg.sim.gravity)
     draw_header(fonts, bg, env)
     draw_legend(pg, fonts, bg)
     return bg
