@@ -42,6 +42,8 @@ TARGETS = {
     "ratio_vs_cartpole": (">=", 0.10, 0.25, "VortexSawtooth-v0 steps/s over CartPole-v1's"),
     "ratio_chain_vs_cartpole": (">=", 0.03, None, "the same with tether='chain'"),
     "step_cost_ratio_long_path": ("<=", 1.1, None, "per-step time, 100 m path over 0.6 m"),
+    "step_cost_ratio_cylinder": ("<=", 1.3, None,
+                                 "per-step time, fuselage-sawtooth over its flat twin"),
     "async2_speedup": (">=", 1.6, None, "2-env AsyncVectorEnv steps/s over one env's"),
     "ppo_fps": (">=", 3000.0, None, "SB3 PPO learning fps, project hyperparameters"),
 }
@@ -280,6 +282,11 @@ def main(argv: list[str] | None = None) -> dict:
         "chain": Stepper(gym.make(SAWTOOTH, tether="chain"), n(1500)),
         "pulse": Stepper(gym.make(PULSE), n(3000)),
         "long": Stepper(gym.make(SAWTOOTH, area_length=LONG_PATH), n(3000)),
+        # the curved issue: a cylinder against the same path on a flat panel inclined as the
+        # area's centre (110 deg)
+        "cylinder": Stepper(gym.make(SAWTOOTH, scenario="fuselage-sawtooth"), n(3000)),
+        "cylinder_flat": Stepper(gym.make(SAWTOOTH, scenario="fuselage-sawtooth", surface="flat",
+                                          inclination_deg=110.0), n(3000)),
     }
     per_step = {k: [] for k in cases}
     for _ in range(args.reps):
@@ -303,6 +310,9 @@ def main(argv: list[str] | None = None) -> dict:
         "steps_per_s_long_path": sps("long"),
         # per-step time long over short = short's steps/s over long's
         "step_cost_ratio_long_path": ratio("sawtooth", "long"),
+        "steps_per_s_cylinder": sps("cylinder"),
+        "steps_per_s_cylinder_flat": sps("cylinder_flat"),
+        "step_cost_ratio_cylinder": ratio("cylinder_flat", "cylinder"),
     }
     for stepper in cases.values():
         stepper.env.close()
@@ -355,6 +365,9 @@ def print_table(res: dict) -> None:
         ("ratio_pulse_vs_cartpole", "{:.3f}", None),
         ("steps_per_s_long_path", "{:,.0f}", None),
         ("step_cost_ratio_long_path", "{:.3f}", "step_cost_ratio_long_path"),
+        ("steps_per_s_cylinder", "{:,.0f}", None),
+        ("steps_per_s_cylinder_flat", "{:,.0f}", None),
+        ("step_cost_ratio_cylinder", "{:.3f}", "step_cost_ratio_cylinder"),
         ("reset_ms", "{:.2f}", None),
         ("reset_ms_long_path", "{:.2f}", None),
         ("reset_ms_replan", "{:.2f}", None),

@@ -76,12 +76,16 @@ class CylinderSurface:
         check_choice("cylinder_side", self.side, tuple(SIDES))
         check_range("area_angle", self.area_angle, 0.0, math.pi + 1e-12)
         object.__setattr__(self, "center", (float(self.center[0]), float(self.center[1])))
+        # constants of gravity_at, which World calls every physics step
+        object.__setattr__(self, "_kappa", curvature(self.radius, self.side))  # [1/m]
+        object.__setattr__(self, "_alpha_c", self.alpha_center)  # [rad]
+        object.__setattr__(self, "_y_c", self.center[1])  # [m]
 
     # ------------------------------------------------------------------ geometry
     @property
     def kappa(self) -> float:
         """Signed curvature [1/m]: ``+1/R`` outside, ``-1/R`` inside."""
-        return curvature(self.radius, self.side)
+        return self._kappa
 
     @property
     def varies(self) -> bool:
@@ -106,7 +110,7 @@ class CylinderSurface:
         negative, down-slope then being +y."""
         if not self.varies:
             return math.pi / 2
-        return self.alpha_center - self.kappa * (y - self.center[1])
+        return self._alpha_c - self._kappa * (y - self._y_c)
 
     def inclination_at(self, x: float, y: float) -> float:
         """The local inclination ``alpha`` in [0, pi] [rad] at ``(x, y)`` [m]."""
@@ -115,9 +119,14 @@ class CylinderSurface:
     def gravity_at(self, x: float, y: float) -> tuple[float, float, float]:
         """Gravity at ``(x, y)`` [m]: in-plane ``(g_x, g_y)`` and normal ``g_n`` [m/s^2]
         (``g_n > 0`` presses the robot on)."""
-        beta = self.normal_angle(x, y)
+        # = normal_angle and _snap, inlined (this runs every physics step)
+        beta = self._alpha_c - self._kappa * (y - self._y_c) if self.axis == "horizontal" \
+            else 0.5 * math.pi
+        s = _sin(beta)
+        c = _cos(beta)
         g = self.g
-        return (0.0, -g * _snap(_sin(beta)), g * _snap(_cos(beta)))
+        return (0.0, -g * (0.0 if -TRIG_ZERO < s < TRIG_ZERO else s),
+                g * (0.0 if -TRIG_ZERO < c < TRIG_ZERO else c))
 
     # ------------------------------------------------------------------ the flat-panel interface
     # (what World and the tethers read of a Surface: here the values at the scan area's centre)

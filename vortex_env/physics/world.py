@@ -26,6 +26,9 @@ from vortex_env.physics.robot import Robot, cp
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether
 
+_get_position = cp.cpBodyGetPosition
+_set_gravity = cp.cpSpaceSetGravity
+
 #: pymunk's collision slop [m]; its default (0.1) would be 10 cm in SI units
 COLLISION_SLOP = 1e-4
 #: the fields each obstacle type needs (``angle_deg`` of a rect is optional)
@@ -172,7 +175,7 @@ class World:
         g = self._gravity_at(x, y)
         gx, gy, gn = g
         m = self.cfg.robot.mass
-        cp.cpSpaceSetGravity(self._cspace, (gx, gy))
+        _set_gravity(self._cspace, (gx, gy))
         self._mg = (m * gx, m * gy)
         self._mg_normal = m * gn
         return g
@@ -197,13 +200,16 @@ class World:
         isfinite = math.isfinite
         if self._cold:  # no warm start yet: converge the resting contact forces first
             space.iterations = sim.start_iterations
-        local_gravity = self._gravity_at is not None
+        gravity_at = self._gravity_at
+        m = self.cfg.robot.mass  # [kg]
         for _ in range(self._substeps):
-            if local_gravity:  # the inclination varies: gravity at the robot's centre
-                p = cp.cpBodyGetPosition(cbody)
-                self._local_gravity(p.x, p.y)
-                mgx, mgy = self._mg
-                mg_normal = self._mg_normal
+            if gravity_at is not None:  # the inclination varies: gravity at the robot's centre
+                p = _get_position(cbody)  # (= _local_gravity, inlined)
+                gx, gy, gn = gravity_at(p.x, p.y)
+                _set_gravity(cspace, (gx, gy))
+                mgx = m * gx
+                mgy = m * gy
+                mg_normal = m * gn
             f_va = edf_step(throttle)  # = edf.force
             tether_update(self, dt)
             n = f_va + mg_normal - tether.normal_pull
