@@ -28,5 +28,7 @@ def test_bench_env_quick_writes_the_named_keys(tmp_path):
                             ("ratio_chain_vs_cartpole", "steps_per_s_chain",
                              "cartpole_steps_per_s"),
                             ("async2_speedup", "async2_steps_per_s", "async2_single_steps_per_s"),
-                            ("step_cost_ratio_long_path", "steps_per_s", "steps_per_s_long_path")):
+                            ("step_cost_ratio_long_path", "steps_per_s", "steps_per_s_long_path"),
+                            ("step_cost_ratio_cylinder", "steps_per_s_cylinder_flat",
+                             "steps_per_s_cylinder")):
         assert 0.5 < d[ratio] / (d[num] / d[den]) < 2.0, ratio

@@ -61,7 +61,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     flat panel of inclination ``alpha`` (0 deg floor, 90 deg wall, 180 deg ceiling); pymunk
     simulates it at ``physics_dt`` inside each control period ``T_s`` = 0.02 s. The reference point
     p_ref runs along the planned trajectory (``paths``); the task is to stay on it, aligned, and
-    attached.
+    attached. With ``surface="cylinder"`` the panel is a cylinder's unrolled surface (a fuselage,
+    a pipe, a tank): the local inclination varies with the position (``physics/cylinder.py``,
+    ``physics/curved.py``; ``inclination_deg`` is then unused).
 
     ## Action Space
 
