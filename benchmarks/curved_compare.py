@@ -18,7 +18,6 @@ table (mean over seeds; success as completed/episodes) and writes the records to
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time

@@ -23,6 +23,10 @@ circumferential angle ``theta_c`` from the cylinder's top (12 o'clock): outside
 *Vertical axis* (a tank): x along the circumference, y up the axis: a vertical wall everywhere
 (``alpha = 90 deg``), constant gravity; only the warp and the skirt gap differ from a flat wall.
 
+**Observation**: the down-slope direction it gives (entries 21-22) is -y scaled by the IMU's
+sin(alpha): true on the scan area's side of the crown (or of a pipe's top), which the presets
+never cross; beyond it the true down-slope is +y.
+
 **Tether** (stated approximation): the lumped model stays in the unrolled plane with the
 gravity split of the scan area's centre (``g_inplane``, ``g_normal`` below): the cable's weight,
 drag and ceiling sag are those of a flat panel inclined as the area's centre; the chain model's
