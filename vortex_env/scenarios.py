@@ -19,12 +19,6 @@ from vortex_env.config import check_choice, check_range, from_dict, load_file, u
 from vortex_env.physics.tether import TETHER_KINDS  # the tether models (one list of them)
 
 PATH_KINDS = ("sawtooth", "pulse")
-SURFACE_KINDS = ("flat", "cylinder")
-CYLINDER_AXES = ("horizontal", "vertical")  # = physics.cylinder.AXES
-CYLINDER_SIDES = ("outside", "inside")  # = physics.curved.SIDES
-#: the range of a cylinder's radius [m]: from the model's smallest (``cylinder.MIN_RADIUS``: the
-#: robot's body would touch a tighter concave surface) to one that is a flat panel in effect
-RADIUS_RANGE = (0.25, 1e6)
 ADHESION_MODES = ("auto", "agent")
 REFERENCE_MODES = ("time", "progress")
 
@@ -33,6 +27,14 @@ REFERENCE_MODES = ("time", "progress")
 #: line count or the trajectory's point count runs into the millions
 MIN_ZETA = 0.005
 MIN_SPEED = 0.001
+
+#: the surfaces, a cylinder's axis directions and sides, and its radius range [m]: from the
+#: model's smallest (``cylinder.MIN_RADIUS``: the robot's body would touch a tighter concave
+#: surface) to one that is a flat panel in effect
+SURFACE_KINDS = ("flat", "cylinder")
+CYLINDER_AXES = ("horizontal", "vertical")  # = physics.cylinder.AXES
+CYLINDER_SIDES = ("outside", "inside")  # = physics.curved.SIDES
+RADIUS_RANGE = (0.25, 1e6)
 
 @dataclass(frozen=True)
 class ScenarioConfig:
@@ -57,7 +59,6 @@ class ScenarioConfig:
     randomize: bool = False  # domain randomisation of physical parameters at each reset
     noise: bool = True  # sensor noise on
     obstacles: tuple[Mapping[str, Any], ...] = ()  # obstacle dicts, surface coordinates [m]
-    time_limit_factor: float = 1.5  # episode time limit / trajectory duration [-]
     # curved surfaces (vortex_env/physics/cylinder.py): "flat" (the panel above) or "cylinder";
     # on a cylinder the robot drives in the unrolled surface and inclination_deg is not used:
     # the local inclination follows from area_angle_deg and the position
@@ -69,6 +70,7 @@ class ScenarioConfig:
     # circumferential angle of the scan area's centre from the cylinder's top (12 o'clock) [deg],
     # horizontal axis only: outside 0 crown, 90 side, 180 belly; inside 180 - the inclination
     area_angle_deg: float = 90.0
+    time_limit_factor: float = 1.5  # episode time limit / trajectory duration [-]
 
     def __post_init__(self) -> None:
         check_choice("path", self.path, PATH_KINDS)
@@ -102,12 +104,12 @@ class ScenarioConfig:
         for ob in self.obstacles:
             if not isinstance(ob, Mapping):
                 raise ValueError(f"obstacles entry {ob!r} must be a dict")
-        check_range("time_limit_factor", self.time_limit_factor, 1.0, 100.0)
         check_choice("surface", self.surface, SURFACE_KINDS)
         check_range("radius", self.radius, *RADIUS_RANGE)
         check_choice("cylinder_axis", self.cylinder_axis, CYLINDER_AXES)
         check_choice("cylinder_side", self.cylinder_side, CYLINDER_SIDES)
         check_range("area_angle_deg", self.area_angle_deg, 0.0, 180.0)
+        check_range("time_limit_factor", self.time_limit_factor, 1.0, 100.0)
 
     @property
     def alpha(self) -> float:

@@ -228,10 +228,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         throttle0 = self.world.edf.throttle_for(self._f_ref0)
         self.world.reset((x0, y0), yaw0, throttle0)
         self.sensors = Sensors(cfg.sensors, cfg.robot, rng, enabled=sc.noise)
-        self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
         self.adhesion = AdhesionController(nominal.adhesion_control, nominal.edf,
                                            cfg.sim.control_dt)
         self.adhesion.reset(self._f_ref0, throttle0)
+        self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
         self.throttle = throttle0
         self.task.reset()
         self.yaw0 = yaw0

@@ -9,6 +9,13 @@ adds and removes, keeping removed shapes alive for one step, post-step callbacks
 mass check, the lock for Python collision callbacks) is only needed while such work is pending:
 ``Space.step`` is used for the first step after a change, whenever any is queued, and always
 once a collision handler is registered.
+
+On a ``CylinderSurface`` (``cylinder.py``) three things differ from a flat panel: where the
+inclination varies (a horizontal axis) the in-plane and normal gravity are those at the robot's
+centre, re-evaluated every physics step (the space's gravity too, so the wheels and chain links
+feel it); the EDF's force is the flat panel's times ``curved.adhesion_factor`` (the skirt's
+larger gap); and the wheel loads include the rigid chassis' warp (``curved.ChassisWarp`` as
+``Robot.load_model``).
 """
 
 from __future__ import annotations
@@ -19,9 +26,8 @@ from collections.abc import Sequence
 import pymunk
 from pymunk.autogeometry import convex_decomposition
 
-from vortex_env.config import PhysicsConfig, replace
+from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
-from vortex_env.physics.curved import ChassisWarp, adhesion_factor
 from vortex_env.physics.robot import Robot, cp
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether
@@ -91,15 +97,7 @@ def _needs_wrapper(space: pymunk.Space) -> bool:
 
 
 class World:
-    """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period.
-
-    On a ``CylinderSurface`` (``cylinder.py``) three things differ from a flat panel: where the
-    inclination varies (a horizontal axis) the in-plane and normal gravity are those at the
-    robot's centre, re-evaluated every physics step (the space's gravity too, so the wheels and
-    chain links feel it); the EDF's force is the flat panel's times ``curved.adhesion_factor``
-    (the skirt's larger gap); and the wheel loads include the rigid chassis' warp
-    (``curved.ChassisWarp`` as ``Robot.load_model``).
-    """
+    """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period."""
 
     def __init__(self, cfg: PhysicsConfig, surface: Surface, *, obstacles: Sequence[dict] = (),
                  tether: object | None = None) -> None:
@@ -110,18 +108,12 @@ class World:
         self.space.collision_slop = COLLISION_SLOP
         self.space.gravity = surface.gravity_vector
         self.robot = Robot(self.space, cfg.robot, cfg.sim)
-        edf_cfg = cfg.edf
-        kappa = getattr(surface, "kappa", 0.0)  # a curved surface's signed curvature [1/m]
-        if kappa:
-            curv = cfg.curvature
-            edf_cfg = replace(edf_cfg, f_max=edf_cfg.f_max * adhesion_factor(
-                surface.radius, curv.skirt_half_width, curv.skirt_gap))
-            self.robot.load_model = ChassisWarp(kappa, surface.axis_angle, cfg.robot.wheel_a,
-                                                cfg.robot.wheel_b, curv.wheel_stiffness)
-        self.edf = EDF(edf_cfg, cfg.sim.physics_dt)
+        self.edf = EDF(cfg.edf, cfg.sim.physics_dt)
         self.obstacle_shapes = obstacle_shapes(self.space.static_body, obstacles)
         if self.obstacle_shapes:
             self.space.add(*self.obstacle_shapes)
+        if getattr(surface, "kappa", 0.0):  # a cylinder: its skirt loss and chassis warp
+            self._curve(cfg, surface)
         self.tether = tether if tether is not None else NoTether()
         self._substeps = cfg.sim.substeps
         self._cspace = self.space._space
@@ -152,21 +144,34 @@ class World:
     def reset(self, position: tuple[float, float], yaw: float, throttle: float) -> None:
         """Robot at rest at ``position`` [m], ``yaw`` [rad]; EDF steady at ``throttle`` [0-1]."""
         self.robot.reset(position, yaw)
+        # gravity where the robot is (set before the tether's reset: the chain's links feel it)
+        if self._gravity_at is not None:
+            gx, gy, g_normal = self._local_gravity(*position)
+        else:
+            (gx, gy), g_normal = self.surface.gravity_vector, self.surface.g_normal
         self.edf.reset(throttle)
         self._cold = True  # the next control step runs at sim.start_iterations
         self.time = 0.0
         self.fault = None
         self.throttle_energy = 0.0
-        if self._gravity_at is not None:  # before the tether's reset: the chain's links feel it
-            gx, gy, g_normal = self._local_gravity(*position)
-        else:
-            (gx, gy), g_normal = self.surface.gravity_vector, self.surface.g_normal
         self.tether.reset(self)
         # wheel loads and friction limits of the resting robot, so readings at reset are real
         m = self.cfg.robot.mass
         px, py = self.tether.pull
         n = self.edf.force + m * g_normal - self.tether.normal_pull
         self.robot.pre_step(n, (m * gx + px, m * gy + py))
+
+    def _curve(self, cfg: PhysicsConfig, surface) -> None:
+        """A cylinder's changes to the flat panel's world (module docstring): the EDF rebuilt
+        with its force times the skirt factor, and the chassis warp as the robot's load model."""
+        from vortex_env.config import replace
+        from vortex_env.physics.curved import ChassisWarp, adhesion_factor
+
+        curv = cfg.curvature
+        factor = adhesion_factor(surface.radius, curv.skirt_half_width, curv.skirt_gap)  # [-]
+        self.edf = EDF(replace(cfg.edf, f_max=cfg.edf.f_max * factor), cfg.sim.physics_dt)
+        self.robot.load_model = ChassisWarp(surface.kappa, surface.axis_angle, cfg.robot.wheel_a,
+                                            cfg.robot.wheel_b, curv.wheel_stiffness)
 
     def _local_gravity(self, x: float, y: float) -> tuple[float, float, float]:
         """Gravity at the robot's centre ``(x, y)`` [m] on a surface whose inclination varies:
