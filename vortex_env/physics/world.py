@@ -161,30 +161,6 @@ class World:
         n = self.edf.force + m * g_normal - self.tether.normal_pull
         self.robot.pre_step(n, (m * gx + px, m * gy + py))
 
-    def _curve(self, cfg: PhysicsConfig, surface) -> None:
-        """A cylinder's changes to the flat panel's world (module docstring): the EDF rebuilt
-        with its force times the skirt factor, and the chassis warp as the robot's load model."""
-        from vortex_env.config import replace
-        from vortex_env.physics.curved import ChassisWarp, adhesion_factor
-
-        curv = cfg.curvature
-        factor = adhesion_factor(surface.radius, curv.skirt_half_width, curv.skirt_gap)  # [-]
-        self.edf = EDF(replace(cfg.edf, f_max=cfg.edf.f_max * factor), cfg.sim.physics_dt)
-        self.robot.load_model = ChassisWarp(surface.kappa, surface.axis_angle, cfg.robot.wheel_a,
-                                            cfg.robot.wheel_b, curv.wheel_stiffness)
-
-    def _local_gravity(self, x: float, y: float) -> tuple[float, float, float]:
-        """Gravity at the robot's centre ``(x, y)`` [m] on a surface whose inclination varies:
-        sets the space's in-plane gravity and the weights ``step`` uses [N]; returns
-        ``(g_x, g_y, g_n)`` [m/s^2]."""
-        g = self._gravity_at(x, y)
-        gx, gy, gn = g
-        m = self.cfg.robot.mass
-        _set_gravity(self._cspace, (gx, gy))
-        self._mg = (m * gx, m * gy)
-        self._mg_normal = m * gn
-        return g
-
     def step(self, left: float, right: float, throttle: float) -> None:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
         robot, edf, tether = self.robot, self.edf, self.tether
@@ -262,3 +238,28 @@ class World:
     def detached(self) -> bool:
         """True when the normal force is not positive."""
         return self.robot.normal_force <= 0.0
+
+    # ------------------------------------------------------------------ curved surfaces
+    def _curve(self, cfg: PhysicsConfig, surface) -> None:
+        """A cylinder's changes to the flat panel's world (module docstring): the EDF rebuilt
+        with its force times the skirt factor, and the chassis warp as the robot's load model."""
+        from vortex_env.config import replace
+        from vortex_env.physics.curved import ChassisWarp, adhesion_factor
+
+        curv = cfg.curvature
+        factor = adhesion_factor(surface.radius, curv.skirt_half_width, curv.skirt_gap)  # [-]
+        self.edf = EDF(replace(cfg.edf, f_max=cfg.edf.f_max * factor), cfg.sim.physics_dt)
+        self.robot.load_model = ChassisWarp(surface.kappa, surface.axis_angle, cfg.robot.wheel_a,
+                                            cfg.robot.wheel_b, curv.wheel_stiffness)
+
+    def _local_gravity(self, x: float, y: float) -> tuple[float, float, float]:
+        """Gravity at the robot's centre ``(x, y)`` [m] on a surface whose inclination varies:
+        sets the space's in-plane gravity and the weights ``step`` uses [N]; returns
+        ``(g_x, g_y, g_n)`` [m/s^2]."""
+        g = self._gravity_at(x, y)
+        gx, gy, gn = g
+        m = self.cfg.robot.mass
+        _set_gravity(self._cspace, (gx, gy))
+        self._mg = (m * gx, m * gy)
+        self._mg_normal = m * gn
+        return g
