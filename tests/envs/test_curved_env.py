@@ -21,6 +21,10 @@ from vortex_env.scenarios import ScenarioConfig
 
 CURVED = ("fuselage-sawtooth", "fuselage-pulse", "pipe-sawtooth")
 COS_ALPHA = 20  # observation entry: cos(alpha) from the IMU
+#: the ideal robot, where the env has fidelity levels (the fidelity issue's ScenarioConfig field):
+#: the tests below that use it check the curved-surface model itself, by hand values of the
+#: ideal robot (no spin-up hold at the start, no servo mismatch)
+IDEAL = {"fidelity": "ideal"} if "fidelity" in ScenarioConfig.__dataclass_fields__ else {}
 
 
 def test_the_presets_are_registered_and_flat_stays_the_default():
@@ -74,7 +78,7 @@ def test_the_imu_and_f_ref_read_the_local_tilt():
     cos(phi) cos(theta) = cos(alpha) = -sin(22.2857 deg) = -0.37923, and F_ref
     = 1.66 (m g / mu_s sin(alpha) - m g cos(alpha)) = 1.66 (36.1335 * 0.92530 + 21.6801 *
     0.37923) = 1.66 (33.4345 + 8.2217) = 69.149 N."""
-    env = make_env("fuselage-sawtooth", noise=False)
+    env = make_env("fuselage-sawtooth", noise=False, **IDEAL)
     obs, info = env.reset(seed=0)
     alpha = math.radians(110) + 0.075 / 1.88
     assert math.degrees(alpha) == pytest.approx(112.2857, abs=1e-4)
@@ -117,7 +121,7 @@ def test_surface_cylinder_keywords_and_their_errors():
 def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lifts_one():
     """The paper's Section III: along the axis (the sawtooth's lines, no turns) a rigid chassis
     keeps four wheels down; turning in place through 45 deg it does not."""
-    env = make_env("fuselage-sawtooth")
+    env = make_env("fuselage-sawtooth", **IDEAL)
     policy = PIDPolicy(env)
     obs, _ = env.reset(seed=0)
     lifted = []
@@ -126,7 +130,7 @@ def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lif
         lifted.append(info["wheels_lifted"])
         assert not (term or trunc)
     assert max(lifted) == 0
-    env = make_env("fuselage-pulse")
+    env = make_env("fuselage-pulse", **IDEAL)
     policy = PIDPolicy(env)
     obs, _ = env.reset(seed=0)
     lifted = []
