@@ -33,9 +33,9 @@ from vortex_env.envs.layout import plan_layout, warn_if_turns_slide
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
+from vortex_env.envs.surfaces import LocalTiltSensors, make_surface
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
-from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import make_tether
 from vortex_env.physics.world import World
 from vortex_env.scenarios import (
@@ -61,7 +61,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     flat panel of inclination ``alpha`` (0 deg floor, 90 deg wall, 180 deg ceiling); pymunk
     simulates it at ``physics_dt`` inside each control period ``T_s`` = 0.02 s. The reference point
     p_ref runs along the planned trajectory (``paths``); the task is to stay on it, aligned, and
-    attached.
+    attached. With ``surface="cylinder"`` the panel is a cylinder's unrolled surface (a fuselage,
+    a pipe, a tank): the local inclination varies with the position (``physics/cylinder.py``,
+    ``physics/curved.py``; ``inclination_deg`` is then unused).
 
     ## Action Space
 
@@ -218,7 +220,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             y0 += float(rng.uniform(-r.start_position, r.start_position))
             yaw0 += float(rng.uniform(-r.start_yaw, r.start_yaw))
         self.cfg = cfg
-        surface = Surface(sc.alpha, cfg.sim.gravity)
+        surface = make_surface(sc, cfg.sim.gravity)  # the flat panel, or a cylinder
         tether = make_tether(sc.tether, cfg.tether, anchor=self.tether_anchor,
                              length=self.tether_length)
         # a fresh world each episode: no solver warm-start or contact state leaks between episodes
@@ -226,7 +228,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                            panel=self.panel)
         nominal = self.physics_cfg
         self._f_ref0 = reference_force(
-            critical_force(nominal.robot.mass, nominal.robot.mu_static, sc.alpha,
+            critical_force(nominal.robot.mass, nominal.robot.mu_static,
+                           surface.inclination_at(x0, y0),
                            nominal.sim.gravity), sc.k_comp)
         spinup = cfg.edf.spinup_hold
         # at rest, to be spun up while the robot is held; else spun up before the episode
@@ -239,6 +242,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self.adhesion = AdhesionController(nominal.adhesion_control, nominal.edf,
                                            cfg.sim.control_dt)
         self.adhesion.reset(self._f_ref0, throttle0)
+        self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
         self.throttle = throttle0
         self.task.reset()
         self.yaw0 = yaw0

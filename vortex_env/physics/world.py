@@ -9,6 +9,13 @@ adds and removes, keeping removed shapes alive for one step, post-step callbacks
 mass check, the lock for Python collision callbacks) is only needed while such work is pending:
 ``Space.step`` is used for the first step after a change, whenever any is queued, and always
 once a collision handler is registered.
+
+On a ``CylinderSurface`` (``cylinder.py``) three things differ from a flat panel: where the
+inclination varies (a horizontal axis) the in-plane and normal gravity are those at the robot's
+centre, re-evaluated every physics step (the space's gravity too, so the wheels and chain links
+feel it); the EDF's force is the flat panel's times ``curved.adhesion_factor`` (the skirt's
+larger gap); and the wheel loads include the rigid chassis' warp (``curved.ChassisWarp`` as
+``Robot.load_model``).
 """
 
 from __future__ import annotations
@@ -27,6 +34,9 @@ from vortex_env.physics.friction_field import FrictionField
 from vortex_env.physics.robot import Robot, cp
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether
+
+_get_position = cp.cpBodyGetPosition
+_set_gravity = cp.cpSpaceSetGravity
 
 #: pymunk's collision slop [m]; its default (0.1) would be 10 cm in SI units
 COLLISION_SLOP = 1e-4
@@ -128,6 +138,8 @@ class World:
         self.obstacle_shapes = obstacle_shapes(self.space.static_body, obstacles)
         if self.obstacle_shapes:
             self.space.add(*self.obstacle_shapes)
+        if getattr(surface, "kappa", 0.0):  # a cylinder: its skirt loss and chassis warp
+            self._curve(cfg, surface)
         self.tether = tether if tether is not None else NoTether()
         self._substeps = cfg.sim.substeps
         self._cspace = self.space._space
@@ -136,6 +148,8 @@ class World:
         gx, gy = surface.gravity_vector
         self._mg = (m * gx, m * gy)  # in-plane weight [N]
         self._mg_normal = m * surface.g_normal  # weight pressing the robot on [N]
+        # gravity as a function of the position, where it varies (a horizontal cylinder)
+        self._gravity_at = surface.gravity_at if getattr(surface, "varies", False) else None
         # a tether whose pull acts through pymunk joints (the chain) must not be applied again
         self._apply_pull = getattr(self.tether, "applies_force", True)
         self.time = 0.0  # simulated time since reset [s]
@@ -156,6 +170,11 @@ class World:
     def reset(self, position: tuple[float, float], yaw: float, throttle: float) -> None:
         """Robot at rest at ``position`` [m], ``yaw`` [rad]; EDF steady at ``throttle`` [0-1]."""
         self.robot.reset(position, yaw)
+        # gravity where the robot is (set before the tether's reset: the chain's links feel it)
+        if self._gravity_at is not None:
+            gx, gy, g_normal = self._local_gravity(*position)
+        else:
+            (gx, gy), g_normal = self.surface.gravity_vector, self.surface.g_normal
         self.edf.reset(throttle)
         self._cold = True  # the next control step runs at sim.start_iterations
         self.time = 0.0
@@ -166,9 +185,8 @@ class World:
         self._update_friction()
         # wheel loads and friction limits of the resting robot, so readings at reset are real
         m = self.cfg.robot.mass
-        gx, gy = self.surface.gravity_vector
         px, py = self.tether.pull
-        n = self.edf.force + m * self.surface.g_normal - self.tether.normal_pull
+        n = self.edf.force + m * g_normal - self.tether.normal_pull
         self.robot.pre_step(n, (m * gx + px, m * gy + py))
 
     def hold(self, seconds: float) -> None:
@@ -201,10 +219,9 @@ class World:
         edf_cfg = self.cfg.edf
         self.throttle_energy += self._substeps * dt * edf.power(edf_cfg.power_max,
                                                                 edf_cfg.power_exponent)
-        m = self.cfg.robot.mass
-        # what the surface would have to give without the hand [N] (info's normal force)
-        self.robot.normal_force = (edf.force + m * self.surface.g_normal
-                                   - self.tether.normal_pull)
+        # what the surface would have to give without the hand [N] (info's normal force); the
+        # weight pressing on is the local one (a cylinder's at the robot, set at reset)
+        self.robot.normal_force = edf.force + self._mg_normal - self.tether.normal_pull
         self.held_steps -= 1
         self.time += self.cfg.sim.control_dt
 
@@ -235,7 +252,16 @@ class World:
         isfinite = math.isfinite
         if self._cold:  # no warm start yet: converge the resting contact forces first
             space.iterations = sim.start_iterations
+        gravity_at = self._gravity_at
+        m = self.cfg.robot.mass  # [kg]
         for _ in range(self._substeps):
+            if gravity_at is not None:  # the inclination varies: gravity at the robot's centre
+                p = _get_position(cbody)  # (= _local_gravity, inlined)
+                gx, gy, gn = gravity_at(p.x, p.y)
+                _set_gravity(cspace, (gx, gy))
+                mgx = m * gx
+                mgy = m * gy
+                mg_normal = m * gn
             f_va = edf_step(throttle)  # = edf.force
             tether_update(self, dt)
             n = f_va + mg_normal - tether.normal_pull
@@ -285,3 +311,28 @@ class World:
     def detached(self) -> bool:
         """True when the normal force is not positive."""
         return self.robot.normal_force <= 0.0
+
+    # ------------------------------------------------------------------ curved surfaces
+    def _curve(self, cfg: PhysicsConfig, surface) -> None:
+        """A cylinder's changes to the flat panel's world (module docstring): the EDF rebuilt
+        with its force times the skirt factor, and the chassis warp as the robot's load model."""
+        from vortex_env.config import replace
+        from vortex_env.physics.curved import ChassisWarp, adhesion_factor
+
+        curv = cfg.curvature
+        factor = adhesion_factor(surface.radius, curv.skirt_half_width, curv.skirt_gap)  # [-]
+        self.edf = EDF(replace(cfg.edf, f_max=cfg.edf.f_max * factor), cfg.sim.physics_dt)
+        self.robot.load_model = ChassisWarp(surface.kappa, surface.axis_angle, cfg.robot.wheel_a,
+                                            cfg.robot.wheel_b, curv.wheel_stiffness)
+
+    def _local_gravity(self, x: float, y: float) -> tuple[float, float, float]:
+        """Gravity at the robot's centre ``(x, y)`` [m] on a surface whose inclination varies:
+        sets the space's in-plane gravity and the weights ``step`` uses [N]; returns
+        ``(g_x, g_y, g_n)`` [m/s^2]."""
+        g = self._gravity_at(x, y)
+        gx, gy, gn = g
+        m = self.cfg.robot.mass
+        _set_gravity(self._cspace, (gx, gy))
+        self._mg = (m * gx, m * gy)
+        self._mg_normal = m * gn
+        return g
