@@ -2,7 +2,7 @@
 
 The wall gains were found by ``python -m train tune-pid`` on the first (ideal) world; the floor
 gains and the switches below were retuned by hand for the calibrated world (``fidelity``,
-docs/REPRODUCTION.md): with 0.1-0.3 mm motion-capture noise the robot can follow p_ref 4 mm
+docs/REPRODUCTION.md): with 0.1-0.3 mm motion-capture noise the robot can follow p_ref 4.5 mm
 behind (the paper's regime) instead of 2 cm, if its heading follows the path's line of sight
 (``los_distance = 0``: a 5 cm look-ahead on the segment, which is stable where the bearing of a
 point 3 mm away is not) and the lag control brakes a catch-up in time (``lag_lead``).
@@ -19,7 +19,7 @@ TUNED = ControllerConfig(
     lag_lead=0.2,
     floor_gains=LoopGains(
         heading_kp=4.0, heading_ki=0.0, heading_kd=0.05,
-        velocity_kp=2.0, velocity_ki=10.0, lag_set=0.004,
+        velocity_kp=2.0, velocity_ki=10.0, lag_set=0.0045,
         los_distance=0.0, los_lookahead=0.05,
     ),
     wall_gains=LoopGains(

@@ -23,8 +23,8 @@ def _run(scenario, seed, **kw):
 def test_sawtooth_ceiling_meets_the_paper(seed):
     m, trace = _run("paper-sawtooth-ceiling", seed, area_length=0.3)
     assert m["success"]
-    # the paper's tracking error (< 4 mm), two-sided: p_ref is followed lag_set = 4 mm behind,
-    # less the 20 ms latency's 1.2 mm (0.06 m/s), so the error is ~2.8 mm, not ~0
+    # the paper's tracking error (< 4 mm), two-sided: p_ref is followed lag_set = 4.5 mm behind,
+    # less the 20 ms latency's 1.2 mm (0.06 m/s), so the error is ~3.3 mm, not ~0
     assert 1.0 <= m["max_tracking_error_scan_mm"] < 4.0
     assert m["max_cross_track_scan_mm"] < 4.0
     assert m["max_abs_heading_scan_rad"] <= 0.1
@@ -44,8 +44,8 @@ def test_sawtooth_ceiling_meets_the_paper(seed):
 @pytest.mark.parametrize("seed", SEEDS)
 def test_sawtooth_returns_run_backwards_and_tracking_error_is_the_lag(seed):
     """Eq. 5: the returns are driven backwards (no U-turn: the yaw stays near 0). The tracking
-    error on scan is the lag: ``lag_set`` = 4 mm measured on the 20 ms late position, i.e.
-    4 - 1.2 = 2.8 mm true, within the noise."""
+    error on scan is the lag: ``lag_set`` = 4.5 mm measured on the 20 ms late position, i.e.
+    4.5 - 1.2 = 3.3 mm true, within the noise."""
     from baselines.tuned import TUNED
 
     m, trace = _run("paper-sawtooth-ceiling", seed, area_length=0.3)

@@ -30,7 +30,8 @@ def test_ceiling_agent_throttle_zero_detaches_at_the_hand_step(tether, hand_step
     (t = 0.10 s) has 1.66 e^-0.7 m g = 0.824 m g: detached.
     Lumped tether: the 0.3 m ceiling sag of 0.06 kg/m cable pulls 0.177 N off the surface, more
     than step 4's margin 21.83 - 21.68 = 0.148 N: detached one step earlier, at step 4."""
-    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", adhesion="agent", tether=tether)
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", adhesion="agent",
+                   tether=tether)
     env.reset(seed=0)
     mg = 2.21 * 9.81
     pull = 0.3 * 0.06 * 9.81 if tether == "lumped" else 0.0

@@ -136,7 +136,8 @@ def test_losing_grip_on_a_wall_is_lost_path_not_numerical():
 
     # 10 x 0.18 m/s + 2 x sqrt(2 g d) on a 3 m x 4 m panel (d = 5 m): 1.8 + 2 x 9.905 m/s
     assert speed_limit(0.18, -9.81, (0.0, 0.0, 3.0, 4.0)) == pytest.approx(21.61, abs=0.01)
-    env = gym.make("vortex_env:VortexPulse-v0", fidelity="ideal", scenario="wall-pulse", adhesion="agent")
+    env = gym.make("vortex_env:VortexPulse-v0", fidelity="ideal", scenario="wall-pulse",
+                   adhesion="agent")
     env.reset(seed=0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no "numerical" warning: the slide is physics

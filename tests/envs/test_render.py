@@ -117,7 +117,8 @@ def test_human_mode_runs_headless(monkeypatch):
 def test_header_shows_integer_overrides_and_the_last_frame_says_how_it_ended():
     from vortex_env.envs.render.hud import scenario_name
 
-    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", area_yaw_deg=30, render_mode="rgb_array")
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", area_yaw_deg=30,
+                   render_mode="rgb_array")
     assert scenario_name(env.unwrapped) == ("paper-sawtooth-ceiling (area_yaw_deg=30, "
                                             "fidelity=ideal)")
     frames = []

@@ -58,7 +58,8 @@ def test_reward_is_weighted_sum_of_terms():
 
 
 def test_progress_reference_waits_for_the_robot():
-    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", reference="progress", noise=False)
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", reference="progress",
+                   noise=False)
     env.reset(seed=0)
     for _ in range(200):
         env.step(np.zeros(2, dtype=np.float32))

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from vortex_env.config import G, CurvatureConfig, PhysicsConfig
+from vortex_env.config import CurvatureConfig, G, PhysicsConfig
 from vortex_env.physics.curved import (
     ChassisWarp,
     adhesion_factor,

@@ -13,14 +13,13 @@ import numpy as np
 import pytest
 
 from vortex_env.config import (
-    G,
     ContactConfig,
     EDFConfig,
+    G,
     PhysicsConfig,
     RobotConfig,
     SensorConfig,
     ServoConfig,
-    SimConfig,
     replace,
 )
 from vortex_env.physics.adhesion import EDF, sliding_margin

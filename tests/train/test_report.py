@@ -34,7 +34,8 @@ def test_scenarios_without_paper_figures_have_no_table():
 
 
 def test_a_new_failure_reads_NO_and_a_documented_one_NO_known():
-    fast = _record(max_tracking_error_scan_mm=3.0, mean_speed_scan_mps=0.07)  # 0.06 +- 0.005 missed: not a known deviation
+    # 0.06 +- 0.005 missed: not a known deviation
+    fast = _record(max_tracking_error_scan_mm=3.0, mean_speed_scan_mps=0.07)
     table, ok = paper_table("paper-pulse-floor", [fast])
     assert not ok and _row(table, "mean speed on scan").endswith("| NO |")
 

@@ -19,7 +19,8 @@ towards its top, ``alpha -> 180 deg``). Gravity's in-plane part is ``(0, -g sin 
 -y while ``0 < beta < pi``; past the crown it points along +y, as it must) and its normal part
 ``g cos beta``, as a flat panel's of inclination ``beta``. The area's place is its
 circumferential angle ``theta_c`` from the cylinder's top (12 o'clock): outside
-``alpha_c = theta_c`` (90 deg: the side, 180 deg: the belly), inside ``alpha_c = 180 deg - theta_c``.
+``alpha_c = theta_c`` (90 deg: the side, 180 deg: the belly), inside
+``alpha_c = 180 deg - theta_c``.
 *Vertical axis* (a tank): x along the circumference, y up the axis: a vertical wall everywhere
 (``alpha = 90 deg``), constant gravity; only the warp and the skirt gap differ from a flat wall.
 
@@ -98,7 +99,8 @@ class CylinderSurface:
 
     @property
     def axis_angle(self) -> float:
-        """Direction of the axis in the unrolled plane [rad]: 0 (x) horizontal, pi/2 (y) vertical."""
+        """Direction of the axis in the unrolled plane [rad]: 0 (x) horizontal, pi/2 (y)
+        vertical."""
         return 0.0 if self.axis == "horizontal" else math.pi / 2
 
     @property

@@ -23,10 +23,9 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
 import pymunk
 from pymunk.autogeometry import convex_decomposition
-
-import numpy as np
 
 from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
