@@ -13,8 +13,14 @@ group's grid with the other group at its values so far):
   vibration in the IMU: F_ref is computed from the measured tilt, and the paper names
   "measurement noise and induced vibrations" as the cause of its deviations) set the first
   throttle peak and the e_F band;
-* *motion*: ``sensors.position_sigma`` and ``sensors.mocap_latency`` set the tracking and heading
-  errors.
+* *motion*: ``sensors.position_sigma`` sets the heading error on the scan segments (the bearing
+  of p_ref a few mm ahead moves with every tenth of a millimetre of position error).
+
+The paper's tracking error is not a fit target: the distance to p_ref is what the controller's
+``lag_set`` keeps, less the latency's lag (``lag_set - v * mocap_latency``), so fitting the
+latency to it would only fit the controller's choice. The latency keeps its assumed 20 ms (a
+camera system's ~10 ms and a radio link's), and the tracking error is a check: printed, judged
+by ``evaluate``'s paper table (< 4 mm).
 
 The paper gives bounds ("under 4 mm", "does not exceed 0.1 rad", "approximately +-1 N") and two
 values (the 70 % first peak, the 64 % throttle); :data:`TARGETS` turns each into the value fitted
@@ -38,27 +44,29 @@ SCENARIO = "paper-sawtooth-ceiling"
 
 #: Fig. 7's figures as fit targets: metric -> (value fitted to, scale of a unit miss, the paper)
 TARGETS: dict[str, tuple[float, float, str]] = {
-    "max_tracking_error_scan_mm": (3.0, 1.0, "tracking error stays under 4 mm"),
     "max_abs_heading_scan_rad": (0.08, 0.02, "heading within +-0.1 rad on the scan segments"),
     "p95_abs_force_error_N": (0.8, 0.2, "e_F at approximately +-1 N"),
     "first_peak_throttle": (0.70, 0.01, "an overshoot at around 70 % at the beginning"),
 }
+#: metrics printed beside the fit, not scored
+CHECKS = ("max_tracking_error_scan_mm", "max_cross_track_scan_mm", "mean_adhesion_ref_N",
+          "mean_throttle")
 #: the metrics each group is scored on
 GROUP_METRICS = {
     "force": ("p95_abs_force_error_N", "first_peak_throttle"),
-    "motion": ("max_tracking_error_scan_mm", "max_abs_heading_scan_rad"),
+    "motion": ("max_abs_heading_scan_rad",),
 }
 #: the grids: group -> {parameter "section.field": values}
 GRIDS: dict[str, dict[str, tuple[float, ...]]] = {
     "force": {"edf.tau": (0.10, 0.125, 0.15, 0.175, 0.20),
               "sensors.imu_vibration": (0.0, 0.005, 0.01, 0.015, 0.02)},
-    "motion": {"sensors.position_sigma": (0.0001, 0.0002, 0.0003, 0.0004, 0.0005),
-               "sensors.mocap_latency": (0.0, 0.01, 0.02, 0.04)},
+    "motion": {"sensors.position_sigma": (0.0001, 0.00015, 0.0002, 0.00025, 0.0003, 0.0004,
+                                          0.0005)},
 }
 #: the small grids of ``--quick`` (a smoke run of the method, not a fit)
 QUICK_GRIDS: dict[str, dict[str, tuple[float, ...]]] = {
     "force": {"edf.tau": (0.10, 0.20), "sensors.imu_vibration": (0.01,)},
-    "motion": {"sensors.position_sigma": (0.0001, 0.0003), "sensors.mocap_latency": (0.02,)},
+    "motion": {"sensors.position_sigma": (0.0001, 0.0003)},
 }
 
 
@@ -96,7 +104,7 @@ def fig7_metrics(physics: PhysicsConfig, seeds: int) -> dict[str, float]:
     policy = PIDPolicy(env)
     runs = [rollout(env, policy, seed)[0] for seed in range(seeds)]
     env.close()
-    keys = (*TARGETS, "max_cross_track_scan_mm", "mean_adhesion_ref_N", "mean_throttle")
+    keys = (*TARGETS, *CHECKS)
     out = {k: float(np.mean([r[k] for r in runs])) for k in keys}
     out["completed"] = float(np.mean([r["success"] for r in runs]))
     return out
@@ -141,7 +149,7 @@ def calibrate(args: CalibrateArgs) -> dict[str, Any]:
     print("\nFig. 7 with them (mean over seeds) against the paper:")
     for k, (target, _, paper) in TARGETS.items():
         print(f"  {k}: {final[k]:.3f} (fitted to {target:g}; paper: {paper})")
-    for k in ("max_cross_track_scan_mm", "mean_adhesion_ref_N", "mean_throttle", "completed"):
+    for k in (*CHECKS, "completed"):
         print(f"  {k}: {final[k]:.3f}")
     result = {"scenario": SCENARIO, "seeds": args.seeds, "targets": TARGETS,
               "identified": chosen, "fig7": final, "grid": log}

@@ -151,7 +151,7 @@ def test_load_cells_and_g2_against_hand_numbers():
 
 
 def test_sensor_noise_sizes_are_the_spec_values():
-    """The calibrated position noise sigma = 0.2 mm (identified on Fig. 7) and the load cells'
+    """The calibrated position noise sigma = 0.3 mm (identified on Fig. 7) and the load cells'
     white noise sigma = 0.4 N (SPEC §1); at zero throttle the EDF's vibration is 0."""
     from vortex_env.config import SensorConfig
     from vortex_env.physics.sensors import Sensors
@@ -168,13 +168,13 @@ def test_sensor_noise_sizes_are_the_spec_values():
     # the standard deviation of n normal draws has a relative standard error 1/sqrt(2n) = 1.1 %
     # at n = 4000: rel 0.1 is ~9 standard errors, and still tells 0.5 mm from 0.4 or 0.6 mm
     for s in (xs, ys):
-        assert np.std(s) == pytest.approx(0.0002, rel=0.1)  # 0.2 mm (identified)
+        assert np.std(s) == pytest.approx(0.0003, rel=0.1)  # 0.3 mm (identified)
     assert np.std(f_s) == pytest.approx(0.4, rel=0.1)  # 0.4 N (SPEC §1)
     # G2 adds only IMU-angle noise: m' g (1 - cos n) ~ 3.9 N * (2 mrad)^2 / 2 ~ 1e-5 N
     assert np.std(g2) == pytest.approx(0.4, rel=0.1)
     # zero-mean noise: means within 4 standard errors (sigma / sqrt(n)) of the true values;
     # on the ceiling the load cells read F_VA - m' g = 36 - 3.924 = 32.076 N
-    assert abs(xs.mean() - x0) < 4 * 0.0002 / math.sqrt(n)
-    assert abs(ys.mean() - y0) < 4 * 0.0002 / math.sqrt(n)
+    assert abs(xs.mean() - x0) < 4 * 0.0003 / math.sqrt(n)
+    assert abs(ys.mean() - y0) < 4 * 0.0003 / math.sqrt(n)
     assert abs(f_s.mean() - 32.076) < 4 * 0.4 / math.sqrt(n)
     assert abs(g2.mean() - f_va) < 4 * 0.4 / math.sqrt(n)

@@ -21,14 +21,14 @@ class SensorConfig:
     field) switches every random error off; the latency stays.
     """
 
-    position_sigma: float = 0.0002  # motion-capture position noise, per axis [m] (identified
-    # on Fig. 7's tracking and heading errors; optical systems: 0.05-0.5 mm)
+    position_sigma: float = 0.0003  # motion-capture position noise, per axis [m] (identified
+    # on Fig. 7's heading error; optical systems: 0.05-0.5 mm)
     yaw_sigma: float = 0.001  # motion-capture yaw noise [rad] (assumed: 0.1 mm on markers
     # 0.15 m apart gives sqrt(2) 0.1 / 150 ~ 1 mrad)
     # from the robot's pose to the controller's reading (camera exposure, processing and the
     # radio link); fractional control periods are interpolated linearly
-    mocap_latency: float = 0.02  # motion-capture latency [s] (identified on Fig. 7; camera
-    # systems 5-20 ms, plus the radio link)
+    mocap_latency: float = 0.02  # motion-capture latency [s] (assumed: a camera system's
+    # ~10 ms and the radio link's; not identifiable from the paper: train/calibrate.py)
     gyro_sigma: float = 0.005  # yaw-rate gyro noise [rad/s] (assumed)
     imu_sigma: float = 0.002  # IMU roll/pitch noise [rad] (assumed)
     load_cell_sigma: float = 0.4  # load-cell force noise [N] (assumed, Fig. 7's +-1 N band)

@@ -49,6 +49,8 @@ class FrictionField:
         table = np.maximum(MIN_SCALE, 1.0 + variation * self.unit_field(gx, gy))
         self._table = table.ravel().tolist()  # row-major: index ix * ny + iy
         self._inv = 1.0 / self.cell
+        #: what ``at`` reads, for callers that inline it: (1 / cell, x0, y0, nx, ny, table)
+        self.lookup = (self._inv, self.x0, self.y0, self.nx, self.ny, self._table)
 
     def unit_field(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """``f(x, y)``, the unit-variance field (exact, not tabulated) at points [m]."""

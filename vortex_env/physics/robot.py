@@ -266,13 +266,19 @@ class Robot:
         t0, t1, t2, t3 = self.targets
         cjoints = self._cjoints
         if self._torque_limited:
-            # the torque-speed line, with last step's friction impulse as the wheel's load
-            v0, droop = self._no_load_speed, self._droop
-            lims = [v0 - droop * _get_impulse(j) for j in cjoints]
-            t0 = _limit(t0, lims[0])
-            t1 = _limit(t1, lims[1])
-            t2 = _limit(t2, lims[2])
-            t3 = _limit(t3, lims[3])
+            # the torque-speed line, with last step's friction impulse as the wheel's load;
+            # the impulse is at most max_force dt, so a target below that bound's limit needs
+            # no impulse read (the common case off a wall)
+            v0, droop, dt = self._no_load_speed, self._droop, self.dt
+            mf = self._max_force
+            if not -v0 + droop * mf[0] * dt < t0 < v0 - droop * mf[0] * dt:
+                t0 = _limit(t0, v0 - droop * _get_impulse(cjoints[0]))
+            if not -v0 + droop * mf[1] * dt < t1 < v0 - droop * mf[1] * dt:
+                t1 = _limit(t1, v0 - droop * _get_impulse(cjoints[1]))
+            if not -v0 + droop * mf[2] * dt < t2 < v0 - droop * mf[2] * dt:
+                t2 = _limit(t2, v0 - droop * _get_impulse(cjoints[2]))
+            if not -v0 + droop * mf[3] * dt < t3 < v0 - droop * mf[3] * dt:
+                t3 = _limit(t3, v0 - droop * _get_impulse(cjoints[3]))
         v0 = v[0] + (t0 - v[0]) * alpha
         v1 = v[1] + (t1 - v[1]) * alpha
         v2 = v[2] + (t2 - v[2]) * alpha

@@ -1,8 +1,8 @@
 """The robot's sensors (SPEC §1): motion capture, gyro, IMU, load cells with G2, tether load cell.
 
 All noise is drawn from one ``numpy.random.Generator`` (the env's), so a seed fixes every reading
-of an episode: per reading one vector of 7 white-noise draws, then (with vibration) one of 4
-vibration draws; the tether's bias at construction and its noise per ``tether_reading``.
+of an episode: per reading one vector of 7 white-noise draws (11 with vibration: 4 more for
+it); the tether's bias at construction and its noise in batches of ``TETHER_BATCH`` pairs.
 
 The motion capture reads the pose ``mocap_latency`` late: the true poses of the last control
 periods are kept and the delayed one interpolated linearly between them (a delay of 1.5 control
@@ -37,6 +37,8 @@ class Reading:
     cos_theta: float  # cos(theta) of the measured pitch [-]
 
 
+#: pairs of tether-noise draws taken from the generator at a time [-]
+TETHER_BATCH = 256
 #: one sensor vector's noise-free draw
 _NO_NOISE = (0.0,) * 7
 _TWO_PI = 2 * math.pi
@@ -53,7 +55,8 @@ class Sensors:
         self.sigma = np.array([s.position_sigma, s.position_sigma, s.yaw_sigma, s.gyro_sigma,
                                s.imu_sigma, s.imu_sigma, s.load_cell_sigma])
         self._sigma = self.sigma.tolist()
-        self._draw = np.empty(7)  # buffer of the standard-normal draws
+        # buffer of the standard-normal draws: 7 white, then 4 vibration ones (one call)
+        self._draw = np.empty(11 if enabled and cfg.vibrates else 7)
         self.enabled = enabled
         # per-call constants, recomputed when the inclination [rad] or gravity [m/s^2] changes
         self._alpha = self._g = math.nan
@@ -72,12 +75,12 @@ class Sensors:
         self._vib_sigma = (cfg.imu_vibration, cfg.imu_vibration, cfg.gyro_vibration,
                            cfg.load_cell_vibration)
         self._vib = [0.0, 0.0, 0.0, 0.0]
-        self._vib_draw = np.empty(4)
         if self._vibrates:  # start in the stationary distribution
             self._vib = rng.standard_normal(4).tolist()
         # the tether's load cell: a bias per body axis for the episode, then white noise
         self._tether_sigma = cfg.tether_sigma if enabled else 0.0
         self.tether_bias = (0.0, 0.0)  # [N], body x, y
+        self._tether_draws: list[float] = []  # standard-normal draws not yet used, last first
         if enabled and cfg.tether_bias > 0.0:
             bx, by = rng.uniform(-cfg.tether_bias, cfg.tether_bias, 2).tolist()
             self.tether_bias = (bx, by)
@@ -110,8 +113,10 @@ class Sensors:
         bx, by = self.tether_bias
         sigma = self._tether_sigma
         if sigma:
-            nx, ny = self.rng.standard_normal(2).tolist()
-            bx, by = bx + sigma * nx, by + sigma * ny
+            draws = self._tether_draws
+            if not draws:  # drawn TETHER_BATCH pairs at a time: one generator call
+                draws.extend(reversed(self.rng.standard_normal(2 * TETHER_BATCH).tolist()))
+            bx, by = bx + sigma * draws.pop(), by + sigma * draws.pop()
         if not (bx or by):
             return pull_x, pull_y
         c, s = math.cos(yaw), math.sin(yaw)
@@ -140,10 +145,12 @@ class Sensors:
         if self.enabled:
             # = (standard_normal(7) * sigma).tolist(), the multiplication in Python floats
             # (drawn into a buffer: the same draws as standard_normal(7), without an allocation)
+            # (with vibration 11 draws: map stops at sigma's 7, draw[7:] are the vibration's)
             draw = self.rng.standard_normal(out=self._draw).tolist()
             n0, n1, n2, n3, n4, n5, n6 = map(float.__mul__, draw, self._sigma)
         else:
             n0, n1, n2, n3, n4, n5, n6 = _NO_NOISE
+            draw = None
         if alpha != self._alpha or g != self._g:
             self._alpha, self._g = alpha, g
             self._neg_sin_alpha = -math.sin(alpha)
@@ -161,9 +168,10 @@ class Sensors:
             kick = self._vib_kick
             rho = self._vib_rho
             vib = self._vib
-            draw = self.rng.standard_normal(out=self._vib_draw).tolist()
-            for i in range(4):
-                vib[i] = rho * vib[i] + kick * draw[i]
+            vib[0] = rho * vib[0] + kick * draw[7]
+            vib[1] = rho * vib[1] + kick * draw[8]
+            vib[2] = rho * vib[2] + kick * draw[9]
+            vib[3] = rho * vib[3] + kick * draw[10]
             s4, s5, s3, s6 = self._vib_sigma
             n3 += throttle * s3 * vib[2]
             v4, v5, v6 = throttle * s4 * vib[0], throttle * s5 * vib[1], throttle * s6 * vib[3]

@@ -37,6 +37,8 @@ from vortex_env.physics.tether import NoTether
 _get_position = cp.cpBodyGetPosition
 _set_gravity = cp.cpSpaceSetGravity
 
+#: standard-normal draws of the thrust ripple taken from the generator at a time [-]
+RIPPLE_BATCH = 256
 #: pymunk's collision slop [m]; its default (0.1) would be 10 cm in SI units
 COLLISION_SLOP = 1e-4
 #: the fields each obstacle type needs (``angle_deg`` of a rect is optional)
@@ -133,6 +135,8 @@ class World:
         rho = math.exp(-cfg.sim.control_dt / cfg.edf.ripple_tau)
         self._ripple_rho, self._ripple_kick = rho, math.sqrt(1.0 - rho * rho)
         self._ripple = float(rng.standard_normal()) if self._rng is not None else 0.0
+        self._ripple_draws: list[float] = []  # standard-normal draws not yet used, last first
+        self._ripple_size = cfg.edf.ripple  # [-]
         self.held_steps = 0  # control periods the robot is still held in place [-]
         self.obstacle_shapes = obstacle_shapes(self.space.static_body, obstacles)
         if self.obstacle_shapes:
@@ -206,8 +210,16 @@ class World:
         yaw = self.robot.yaw
         c, s = math.cos(yaw), math.sin(yaw)
         scale = self.robot.mu_scale
-        for i, (ox, oy) in enumerate(self.robot.wheel_offsets):
-            scale[i] = field.at(x + c * ox - s * oy, y + s * ox + c * oy)
+        # = field.at(wheel position) per wheel, inlined (tests/physics/test_fidelity.py)
+        inv, x0, y0, nx, ny, table = field.lookup
+        i = 0
+        for ox, oy in self.robot.wheel_offsets:
+            ix = int((x + c * ox - s * oy - x0) * inv + 0.5)
+            iy = int((y + s * ox + c * oy - y0) * inv + 0.5)
+            ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
+            iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
+            scale[i] = table[ix * ny + iy]
+            i += 1
 
     def _step_held(self, throttle: float) -> None:
         """A control period of the spin-up: the fan and the clock run, the robot is held."""
@@ -227,9 +239,11 @@ class World:
     def step(self, left: float, right: float, throttle: float) -> None:
         """Advance one control period with wheel commands (fractions of max speed) and throttle."""
         if self._rng is not None:  # thrust ripple, once per control period
-            self._ripple = (self._ripple_rho * self._ripple
-                            + self._ripple_kick * float(self._rng.standard_normal()))
-            self.edf.gain = 1.0 + self.cfg.edf.ripple * self._ripple
+            draws = self._ripple_draws
+            if not draws:  # drawn RIPPLE_BATCH at a time: one generator call, not one a step
+                draws.extend(reversed(self._rng.standard_normal(RIPPLE_BATCH).tolist()))
+            self._ripple = self._ripple_rho * self._ripple + self._ripple_kick * draws.pop()
+            self.edf.gain = 1.0 + self._ripple_size * self._ripple
         if self.held_steps > 0:
             self._step_held(throttle)
             return
