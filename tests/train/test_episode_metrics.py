@@ -43,6 +43,8 @@ def test_metrics_of_a_completed_episode_by_hand():
     assert m["rms_cross_track_scan_mm"] == pytest.approx(5.0, abs=1e-9)
     assert m["max_cross_track_mm"] == pytest.approx(50.0, abs=1e-9)  # over the whole episode
     assert m["max_tracking_error_mm"] == pytest.approx(60.0, abs=1e-9)
+    # tracking error on scan steps 2, 3, 5, 6: 3, 6, 4, 9 mm -> 9 mm (the paper's figure)
+    assert m["max_tracking_error_scan_mm"] == pytest.approx(9.0, abs=1e-9)
     # |heading| on scan: 0.08, 0.02, 0.05, 0.01 -> 0.08 rad (not the 1.2 rad off scan)
     assert m["max_abs_heading_scan_rad"] == pytest.approx(0.08, abs=1e-12)
     # |speed| on scan: (0.06 + 0.05 + 0.07 + 0.06) / 4 = 0.06 m/s (backwards counts as speed)
@@ -76,7 +78,7 @@ def test_metrics_of_a_failed_and_a_truncated_episode():
 def test_scan_metrics_are_none_without_scan_steps():
     m = episode_metrics(_trace(scan=[False] * 8), INFO, "detached", False, 0.0)
     for key in ("max_cross_track_scan_mm", "rms_cross_track_scan_mm",
-                "max_abs_heading_scan_rad", "mean_speed_scan_mps"):
+                "max_abs_heading_scan_rad", "mean_speed_scan_mps", "max_tracking_error_scan_mm"):
         assert m[key] is None, key
     assert m["max_cross_track_mm"] == pytest.approx(50.0, abs=1e-9)
 
