@@ -98,8 +98,12 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     ## Starting State
 
-    At the path's first waypoint, facing along the first segment, wheels at rest, the fan already
-    at the steady state of F_ref (spun up while the robot was held). With ``randomize=True`` the
+    At the path's first waypoint, facing along the first segment, wheels at rest. In the
+    calibrated world the fan starts at rest and the onboard adhesion PI spins it up while the
+    robot is held for ``physics.edf.spinup_hold`` (1.5 s: 75 steps in which the wheels do not
+    move and p_ref waits at the first point; the episode's time limit is longer by as much);
+    with ``fidelity="ideal"`` the fan starts at the steady state of F_ref. With
+    ``randomize=True`` the
     physical parameters and the start pose are sampled (``RandomizationConfig``); the reset
     ``info["randomized"]`` reports the sampled values.
 
@@ -126,7 +130,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     ``gymnasium.make("vortex_env:VortexSawtooth-v0", scenario=..., inclination_deg=...,
     area_yaw_deg=..., adhesion="auto"|"agent", tether="none"|"lumped"|"chain",
     reference="time"|"progress", randomize=False, noise=True, obstacles=(...),
-    render_mode=None|"rgb_array"|"human")``. Any other ``ScenarioConfig`` field (``area_length``,
+    fidelity="calibrated"|"ideal", render_mode=None|"rgb_array"|"human")``. ``fidelity``:
+    the calibrated world has the non-idealities of a real robot (motion-capture latency, the
+    EDF's vibration, servo and contact limits, a tether load cell, the spin-up; each a field of
+    ``PhysicsConfig``, identified on the paper's Fig. 7 where the paper allows:
+    docs/REPRODUCTION.md); ``"ideal"`` is ``PhysicsConfig.ideal()``, all of them off. Any other ``ScenarioConfig`` field (``area_length``,
     ``zeta``, ``v_scan``, ...) may be given too; ``physics``, ``task``, ``reward`` and
     ``randomization`` take config objects or nested dicts. An unknown keyword is a ``ValueError``
     that names it. ``reset(options={"scenario": name, <field>: value})`` changes the scenario from
@@ -142,7 +150,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
       Every change of behaviour since the first models were trained is in ``CHANGELOG.md``, by
       date (2026-12-14: 28 observation entries and the ``cross_track`` reward term; models
       trained before that do not load. 2026-12-15: physics, coverage and input fixes that
-      shift episodes slightly).
+      shift episodes slightly. 2026-12-21: the calibrated world is the default; the earlier
+      world is ``fidelity="ideal"``).
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}

@@ -1,7 +1,8 @@
 """The observation vector: what a tracking controller on the robot knows, in its body frame.
 
-Everything comes from the robot's sensors (noisy motion-capture position and yaw, gyro, IMU,
-load cells) and the planned trajectory; nothing that only the simulator knows.
+Everything comes from the robot's sensors (noisy, late motion-capture position and yaw, gyro,
+IMU, load cells, the tether's load cell) and the planned trajectory; nothing that only the
+simulator knows (with ``fidelity="ideal"`` the tether entries are the true pull).
 
 ====  ==========================================  =======  ===================
 idx   meaning                                     unit     range
@@ -22,7 +23,7 @@ idx   meaning                                     unit     range
 19    throttle applied last step                  -        [0, 1]
 20    cos(alpha) from the IMU                     -        [-1, 1]
 21-22 down-slope unit vector * sin(alpha), body   -        [-1, 1]
-23-24 tether pull on the robot, body x, y         N        [-100, 100]
+23-24 tether pull, its load cell's reading, body   N        [-100, 100]
 25    trajectory progress idx / (K - 1)           -        [0, 1]
 26-27 current segment's direction, body x, y      -        [-1, 1]
       (= cos, sin of entry 9: continuous where 9 wraps at +-pi, i.e. driving backwards)
