@@ -33,6 +33,7 @@ from vortex_env.envs.layout import plan_layout
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
+from vortex_env.envs.start import check_start, draw_start, split_start_options
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
 from vortex_env.physics.surface import Surface
@@ -99,7 +100,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     At the path's first waypoint, facing along the first segment, wheels at rest, the fan already
     at the steady state of F_ref (spun up while the robot was held). With ``randomize=True`` the
     physical parameters and the start pose are sampled (``RandomizationConfig``); the reset
-    ``info["randomized"]`` reports the sampled values.
+    ``info["randomized"]`` reports the sampled values. ``reset(options={"start": "random"})``
+    (or ``"segment"``, ``"corner"``, ``{"start_index": k}``) starts that episode part-way along
+    the trajectory, p_ref there and the robot on it (``vortex_env.envs.start``;
+    ``info["start_index"]`` says where).
 
     ``reset(seed=s)`` gives the same episode for the same ``s``, bit for bit (sensor noise and
     randomization come from the env's ``np_random``). ``reset()`` without a seed continues that
@@ -183,11 +187,12 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                          "render_fps": round(1.0 / self.physics_cfg.sim.control_dt)}
 
     # ------------------------------------------------------------------ configuration
-    def _configure(self, sc: ScenarioConfig) -> None:
+    def _configure(self, sc: ScenarioConfig, start=None) -> None:
         """Make scenario ``sc`` the env's, with its layout (path, trajectory, task, panel,
-        tether, start pose); on an error (the planner's, or a tether that cannot reach the
-        start) nothing is changed."""
+        tether, start pose); on an error (the planner's, a tether that cannot reach the
+        start, a ``start`` beyond the new trajectory) nothing is changed."""
         lay = plan_layout(sc, self.physics_cfg, self.task_cfg)
+        check_start(start, lay.task)
         self.scenario, self.path, self.trajectory, self.task = (sc, lay.path, lay.trajectory,
                                                                 lay.task)
         self.max_steps, self.panel, self.start_pose = lay.max_steps, lay.panel, lay.start_pose
@@ -199,13 +204,18 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         """Start an episode: ``(observation, info)``. ``seed`` (an int >= 0) seeds the episode;
         ``options`` may switch the scenario or set its fields (see the class docstring)."""
         seed = checked_seed(seed)  # checked first: a rejected reset changes nothing
+        start, options = split_start_options(options)  # this reset only (envs.start)
         if options:  # before reseeding: rejected options change nothing, not even the seed
-            self._apply_options(options)
+            self._apply_options(options, start)
+        check_start(start, self.task)
         super().reset(seed=seed)
         sc = self.scenario
         rng = self.np_random
         cfg, randomized = self.physics_cfg, {}
         x0, y0, yaw0 = self.start_pose
+        k0 = 0  # p_ref's first index
+        if start is not None:  # reference-state initialisation: part-way along the path
+            k0, (x0, y0, yaw0) = draw_start(self.task, start, rng)
         if sc.randomize:
             cfg, randomized = sample_physics(cfg, self.randomization_cfg, rng)
             r = self.randomization_cfg
@@ -229,7 +239,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                                            cfg.sim.control_dt)
         self.adhesion.reset(self._f_ref0, throttle0)
         self.throttle = throttle0
-        self.task.reset()
+        self.task.reset(k0)
         self.yaw0 = yaw0
         self.steps = 0
         self._end_reason = None
@@ -259,6 +269,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                          self.f_ref, state[2] - yaw0, 0, dict.fromkeys(REWARD_TERMS, 0.0), None)
         if sc.randomize:
             info["randomized"] = randomized
+        if start is not None:
+            info["start_index"] = k0
         if self.render_history is not None:
             self.render_history.clear()
             self.render_history.record(self)
@@ -382,8 +394,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             self._renderer = None
 
     # ------------------------------------------------------------------ internals
-    def _apply_options(self, options: Mapping[str, Any]) -> None:
-        self._configure(resolve_options(self.scenario, options, self._make_overrides))
+    def _apply_options(self, options: Mapping[str, Any], start=None) -> None:
+        self._configure(resolve_options(self.scenario, options, self._make_overrides), start)
 
     def _read(self):
         x, y, yaw, _, _, w = body_state(self.world.robot._cbody)

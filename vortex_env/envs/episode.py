@@ -16,13 +16,14 @@ from typing import Any
 import numpy as np
 
 from vortex_env.config import TaskConfig, TetherConfig, from_dict, unknown_key_error
+from vortex_env.envs.start import START_OPTIONS
 from vortex_env.envs.task import KIND_NAMES, CoverageTask
 from vortex_env.physics.robot import cp
 from vortex_env.physics.world import World
 from vortex_env.scenarios import ScenarioConfig, resolve_scenario
 
-#: reset options besides the scenario fields
-RESET_OPTIONS = ("scenario",)
+#: reset options besides the scenario fields (the start options: ``vortex_env.envs.start``)
+RESET_OPTIONS = ("scenario", *START_OPTIONS)
 #: speed beyond which the state counts as numerically broken: this factor times the max wheel
 #: speed, plus this factor times the speed of a free fall along the panel's diagonal [-]
 ABSURD_SPEED_FACTOR = 10.0

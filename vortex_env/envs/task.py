@@ -110,11 +110,35 @@ class CoverageTask:
         """Trajectory duration [s]: number of points times the control period."""
         return self.n * float(self.trajectory.ts)
 
-    def reset(self) -> None:
-        """p_ref back to the first point; nothing covered."""
-        self.idx = 0
+    def reset(self, start_index: int = 0) -> None:
+        """p_ref to point ``start_index`` (0: the first); covered: the cells that p_ref's path
+        before it sweeps (none from the first point), as if the robot had followed it exactly."""
+        self.idx = int(start_index)
         self.covered[:] = False
-        self.n_covered = 0
+        if start_index > 0:
+            cells = self.point_cells()[:start_index]
+            self.covered[cells[cells >= 0]] = True
+        self.n_covered = int(self.covered.sum())
+
+    def point_cells(self) -> np.ndarray:
+        """The coverage cell each trajectory point credits to a robot standing on it, as
+        :meth:`update_coverage` would with p_ref there; -1 where none (computed once)."""
+        if getattr(self, "_point_cells", None) is None:
+            cells = np.full(self.n, -1, dtype=int)
+            j = self._latest_scan[self.seg]
+            for s in np.unique(j[j >= 0]):
+                at = np.flatnonzero(j == s)
+                d = self.points[at] - self.seg_a[s]
+                u = self.seg_u[s]
+                along = d @ u
+                lateral = u[0] * d[:, 1] - u[1] * d[:, 0]
+                ok = (np.abs(lateral) <= 0.5 * self.zeta) & (along >= 0.0) & (
+                    along <= self.seg_len[s])
+                k = np.minimum((along / self.cfg.coverage_cell).astype(int),
+                               self._n_cells[s] - 1)
+                cells[at[ok]] = self._cell_offset[s] + k[ok]
+            self._point_cells = cells
+        return self._point_cells
 
     @property
     def done(self) -> bool:
