@@ -103,8 +103,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     t = sub.add_parser("train", help="train one policy",
                                    formatter_class=DefaultsHelpFormatter)
-    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default=T.algo,
-                   help="residual: PPO on a bounded correction of the PID's action")
+    from train.algorithms import ALGOS
+
+    t.add_argument("--algo", choices=list(ALGOS), default=T.algo,
+                   help="residual: PPO on a bounded correction of the PID's action; tqc, "
+                        "crossq, recurrent_ppo: sb3-contrib's (docs/TRAINING.md)")
     t.add_argument("--timesteps", type=_positive("--timesteps"), default=T.timesteps,
                    help="environment steps to train for")
     t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,

@@ -1,8 +1,11 @@
-"""PPO / SAC / residual-on-PID construction from plain hyperparameters, and the training envs.
+"""PPO / SAC / residual-on-PID construction from plain hyperparameters, and the training envs
+(TQC, CrossQ and recurrent PPO: ``train.extra_algos``).
 
-The training envs draw a scenario from the mix at every reset (``ScenarioMix``); the residual
-algorithm wraps each env so that its action is the PID's plus a bounded learned correction
-(``ResidualWrapper``, whose PID part is ``baselines.PIDPolicy`` itself).
+The training envs draw a scenario from the mix at every reset (``ScenarioMix``), and with
+``rsi_prob`` start that fraction of episodes part-way along the path (reference-state
+initialisation); the residual algorithm wraps each env so that its action is the PID's plus a
+bounded learned correction (``ResidualWrapper``, whose PID part is ``baselines.PIDPolicy``
+itself); the memory levers add entries to the observation (``train.memory``).
 """
 
 from __future__ import annotations
@@ -17,20 +20,30 @@ import numpy as np
 import yaml
 
 from baselines import PIDPolicy
+from train.extra_algos import (
+    ALGO_KEYS,
+    CONTRIB_ALGOS,
+    POLICY_KEYS,
+    build_contrib_model,
+    check_algo_hyperparams,
+    check_extra_hyperparam,
+)
+from train.memory import MEMORY_KEYS, MemoryObservation, MemorySpec
 from train.policies import RESIDUAL_SCALE, ResidualComposer
+from vortex_env.envs.start import START_KINDS
 from vortex_env.scenarios import ScenarioConfig, resolve_scenario
 
 #: the gymnasium.make kwargs that are scenario fields (the rest: physics, reward, render_mode ...)
 SCENARIO_FIELDS = frozenset(ScenarioConfig.__dataclass_fields__)
 
-ALGOS = ("ppo", "sac", "residual")
+ALGOS = ("ppo", "sac", "residual", *CONTRIB_ALGOS)
 #: the default training mix: both paper scenarios and the wall presets
 DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
-                 "freeze_obs_normalization")
+                 "freeze_obs_normalization", "rsi_prob", "rsi_start", *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
 VEC_ENVS = ("dummy", "subproc")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
@@ -43,9 +56,10 @@ SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "ta
 ENV_IDS = ("VortexSawtooth-v0", "VortexPulse-v0")
 #: keys whose value is an integer >= 1, and keys whose value is a number
 INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
-            "gradient_steps", "critic_warmup_steps")
+            "gradient_steps", "critic_warmup_steps", "frame_stack")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
-               "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts")
+               "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
+               "rsi_prob", "memory_ct_integral_s")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -57,6 +71,8 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "tau": (0.0, 1.0, True), "residual_scale": (0.0, 1.0, True), "n_steps": (2, 1e7, False),
     "n_envs": (1, 256, False), "batch_size": (1, 1e7, False), "n_epochs": (1, 1e4, False),
     "learning_starts": (0, 1e9, False), "critic_warmup_steps": (1, 1e9, False),
+    "rsi_prob": (0.0, 1.0, False), "memory_prev_actions": (0, 8, False),
+    "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
 }
 
 
@@ -81,6 +97,8 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
         raise ValueError(f"{where}: {key}={value!r} must be an integer >= 1")
     if key in NUMBER_KEYS and not number(value):
         raise ValueError(f"{where}: {key}={value!r} must be a plain, finite number")
+    if key == "memory_prev_actions" and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ValueError(f"{where}: memory_prev_actions={value!r} must be an integer in [0, 8]")
     if key in RANGES:
         lo, hi, lo_open = RANGES[key]
         if not ((lo < value if lo_open else lo <= value) and value <= hi):
@@ -98,6 +116,9 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
         raise ValueError(f"{where}: train_env must be a mapping of gymnasium.make kwargs")
     if key in ("policy", "vec_env") and not isinstance(value, str):
         raise ValueError(f"{where}: {key}={value!r} must be a name")
+    if key == "rsi_start" and value not in START_KINDS[1:]:
+        raise ValueError(f"{where}: rsi_start={value!r}; allowed one of {list(START_KINDS[1:])}")
+    check_extra_hyperparam(where, key, value)
 
 
 def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None = None
@@ -123,16 +144,22 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
             raise unknown_key_error(f"section of {path}", str(section), ["default", *ENV_IDS])
     hp = dict(data.get("default", {}) or {})
     hp.update(data.get(env_id, {}) or {})
-    allowed = set(NON_ALGO_KEYS) | set(SAC_KEYS if algo == "sac" else PPO_KEYS)
+    allowed = set(NON_ALGO_KEYS) | set(
+        SAC_KEYS if algo == "sac" else ALGO_KEYS.get(algo, PPO_KEYS)) | set(
+        POLICY_KEYS.get(algo, ()))
     for key, value in hp.items():
         if key not in allowed:
             raise unknown_key_error(f"{algo} hyperparameter in {path}", key, sorted(allowed))
-        if isinstance(value, str) and key not in ("policy", "vec_env"):
+        if isinstance(value, str) and key not in ("policy", "vec_env", "rsi_start"):
             raise ValueError(f"{path}: {key}={value!r} must be a plain number, not a string")
         check_hyperparam(str(path), key, value)
-    if algo == "sac" and "critic_warmup_steps" in hp:
+    if algo not in ("ppo", "residual") and "critic_warmup_steps" in hp:
         raise ValueError(f"{path}: critic_warmup_steps is for ppo and residual (on-policy "
-                         "actor-critic), not sac")
+                         f"actor-critic with an MLP), not {algo}")
+    if algo == "residual" and MemorySpec.from_mapping(hp).active:
+        raise ValueError(f"{path}: the memory keys ({', '.join(MEMORY_KEYS)}) are not for "
+                         "residual (its PID acts on the env's own observation)")
+    check_algo_hyperparams(str(path), algo, hp)
     if hp.get("vec_env", "dummy") not in VEC_ENVS:
         raise ValueError(f"{path}: vec_env={hp['vec_env']!r} must be one of {list(VEC_ENVS)}")
     return hp
@@ -147,6 +174,18 @@ def env_id_of(scenarios: tuple[str, ...]) -> str:
     if len(kinds) != 1:
         return "default"
     return "VortexPulse-v0" if kinds == {"pulse"} else "VortexSawtooth-v0"
+
+
+def start_mix(hp: dict[str, Any]) -> tuple[float, str] | None:
+    """``(rsi_prob, rsi_start)`` of the hyperparameters, None without ``rsi_prob``."""
+    if not hp.get("rsi_prob"):
+        return None
+    return float(hp["rsi_prob"]), str(hp.get("rsi_start", "random"))
+
+
+def memory_spec(hp: dict[str, Any]) -> MemorySpec:
+    """The memory entries the hyperparameters ask for (``train.memory``)."""
+    return MemorySpec.from_mapping(hp)
 
 
 def vec_env_class(hp: dict[str, Any]):
@@ -172,15 +211,25 @@ class ScenarioMix(gym.Wrapper):
     ``episode_seed``: every reset seeds the env with it (evaluation: each round replays the
     same episodes, one per scenario with ``cycle=True``, so that the points of a learning
     curve, and the PID's level drawn beside them, are the same episodes).
+
+    ``start_prob``: the fraction of resets that start part-way along the path, at a point drawn
+    as ``start_kind`` says (``"random"``, ``"segment"``, ``"corner"``: the env's ``start``
+    reset option, ``vortex_env.envs.start``); the draw uses the mix's generator.
     """
 
     def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False,
                  area_scale: tuple[float, float] | None = None,
                  overrides: dict[str, Any] | None = None,
-                 episode_seed: int | None = None) -> None:
+                 episode_seed: int | None = None, start_prob: float = 0.0,
+                 start_kind: str = "random") -> None:
         super().__init__(env)
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
+        if not 0.0 <= start_prob <= 1.0:
+            raise ValueError(f"rsi_prob={start_prob!r} is out of range; allowed [0, 1]")
+        if start_kind not in START_KINDS[1:]:
+            raise ValueError(f"rsi_start={start_kind!r}; allowed one of {list(START_KINDS[1:])}")
+        self.start_prob, self.start_kind = float(start_prob), start_kind
         if area_scale is not None:
             if not isinstance(area_scale, (list, tuple)) or len(area_scale) != 2:
                 raise ValueError(f"area_scale={area_scale!r} must be a pair [lo, hi]; "
@@ -219,6 +268,8 @@ class ScenarioMix(gym.Wrapper):
         if self.area_scale is not None:
             options["area_length"] = (self._full_length[name]
                                       * float(self._rng.uniform(*self.area_scale)))
+        if self.start_prob > 0.0 and float(self._rng.uniform()) < self.start_prob:
+            options["start"] = self.start_kind
         return self.env.reset(seed=seed, options=options)
 
 
@@ -249,10 +300,12 @@ class ResidualWrapper(gym.Wrapper):
 def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
                 residual_scale: float | None = None, env_kwargs: dict | None = None,
                 cycle: bool = False, area_scale: tuple[float, float] | None = None,
-                episode_seed: int | None = None):
+                episode_seed: int | None = None, memory: MemorySpec | None = None,
+                start: tuple[float, str] | None = None):
     """A picklable env factory for SB3's ``make_vec_env``. The env's id is the one the mix's
     presets share (``env_id_of``; ``VortexSawtooth-v0`` for a mixed one): the preset decides
-    the path either way, the id is what ``spec.id`` and the monitor logs show."""
+    the path either way, the id is what ``spec.id`` and the monitor logs show. ``memory``: the
+    observation's memory entries (``train.memory``); ``start``: ``(rsi_prob, rsi_start)``."""
     if residual and residual_scale is None:
         raise ValueError("make_env_fn(residual=True) needs residual_scale")
     env_id = env_id_of(scenarios)
@@ -263,9 +316,12 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
 
         env = gym.make(f"vortex_env:{env_id}", scenario=scenarios[0], **(env_kwargs or {}))
         overrides = {k: v for k, v in (env_kwargs or {}).items() if k in SCENARIO_FIELDS}
-        env = ScenarioMix(env, scenarios, cycle, area_scale, overrides, episode_seed)
+        env = ScenarioMix(env, scenarios, cycle, area_scale, overrides, episode_seed,
+                          *(start or (0.0, "random")))
         if residual:
             env = ResidualWrapper(env, residual_scale)
+        if memory is not None and memory.active:
+            env = MemoryObservation(env, memory)
         return env
 
     return _make
@@ -275,6 +331,9 @@ def build_model(algo: str, venv: Any, hp: dict[str, Any], seed: int,
                 tensorboard_log: str | None = None):
     """The SB3 model for ``algo`` on ``venv`` with hyperparameters ``hp``."""
     from stable_baselines3 import PPO, SAC
+
+    if algo in CONTRIB_ALGOS:
+        return build_contrib_model(algo, venv, hp, seed, tensorboard_log)
 
     policy_kwargs: dict[str, Any] = {"net_arch": list(hp.get("net_arch", [64, 64]))}
     if "log_std_init" in hp:

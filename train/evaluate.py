@@ -78,8 +78,10 @@ def rollout(env: gym.Env, policy: Any, seed: int) -> tuple[dict[str, Any], Trace
     total = 0.0
     reason = None
     truncated = False
+    state = None  # a recurrent model's state, passed back to it (others return None)
     while True:
-        action, _ = policy.predict(obs, episode_start=start, deterministic=True)
+        action, state = policy.predict(obs, state=state, episode_start=start,
+                                       deterministic=True)
         start = np.zeros((1,), dtype=bool)
         obs, reward, terminated, truncated, info = env.step(action)
         total += float(reward)

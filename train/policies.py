@@ -112,7 +112,8 @@ def read_record(path: Path) -> dict[str, Any]:
 
 def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     """Load a trained model for ``env``; a clear ``ValueError`` if it is corrupt or mismatched."""
-    from stable_baselines3 import PPO, SAC
+    from train.extra_algos import model_class
+    from train.memory import MemoryObservation, MemoryPolicy, MemorySpec
 
     path = Path(path)
     if not path.is_file():
@@ -122,7 +123,10 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     record = read_record(record_path)
     algo = record.get("algo") or ("sac" if "sac" in path.name else "ppo")
     residual = record.get("residual", "residual" in path.name)
-    cls = SAC if algo == "sac" else PPO
+    cls = model_class(algo)
+    memory, raw_env = MemorySpec.from_mapping(record.get("memory")), env
+    if memory.active:  # the model sees the observation with its memory entries
+        env = MemoryObservation(env, memory)
     try:
         model = cls.load(str(path), device="cpu")
     except Exception as exc:  # zip, pickle or torch errors: all mean "not a usable model"
@@ -145,7 +149,8 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
                                  f"{str(norm_path)!r}: {exc}") from exc
     composer = (ResidualComposer(PIDPolicy(env), record.get("residual_scale", RESIDUAL_SCALE))
                 if residual else None)
-    return LearnedPolicy(model, obs_rms, clip if clip is not None else 10.0, residual=composer)
+    policy = LearnedPolicy(model, obs_rms, clip if clip is not None else 10.0, residual=composer)
+    return MemoryPolicy(policy, memory, raw_env) if memory.active else policy
 
 
 def paper_loop_config() -> ControllerConfig:

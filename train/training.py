@@ -32,9 +32,12 @@ from train.algorithms import (
     env_id_of,
     load_hyperparams,
     make_env_fn,
+    memory_spec,
+    start_mix,
     vec_env_class,
 )
 from train.algorithms import RANGES as HP_RANGES
+from train.extra_algos import OFF_POLICY, model_class
 from train.policies import RESIDUAL_SCALE, sidecars
 
 CHECKPOINT_NAME = "last"
@@ -48,7 +51,7 @@ EVAL_ENV_SEED = 10_000
 class TrainArgs:
     """Arguments of one training run."""
 
-    algo: str = "ppo"  # "ppo", "sac" or "residual"
+    algo: str = "ppo"  # one of train.algorithms.ALGOS: "ppo", "sac", "residual", "tqc", ...
     timesteps: int = 200_000  # total environment steps
     scenarios: tuple[str, ...] = DEFAULT_MIX  # training mix, drawn at every reset
     n_envs: int | None = None  # parallel envs (default: the hyperparameter file's)
@@ -85,8 +88,9 @@ class TrainArgs:
             if self.resume is not None:
                 raise ValueError("--init-from and --resume exclude each other: --resume continues "
                                  "a run, --init-from starts a new one from a model's weights")
-            if self.algo == "sac":
-                raise ValueError("--init-from is for --algo ppo or residual (PPO weights)")
+            if self.algo in OFF_POLICY:
+                raise ValueError("--init-from is for the on-policy algorithms (ppo, residual, "
+                                 f"recurrent_ppo), not {self.algo}")
             if not Path(self.init_from).is_file():
                 raise ValueError(f"--init-from {self.init_from!r}: no such model file")
         for s in self.scenarios:
@@ -172,7 +176,8 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm):
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                          residual_scale=residual_scale(hp), env_kwargs=args.env_kwargs,
-                         cycle=True, episode_seed=EVAL_ENV_SEED + args.seed)
+                         cycle=True, episode_seed=EVAL_ENV_SEED + args.seed,
+                         memory=memory_spec(hp))
         eval_env = make_vec_env(fn, n_envs=1, seed=EVAL_ENV_SEED + args.seed)
         if venv_norm is not None:
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
@@ -207,7 +212,8 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
     return {"algo": args.algo, "residual": args.algo == "residual",
             "residual_scale": residual_scale(hp), "timesteps": int(model.num_timesteps),
             "seed": args.seed, "scenarios": list(args.scenarios),
-            "env_kwargs": dict(args.env_kwargs)}  # train --env: the env the model acts in
+            "env_kwargs": dict(args.env_kwargs),  # train --env: the env the model acts in
+            "memory": memory_spec(hp).record()}  # the observation's memory entries
 
 
 def save_model_files(stem: Path, model, venv, record: dict[str, Any]) -> None:
@@ -282,7 +288,8 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                      residual_scale=residual_scale(hp),
                      env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},
-                     area_scale=hp.get("area_scale"))
+                     area_scale=hp.get("area_scale"), memory=memory_spec(hp),
+                     start=start_mix(hp))
     # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
     (run / "monitor").mkdir(exist_ok=True)
     session = len([p for p in (run / "monitor").iterdir() if p.is_dir()])
@@ -294,7 +301,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
     init_norm = sidecars(Path(args.init_from))[0] if args.init_from and resume is None else None
     if resume is not None and ckpt_norm.is_file():  # any algorithm: the run's statistics
         venv = VecNormalize.load(str(ckpt_norm), venv)
-    elif args.algo != "sac" or hp.get("normalize_reward"):
+    elif args.algo not in OFF_POLICY or hp.get("normalize_reward"):
         if init_norm is not None and init_norm.is_file():  # the model's statistics, updated on
             venv = VecNormalize.load(str(init_norm), venv)  # the new run's envs from there on
             venv.training = True  # ... with this run's return normalisation, not the model's
@@ -308,9 +315,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
         venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
     tb = str(run / "tb") if args.tensorboard else None
     if resume is not None and ckpt_model.is_file():
-        from stable_baselines3 import PPO, SAC
-
-        model = (SAC if args.algo == "sac" else PPO).load(str(ckpt_model), env=venv, device="cpu")
+        model = model_class(args.algo).load(str(ckpt_model), env=venv, device="cpu")
     else:
         model = build_model(args.algo, venv, hp, args.seed, tb)
         if args.init_from and resume is None:  # weights + optimiser state; hyperparameters: ours

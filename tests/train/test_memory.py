@@ -1,0 +1,129 @@
+"""The memory levers (``train.memory``): previous actions, the leaky cross-track integral and the
+frame stack, against hand-worked values; the policy side rebuilds exactly what the training
+wrapper showed; a model trained with them loads and acts on the env's own observations."""
+
+import json
+
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+from train.__main__ import main
+from train.algorithms import load_hyperparams
+from train.evaluate import make_env, rollout
+from train.memory import MemoryFeatures, MemoryObservation, MemoryPolicy, MemorySpec
+from train.policies import load_model
+from vortex_env.envs import observation as O
+
+DT = 0.02  # control period [s]
+
+
+def test_features_by_hand():
+    space = spaces.Box(-5.0, 5.0, (28,), np.float32)
+    f = MemoryFeatures(MemorySpec(prev_actions=2, ct_integral_s=0.5, frame_stack=2), space, 2, DT)
+    assert f.space.shape == (2 * 28 + 2 * 2 + 1,)
+    o0 = np.arange(28, dtype=np.float32) / 10  # cross-track entry (10): 1.0 m
+    o1 = -o0
+    f.reset(o0)
+    x = f.observation()[0]
+    np.testing.assert_array_equal(x[:28], 0.0)  # the frame before the reset: zeros
+    np.testing.assert_array_equal(x[28:56], o0)
+    np.testing.assert_array_equal(x[56:60], 0.0)  # no action yet
+    i0 = DT * 1.0  # I = 0 + dt (ct - 0 / tau)
+    assert x[60] == pytest.approx(i0, rel=1e-6)
+    f.step(np.array([[0.5, 3.0]]), o1)  # clipped to [0.5, 1.0]
+    x = f.observation()[0]
+    np.testing.assert_array_equal(x[:28], o0)  # oldest first
+    np.testing.assert_array_equal(x[28:56], o1)
+    np.testing.assert_array_equal(x[56:60], [0.5, 1.0, 0.0, 0.0])  # newest first
+    i1 = i0 + DT * (-1.0 - i0 / 0.5)
+    assert x[60] == pytest.approx(i1, rel=1e-6)
+    f.step(np.array([[-0.2, 0.1]]), o0)
+    np.testing.assert_allclose(f.observation()[0][56:60], [-0.2, 0.1, 0.5, 1.0], rtol=1e-6)
+
+
+def test_wrapper_observation_holds_the_actions_taken_and_the_integral():
+    env = MemoryObservation(make_env("paper-sawtooth-ceiling"),
+                            MemorySpec(prev_actions=1, ct_integral_s=2.0))
+    assert env.observation_space.shape == (28 + 2 + 1,)
+    obs, _ = env.reset(seed=0)
+    integral = DT * float(obs[O.CROSS_TRACK])
+    assert obs[-1] == pytest.approx(integral, rel=1e-5)
+    for a in ([0.4, 0.3], [1.0, -0.5], [0.2, 0.25]):
+        obs, *_ = env.step(np.array(a, dtype=np.float32))
+        integral += DT * (float(obs[O.CROSS_TRACK]) - integral / 2.0)
+        np.testing.assert_allclose(obs[28:30], a, rtol=1e-6)
+        assert obs[-1] == pytest.approx(integral, rel=1e-5, abs=1e-12)
+        assert env.observation_space.contains(obs)
+
+
+class _Recorder:
+    """An inner policy that plays fixed actions and keeps the observations it is given."""
+
+    def __init__(self, actions):
+        self.actions, self.seen, self.k = actions, [], 0
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        self.seen.append(np.array(obs))
+        a = self.actions[self.k % len(self.actions)]
+        self.k += 1
+        return a, state
+
+
+def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
+    spec = MemorySpec(prev_actions=2, ct_integral_s=1.0, frame_stack=3)
+    rng = np.random.default_rng(0)
+    actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(25)]
+    wrapped = MemoryObservation(make_env("paper-sawtooth-ceiling"), spec)
+    raw = make_env("paper-sawtooth-ceiling")
+    policy = MemoryPolicy(_Recorder(actions), spec, raw)
+    shown = []
+    for seed in (0, 1):  # two episodes: the second starts from scratch
+        w_obs, _ = wrapped.reset(seed=seed)
+        r_obs, _ = raw.reset(seed=seed)
+        start = np.array([True])
+        for a in actions[:12]:
+            shown.append(w_obs)
+            policy.predict(r_obs, episode_start=start)
+            start = np.array([False])
+            w_obs, *_ = wrapped.step(a)
+            r_obs, *_ = raw.step(a)
+        policy.inner.k = 0
+    np.testing.assert_array_equal(np.array(policy.inner.seen), np.array(shown))
+
+
+def test_memory_keys_are_checked(tmp_path):
+    f = tmp_path / "hp.yaml"
+    for text, match in (("memory_prev_actions: 9", r"memory_prev_actions=9 is out of range"),
+                        ("memory_prev_actions: 1.5", "memory_prev_actions=1.5 must be an int"),
+                        ("frame_stack: 0", "frame_stack=0 must be an integer >= 1"),
+                        ("memory_ct_integral_s: -1.0", "memory_ct_integral_s=-1.0 is out of"),
+                        ("rsi_prob: 1.5", r"rsi_prob=1.5 is out of range; allowed \[0, 1\]"),
+                        ("rsi_start: anywhere", "rsi_start='anywhere'; allowed one of")):
+        f.write_text(f"default:\n  {text}\n")
+        with pytest.raises(ValueError, match=match):
+            load_hyperparams("ppo", path=f)
+    f.write_text("default:\n  memory_prev_actions: 2\n")
+    with pytest.raises(ValueError, match="not for residual"):
+        load_hyperparams("residual", path=f)
+
+
+def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path):
+    hp = tmp_path / "ppo.yaml"
+    hp.write_text("default:\n  n_envs: 1\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"
+                  "  net_arch: [16, 16]\n  memory_prev_actions: 2\n"
+                  "  memory_ct_integral_s: 1.0\n  frame_stack: 2\n")
+    main(["train", "--algo", "ppo", "--timesteps", "128", "--hyperparams", str(hp), "--out",
+          str(tmp_path), "--name", "mem", "--eval-freq", "64", "--checkpoint-freq", "0",
+          "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
+    run = tmp_path / "mem"
+    record = json.loads((run / "model.json").read_text())
+    assert record["memory"] == {"memory_prev_actions": 2, "memory_ct_integral_s": 1.0,
+                                "frame_stack": 2}
+    env = make_env("paper-sawtooth-ceiling", area_length=0.05)
+    policy = load_model(run / "model.zip", env)
+    assert isinstance(policy, MemoryPolicy)
+    assert policy.inner.model.observation_space.shape == (2 * 28 + 2 * 2 + 1,)
+    m1, _ = rollout(env, policy, seed=0)
+    m2, _ = rollout(env, load_model(run / "model.zip", env), seed=0)
+    assert m1 == m2 and m1["steps"] > 0

@@ -1,0 +1,76 @@
+"""The training-side reference-state initialisation: ``rsi_prob`` of the training resets start
+part-way along the path (``ScenarioMix``), drawn by the mix's seeded generator; the evaluation
+envs never do."""
+
+import numpy as np
+import pytest
+
+from train.algorithms import DEFAULT_MIX, ScenarioMix, load_hyperparams, make_env_fn, start_mix
+
+
+class _Spy(ScenarioMix):
+    """Records the start option of every reset it passes on."""
+
+    def reset(self, **kwargs):
+        obs, info = super().reset(**kwargs)
+        self.starts = getattr(self, "starts", []) + [info.get("start_index")]
+        return obs, info
+
+
+def _mix(prob, kind="random", seed=0, n=40):
+    env = make_env_fn(("paper-sawtooth-ceiling",), env_kwargs={"area_length": 0.1})()
+    spy = _Spy(env.env, ("paper-sawtooth-ceiling",), start_prob=prob, start_kind=kind,
+               overrides={"area_length": 0.1})
+    spy.reset(seed=seed)
+    for _ in range(n - 1):
+        spy.reset()
+    return spy
+
+
+def test_the_fraction_of_drawn_starts_follows_rsi_prob():
+    starts = _mix(0.8).starts
+    drawn = sum(s is not None for s in starts)
+    # 40 Bernoulli(0.8) draws: 32 expected, [24, 38] holds with probability > 0.999
+    assert 24 <= drawn <= 38
+    assert sum(s is not None for s in _mix(0.0).starts) == 0
+    assert all(s is not None for s in _mix(1.0).starts)
+
+
+def test_the_same_seed_draws_the_same_starts():
+    assert _mix(0.5, seed=3).starts == _mix(0.5, seed=3).starts
+    assert _mix(0.5, seed=3).starts != _mix(0.5, seed=4).starts
+
+
+def test_corner_starts_come_from_the_corner_pool():
+    from vortex_env.envs.start import corner_points
+
+    spy = _mix(1.0, "corner", n=10)
+    pool = set(corner_points(spy.unwrapped.task).tolist())
+    assert set(spy.starts) <= pool
+
+
+def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: segment\n")
+    hp = load_hyperparams("ppo", path=f)
+    assert start_mix(hp) == (1.0, "segment")
+    assert start_mix(load_hyperparams("ppo")) is None  # ppo.yaml: off
+    from vortex_env.envs.start import segment_starts
+
+    env = make_env_fn(DEFAULT_MIX, start=start_mix(hp))()
+    for seed in range(3):
+        _, info = env.reset(seed=seed)
+        assert info["start_index"] in set(segment_starts(env.unwrapped.task).tolist())
+        assert env.unwrapped.task.idx == info["start_index"]
+    evaluation = make_env_fn(DEFAULT_MIX, cycle=True, episode_seed=10_000)()
+    _, info = evaluation.reset(seed=0)
+    assert "start_index" not in info and evaluation.unwrapped.task.idx == 0
+
+
+def test_bad_rsi_arguments_are_named():
+    env = make_env_fn(("paper-pulse-floor",))()
+    with pytest.raises(ValueError, match=r"rsi_prob=1.2 is out of range; allowed \[0, 1\]"):
+        ScenarioMix(env.env, ("paper-pulse-floor",), start_prob=1.2)
+    with pytest.raises(ValueError, match="rsi_start='begin'; allowed one of"):
+        ScenarioMix(env.env, ("paper-pulse-floor",), start_prob=0.5, start_kind="begin")
+    assert np.isfinite(env.reset(seed=0)[0]).all()

@@ -1,0 +1,207 @@
+"""Memory levers in the observation: previous actions, a leaky cross-track integral and a frame
+stack, added to the env's 28 entries by a wrapper (the env's observation is unchanged).
+
+The same ``MemoryFeatures`` builds the extra entries in training (``MemoryObservation``, a
+gymnasium wrapper of each training and evaluation env) and when a saved model acts
+(``MemoryPolicy``, around ``train.policies.LearnedPolicy``: it rebuilds them from the raw
+observations and its own actions), so a model sees the same inputs in both.
+
+Hyperparameter keys (all off by default):
+
+- ``memory_prev_actions``: an int in [0, 8]: the last N actions taken (newest first; zeros after
+  a reset);
+- ``memory_ct_integral_s``: 0 (off) or a time constant ``tau`` in (0, 60] s: the leaky integral
+  of the cross-track entry, ``I += dt * (ct - I / tau)`` [m s];
+- ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
+  before the reset), as SB3's ``VecFrameStack`` stacks them.
+
+Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from vortex_env.envs import observation as O
+
+MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack")
+#: allowed ranges of the keys: previous actions [-], time constant [s], frames [-]
+MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
+
+
+@dataclass(frozen=True)
+class MemorySpec:
+    """Which memory entries to add (see the module docstring)."""
+
+    prev_actions: int = 0
+    ct_integral_s: float = 0.0  # leak time constant [s]; 0: no integral
+    frame_stack: int = 1
+
+    def __post_init__(self) -> None:
+        for key, value, lo, hi in (("memory_prev_actions", self.prev_actions, 0, MAX_PREV_ACTIONS),
+                                   ("frame_stack", self.frame_stack, 1, MAX_FRAMES)):
+            if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+                raise ValueError(f"{key}={value!r} is out of range; allowed an integer in "
+                                 f"[{lo}, {hi}]")
+        tau = self.ct_integral_s
+        if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not (
+                tau == 0 or 0 < tau <= MAX_TAU_S):
+            raise ValueError(f"memory_ct_integral_s={tau!r} is out of range; allowed 0 (off) or "
+                             f"(0, {MAX_TAU_S:g}] s")
+
+    @property
+    def active(self) -> bool:
+        """Whether any entry is added."""
+        return self.prev_actions > 0 or self.ct_integral_s > 0 or self.frame_stack > 1
+
+    @classmethod
+    def from_mapping(cls, hp: dict[str, Any] | None) -> MemorySpec:
+        """From hyperparameters or a run record's ``memory`` entry (keys ``MEMORY_KEYS``)."""
+        hp = hp or {}
+        return cls(prev_actions=hp.get("memory_prev_actions", 0),
+                   ct_integral_s=hp.get("memory_ct_integral_s", 0.0),
+                   frame_stack=hp.get("frame_stack", 1))
+
+    def record(self) -> dict[str, Any]:
+        """The run record's ``memory`` entry (``from_mapping`` reads it back)."""
+        d = asdict(self)
+        return {"memory_prev_actions": d["prev_actions"],
+                "memory_ct_integral_s": d["ct_integral_s"], "frame_stack": d["frame_stack"]}
+
+
+class MemoryFeatures:
+    """The augmented observations of ``n`` robots, built step by step.
+
+    Args:
+        spec: the entries to add.
+        obs_space: the env's observation space (28 entries).
+        n_act: the action size.
+        dt: the control period [s].
+    """
+
+    def __init__(self, spec: MemorySpec, obs_space: spaces.Box, n_act: int, dt: float) -> None:
+        self.spec, self.n_act, self.dt = spec, n_act, dt
+        self.obs_size = int(obs_space.shape[0])
+        lo = [np.tile(obs_space.low, spec.frame_stack),
+              -np.ones(spec.prev_actions * n_act, dtype=np.float32)]
+        hi = [np.tile(obs_space.high, spec.frame_stack),
+              np.ones(spec.prev_actions * n_act, dtype=np.float32)]
+        if spec.ct_integral_s > 0:  # |I| <= max |ct| * tau
+            bound = float(obs_space.high[O.CROSS_TRACK]) * spec.ct_integral_s
+            lo.append(np.array([-bound], dtype=np.float32))
+            hi.append(np.array([bound], dtype=np.float32))
+        self.space = spaces.Box(np.concatenate(lo).astype(np.float32),
+                                np.concatenate(hi).astype(np.float32), dtype=np.float32)
+        self.frames = self.actions = self.integral = None
+
+    def reset(self, obs: np.ndarray, rows: np.ndarray | None = None) -> None:
+        """Start the episodes of ``rows`` (all: None) at observations ``obs`` ``(n, 28)``."""
+        obs = np.atleast_2d(np.asarray(obs, dtype=np.float32))
+        n = obs.shape[0]
+        if self.frames is None or self.frames.shape[0] != n:
+            s = self.spec
+            self.frames = np.zeros((n, s.frame_stack, self.obs_size), dtype=np.float32)
+            self.actions = np.zeros((n, s.prev_actions, self.n_act), dtype=np.float32)
+            self.integral = np.zeros(n, dtype=np.float64)
+        rows = np.ones(n, dtype=bool) if rows is None else np.asarray(rows, dtype=bool)
+        self.frames[rows] = 0.0
+        self.frames[rows, -1] = obs[rows]
+        self.actions[rows] = 0.0
+        self.integral[rows] = 0.0
+        self._integrate(obs, rows)
+
+    def step(self, action: np.ndarray, obs: np.ndarray) -> None:
+        """Record ``action`` ``(n, n_act)`` (clipped to [-1, 1]) and the observation it led to."""
+        obs = np.atleast_2d(np.asarray(obs, dtype=np.float32))
+        action = np.clip(np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1), -1, 1)
+        if self.spec.frame_stack > 1:
+            self.frames[:, :-1] = self.frames[:, 1:]
+        self.frames[:, -1] = obs
+        if self.spec.prev_actions:
+            self.actions[:, 1:] = self.actions[:, :-1]
+            self.actions[:, 0] = action
+        self._integrate(obs, np.ones(obs.shape[0], dtype=bool))
+
+    def _integrate(self, obs: np.ndarray, rows: np.ndarray) -> None:
+        tau = self.spec.ct_integral_s
+        if tau > 0:  # I += dt * (ct - I / tau) [m s]
+            i = self.integral[rows]
+            self.integral[rows] = i + self.dt * (obs[rows, O.CROSS_TRACK] - i / tau)
+
+    def observation(self) -> np.ndarray:
+        """The augmented observations ``(n, size)`` (float32)."""
+        n = self.frames.shape[0]
+        parts = [self.frames.reshape(n, -1), self.actions.reshape(n, -1)]
+        if self.spec.ct_integral_s > 0:
+            parts.append(self.integral[:, None])
+        return np.concatenate(parts, axis=1).astype(np.float32)
+
+
+def _dt(env: gym.Env) -> float:
+    """The env's control period [s]."""
+    return float(env.unwrapped.physics_cfg.sim.control_dt)
+
+
+class MemoryObservation(gym.Wrapper):
+    """The env with ``spec``'s memory entries after its own observation (one robot)."""
+
+    def __init__(self, env: gym.Env, spec: MemorySpec) -> None:
+        super().__init__(env)
+        self.features = MemoryFeatures(spec, env.observation_space, env.action_space.shape[0],
+                                       _dt(env))
+        self.observation_space = self.features.space
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self.features.reset(obs)
+        return self.features.observation()[0], info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self.features.step(action, obs)
+        return self.features.observation()[0], reward, terminated, truncated, info
+
+
+class MemoryPolicy:
+    """A policy that acts on augmented observations (a model trained with ``MemoryObservation``)
+    as one that takes the env's own: it builds the entries from the observations it is given
+    and the actions it returns. Resets at ``episode_start`` (or ``reset()``)."""
+
+    def __init__(self, inner: Any, spec: MemorySpec, env: gym.Env) -> None:
+        self.inner, self.spec = inner, spec
+        self.features = MemoryFeatures(spec, env.observation_space, env.action_space.shape[0],
+                                       _dt(env))
+        self._last: np.ndarray | None = None  # the actions of the last call; None: a new start
+
+    def reset(self) -> None:
+        """A new episode for every robot."""
+        self._last = None
+        if hasattr(self.inner, "reset"):
+            self.inner.reset()
+
+    def predict(self, observation: np.ndarray, state: Any = None,
+                episode_start: np.ndarray | None = None, deterministic: bool = True
+                ) -> tuple[np.ndarray, Any]:
+        """As SB3's ``predict``, on the env's observations (one ``(28,)`` or a batch)."""
+        obs = np.asarray(observation, dtype=np.float32)
+        batch = np.atleast_2d(obs)
+        starts = (np.ones(batch.shape[0], dtype=bool) if episode_start is None and self._last
+                  is None else np.zeros(batch.shape[0], dtype=bool) if episode_start is None
+                  else np.asarray(episode_start, dtype=bool).reshape(-1))
+        if self._last is None or self._last.shape[0] != batch.shape[0]:
+            self.features.reset(batch)
+        else:
+            self.features.step(self._last, batch)
+            if starts.any():
+                self.features.reset(batch, starts)
+        aug = self.features.observation()
+        action, state = self.inner.predict(aug if obs.ndim > 1 else aug[0], state=state,
+                                           episode_start=episode_start,
+                                           deterministic=deterministic)
+        self._last = np.atleast_2d(np.asarray(action, dtype=np.float32))
+        return action, state
