@@ -171,7 +171,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     c = sub.add_parser("compare", help="several policies on the same seeds, one table",
                                    formatter_class=DefaultsHelpFormatter)
-    c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
+    c.add_argument("--policies", nargs="+", required=True,
+                   help=f"{_NAMED}, model files, or NAME=MODEL1,MODEL2,... (several models of "
+                        "one recipe: statistics over training seeds)")
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments
@@ -212,7 +214,11 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     # what would fail after the episodes, checked before them: no finished work is thrown away
     from train.policies import BUILTIN_POLICIES
     from train.report import compare_table, paper_table, write_csv
+    from train.stats import check_recipe_models, expand_policies, interval_table, recipe_table
 
+    entries = expand_policies(policies)  # NAME=MODEL1,MODEL2: a recipe's models (train.stats)
+    check_recipe_models(entries)
+    policies = [spec for spec, _ in entries]
     for spec in policies:
         if spec not in BUILTIN_POLICIES and not Path(spec).is_file():
             raise ValueError(f"--policy {spec!r}: no such model file (or one of "
@@ -228,13 +234,15 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
         except ImportError as exc:
             raise ValueError(f"--video: {exc}") from None
     records, all_traces = [], {}
-    named = policy_names(policies)
-    for spec, (name, factory) in zip(policies, named):
+    named = [(recipe or n, f) for (n, f), (_, recipe) in zip(policy_names(policies), entries)]
+    for spec, (name, factory), (_, recipe) in zip(policies, named, entries):
         env_kwargs = _env_kwargs_for(spec, a)
         for sc in a.scenarios:
             t0 = time.time()
             recs, traces = evaluate(name, factory, sc, a.episodes, a.seed, env_kwargs,
                                     keep_traces=bool(a.plot))
+            for r in recs if recipe else ():
+                r["model"] = spec  # which of the recipe's models
             records += recs
             all_traces[(name, sc)] = traces
             print(f"evaluated {name} on {sc}: {a.episodes} episodes in {time.time() - t0:.1f} s",
@@ -243,6 +251,11 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     path = write_results(records, out)
     write_csv(records, out / "results.csv")
     print(compare_table(records))
+    print("\n" + interval_table(records))
+    recipes = recipe_table(records)
+    if recipes:
+        print("\nacross training seeds (IQM over models x presets, stratified bootstrap):\n"
+              + recipes)
     ok = True
     if paper_tables:
         for name, _ in named:

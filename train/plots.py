@@ -184,3 +184,64 @@ def paper_figures(all_traces: Mapping[tuple[str, str], Sequence], out: str | Pat
         if len(traces) > 1:
             files.append(paper_figure(traces, scenario, out / f"{scenario}_compare.png", dpi))
     return files
+
+
+def run_curve(run: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """``(wall time [s], mean evaluation return)`` at each periodic evaluation of a run folder.
+
+    The time of an evaluation at ``T`` steps is read from the run's monitor logs (the wall time
+    [s] at which the envs' finished episodes add up to ``T`` steps); for a run without them, or
+    resumed over several sessions, it is ``T`` over the run's mean fps (``model.json``).
+    """
+    import json
+
+    run = Path(run)
+    with np.load(run / "evaluations.npz") as e:
+        steps = np.asarray(e["timesteps"], dtype=float)
+        returns = np.asarray(e["results"], dtype=float).reshape(len(steps), -1).mean(axis=1)
+    sessions = sorted(p for p in (run / "monitor").glob("session*") if p.is_dir())
+    if len(sessions) == 1:
+        ends = []
+        for f in sessions[0].glob("*.monitor.csv"):
+            rows = np.atleast_2d(np.loadtxt(f, delimiter=",", skiprows=2, usecols=(1, 2),
+                                            ndmin=2))
+            ends += rows.tolist()
+        if ends:
+            ends.sort(key=lambda r: r[1])  # by wall time [s]
+            cum = np.cumsum([r[0] for r in ends])
+            t = np.array([r[1] for r in ends])
+            return np.interp(steps, np.r_[0.0, cum], np.r_[0.0, t]), returns
+    record = json.loads((run / "model.json").read_text())
+    fps = float(record["timesteps"]) / max(float(record["wall_time_s"]), 1e-9)
+    return steps / fps, returns
+
+
+def wallclock_curves(groups: Mapping[str, Sequence[str | Path]], pid_level: float | None,
+                     path: str | Path | None = None, dpi: int = 100):
+    """Evaluation return against wall-clock time: one line per algorithm (``groups``: name ->
+    run folders, one per training seed), the mean over its seeds, shaded between the lowest and
+    the highest seed, on a common time grid up to the shortest run; the PID's level dashed.
+    Saved to ``path`` (returned), or, without one, the figure returned (open)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=LEARNING_FIGSIZE, layout="constrained")
+    for k, (name, runs) in enumerate(groups.items()):
+        if not runs:
+            raise ValueError(f"algorithm {name!r}: no run folders")
+        curves = [run_curve(r) for r in runs]
+        end = min(float(t[-1]) for t, _ in curves)
+        grid = np.linspace(0.0, end, 50) if end > 0 else np.zeros(1)
+        ys = np.array([np.interp(grid, t, y) for t, y in curves])  # flat before the first point
+        colour = f"C{k}"
+        ax.plot(grid / 60.0, ys.mean(axis=0), color=colour, lw=1.5,
+                label=f"{name} ({len(runs)} seed{'s' if len(runs) > 1 else ''})")
+        ax.fill_between(grid / 60.0, ys.min(axis=0), ys.max(axis=0), color=colour, alpha=0.2,
+                        lw=0)
+    if pid_level is not None:
+        ax.axhline(pid_level, color="k", ls="--", lw=1.2, label="PID (same episodes)")
+    ax.set_xlabel("wall-clock time [min]")
+    ax.set_ylabel("evaluation return")
+    ax.legend(loc="best", fontsize=9)
+    ax.grid(alpha=0.3)
+    if path is None:
+        return fig
+    return _save(fig, path, dpi)
