@@ -3,12 +3,17 @@ along the trajectory instead of at its first waypoint.
 
 Options (each applies to that one reset; the next reset without them starts at the beginning):
 
-| option | values | meaning |
-|---|---|---|
-| ``start`` | ``"begin"`` (default), ``"random"``, ``"segment"``, ``"corner"`` | where to start: the path's first waypoint; a uniformly drawn trajectory point; the first point of a uniformly drawn waypoint segment (each corner, return and line start equally likely, whatever its length); a point drawn uniformly in the ``CORNER_LEAD_S`` before a waypoint where the direction of travel turns by more than ``CORNER_TURN_DEG`` (the pulse's 90 deg corners, the sawtooth's returns) |
-| ``start_index`` | int in [0, n - 2] | that trajectory point (``n``: ``len(env.unwrapped.trajectory)``) |
-| ``start_position_jitter`` | [0, 0.05] m, default 0.005 | half-width of the uniform offset added to x and y |
-| ``start_yaw_jitter`` | [0, 0.5] rad, default 0.05 | half-width of the uniform offset added to the heading |
+- ``start``: ``"begin"`` (default: the path's first waypoint), ``"random"`` (a uniformly drawn
+  trajectory point), ``"segment"`` (the first point of a uniformly drawn waypoint segment: each
+  corner, return and line start equally likely, whatever its length) or ``"corner"`` (a point
+  drawn uniformly in the ``CORNER_LEAD_S`` before a waypoint where the direction of travel turns
+  by more than ``CORNER_TURN_DEG``: the pulse's 90 deg corners, the sawtooth's returns);
+- ``start_index``: an int in [0, n - 2], that trajectory point (``n``:
+  ``len(env.unwrapped.trajectory)``); excludes ``start``;
+- ``start_position_jitter``: [0, 0.05] m, default 0.005: half-width of the uniform offset added
+  to x and y of a drawn start;
+- ``start_yaw_jitter``: [0, 0.5] rad, default 0.05: half-width of the uniform offset added to
+  its heading.
 
 At a drawn point ``k`` p_ref's index is ``k``, the robot stands on the point (plus the jitter),
 at rest, facing along the point's segment, or against it on a sawtooth ``return`` (driven
