@@ -141,7 +141,8 @@ def test_shipped_files_of_the_new_algorithms_are_sized_for_two_cores():
     files are what the documentation measured, not a default that runs at ~25 steps/s."""
     for algo in ("tqc", "crossq"):
         hp = load_hyperparams(algo)
-        assert max(hp["net_arch"]) <= 64 and max(hp["qf_net_arch"]) <= 256
-        assert hp["gradient_steps"] / (hp["train_freq"] * hp["n_envs"]) <= 0.25
+        assert max(hp["net_arch"]) <= 64 and max(hp["qf_net_arch"]) <= 128
+        assert hp["batch_size"] <= 128
+        assert hp["gradient_steps"] / (hp["train_freq"] * hp["n_envs"]) <= 1 / 8
     hp = load_hyperparams("recurrent_ppo")
     assert hp["lstm_hidden_size"] <= 64 and hp["policy"] == "MlpLstmPolicy"

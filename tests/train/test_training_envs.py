@@ -69,7 +69,8 @@ def test_every_shipped_hyperparameter_file_is_valid_and_its_train_env_builds():
     files = sorted(HYPERPARAMS_DIR.glob("*.yaml"))
     assert {f.stem for f in files} >= set(ALGOS) | {"ppo_precise"}
     for f in files:
-        algo = f.stem.split("_")[0]  # ppo_precise.yaml: PPO hyperparameters
+        # ppo_precise.yaml: PPO hyperparameters; recurrent_ppo.yaml: recurrent_ppo's
+        algo = max((a for a in ALGOS if f.stem == a or f.stem.startswith(a + "_")), key=len)
         hp = load_hyperparams(algo, "default", f)
         env = gym.make("vortex_env:VortexSawtooth-v0", **hp.get("train_env", {}))
         reward = env.unwrapped.reward_cfg
