@@ -169,11 +169,12 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--policy", required=True, help=f"{_NAMED} or a model .zip")
     _add_eval_args(e, many=False)
 
-    c = sub.add_parser("compare", help="several policies on the same seeds, one table",
+    recipe = ("several policies on the same seeds, one table; NAME=MODEL1,MODEL2,... in "
+              "--policies: one recipe's models (statistics over training seeds, "
+              "docs/TRAINING.md)")
+    c = sub.add_parser("compare", help=recipe, description=recipe,
                                    formatter_class=DefaultsHelpFormatter)
-    c.add_argument("--policies", nargs="+", required=True,
-                   help=f"{_NAMED}, model files, or NAME=MODEL1,MODEL2,... (several models of "
-                        "one recipe: statistics over training seeds)")
+    c.add_argument("--policies", nargs="+", required=True, help=f"{_NAMED}, model files")
     _add_eval_args(c, many=True)
 
     from train.sweep import add_arguments as add_sweep_arguments

@@ -20,13 +20,15 @@ import numpy as np
 import yaml
 
 from baselines import PIDPolicy
-from train.extra_algos import (
+from train.extra_algos import (  # noqa: F401  (OFF_POLICY, model_class: train.training's)
     ALGO_KEYS,
     CONTRIB_ALGOS,
+    OFF_POLICY,
     POLICY_KEYS,
     build_contrib_model,
     check_algo_hyperparams,
     check_extra_hyperparam,
+    model_class,
 )
 from train.memory import MEMORY_KEYS, MemoryObservation, MemorySpec
 from train.policies import RESIDUAL_SCALE, ResidualComposer

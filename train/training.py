@@ -28,16 +28,17 @@ import numpy as np
 
 from train.algorithms import (
     DEFAULT_MIX,
+    OFF_POLICY,
     build_model,
     env_id_of,
     load_hyperparams,
     make_env_fn,
     memory_spec,
+    model_class,
     start_mix,
     vec_env_class,
 )
 from train.algorithms import RANGES as HP_RANGES
-from train.extra_algos import OFF_POLICY, model_class
 from train.policies import RESIDUAL_SCALE, sidecars
 
 CHECKPOINT_NAME = "last"
@@ -75,6 +76,9 @@ class TrainArgs:
 
         if self.algo not in ALGOS:
             raise ValueError(f"--algo {self.algo!r} is not one of {list(ALGOS)}")
+        if self.init_from is not None and self.algo in OFF_POLICY:
+            raise ValueError("--init-from is for the on-policy algorithms (ppo, residual, "
+                             f"recurrent_ppo), not {self.algo}")
         if self.timesteps < 1:
             raise ValueError(f"--timesteps={self.timesteps} must be >= 1")
         for flag, value in (("--seed", self.seed), ("--eval-freq", self.eval_freq),
@@ -88,9 +92,8 @@ class TrainArgs:
             if self.resume is not None:
                 raise ValueError("--init-from and --resume exclude each other: --resume continues "
                                  "a run, --init-from starts a new one from a model's weights")
-            if self.algo in OFF_POLICY:
-                raise ValueError("--init-from is for the on-policy algorithms (ppo, residual, "
-                                 f"recurrent_ppo), not {self.algo}")
+            if self.algo == "sac":
+                raise ValueError("--init-from is for --algo ppo or residual (PPO weights)")
             if not Path(self.init_from).is_file():
                 raise ValueError(f"--init-from {self.init_from!r}: no such model file")
         for s in self.scenarios:

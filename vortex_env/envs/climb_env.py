@@ -21,11 +21,14 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     as_config,
     as_float32_action,
     body_state,
+    check_start,
     checked_seed,
+    draw_start,
     heading_error,
     numerical_fault,
     resolve_options,
     speed_limit,
+    split_start_options,
     step_info,
     termination,
 )
@@ -33,7 +36,6 @@ from vortex_env.envs.layout import plan_layout
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
-from vortex_env.envs.start import check_start, draw_start, split_start_options
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
 from vortex_env.physics.surface import Surface

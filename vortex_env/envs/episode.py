@@ -16,7 +16,12 @@ from typing import Any
 import numpy as np
 
 from vortex_env.config import TaskConfig, TetherConfig, from_dict, unknown_key_error
-from vortex_env.envs.start import START_OPTIONS
+from vortex_env.envs.start import (  # noqa: F401  (check_start ...: climb_env imports them here)
+    START_OPTIONS,
+    check_start,
+    draw_start,
+    split_start_options,
+)
 from vortex_env.envs.task import KIND_NAMES, CoverageTask
 from vortex_env.physics.robot import cp
 from vortex_env.physics.world import World
