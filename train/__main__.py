@@ -111,8 +111,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     t = sub.add_parser("train", help="train one policy",
                                    formatter_class=DefaultsHelpFormatter)
-    t.add_argument("--algo", choices=["ppo", "sac", "residual"], default=T.algo,
-                   help="residual: PPO on a bounded correction of the PID's action")
+    from train.algorithms import ALGOS
+
+    t.add_argument("--algo", choices=list(ALGOS), default=T.algo,
+                   help="residual: PPO on a bounded correction of the PID's action; tqc, "
+                        "crossq, recurrent_ppo: sb3-contrib's (docs/TRAINING.md)")
     t.add_argument("--timesteps", type=_positive("--timesteps"), default=T.timesteps,
                    help="environment steps to train for")
     t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
@@ -176,7 +179,10 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--policy", required=True, help=_policy_help())
     _add_eval_args(e, many=False)
 
-    c = sub.add_parser("compare", help="several policies on the same seeds, one table",
+    recipe = ("several policies on the same seeds, one table; NAME=MODEL1,MODEL2,... in "
+              "--policies: one recipe's models (statistics over training seeds, "
+              "docs/TRAINING.md)")
+    c = sub.add_parser("compare", help=recipe, description=recipe,
                                    formatter_class=DefaultsHelpFormatter)
     c.add_argument("--policies", nargs="+", required=True, help=_policy_help("or model files"))
     _add_eval_args(c, many=True)
@@ -227,7 +233,11 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     # what would fail after the episodes, checked before them: no finished work is thrown away
     from train.policies import check_policy
     from train.report import compare_table, paper_table, write_csv
+    from train.stats import check_recipe_models, expand_policies, interval_table, recipe_table
 
+    entries = expand_policies(policies)  # NAME=MODEL1,MODEL2: a recipe's models (train.stats)
+    check_recipe_models(entries)
+    policies = [spec for spec, _ in entries]
     for spec in policies:
         check_policy(spec, "--policy" if len(policies) == 1 else "--policies")
     for flag, folder in (("--out", a.out), ("--plot", a.plot), ("--video", a.video)):
@@ -241,13 +251,15 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
         except ImportError as exc:
             raise ValueError(f"--video: {exc}") from None
     records, all_traces = [], {}
-    named = policy_names(policies)
-    for spec, (name, factory) in zip(policies, named):
+    named = [(recipe or n, f) for (n, f), (_, recipe) in zip(policy_names(policies), entries)]
+    for spec, (name, factory), (_, recipe) in zip(policies, named, entries):
         env_kwargs = _env_kwargs_for(spec, a)
         for sc in a.scenarios:
             t0 = time.time()
             recs, traces = evaluate(name, factory, sc, a.episodes, a.seed, env_kwargs,
                                     keep_traces=bool(a.plot))
+            for r in recs if recipe else ():
+                r["model"] = spec  # which of the recipe's models
             records += recs
             all_traces[(name, sc)] = traces
             print(f"evaluated {name} on {sc}: {a.episodes} episodes in {time.time() - t0:.1f} s",
@@ -256,6 +268,11 @@ def cmd_evaluate(policies: list[str], a: argparse.Namespace, *, paper_tables: bo
     path = write_results(records, out)
     write_csv(records, out / "results.csv")
     print(compare_table(records))
+    print("\n" + interval_table(records))
+    recipes = recipe_table(records)
+    if recipes:
+        print("\nacross training seeds (IQM over models x presets, stratified bootstrap):\n"
+              + recipes)
     ok = True
     if paper_tables:
         for name, _ in named:

@@ -28,10 +28,14 @@ import numpy as np
 
 from train.algorithms import (
     DEFAULT_MIX,
+    OFF_POLICY,
     build_model,
     env_id_of,
     load_hyperparams,
     make_env_fn,
+    memory_spec,
+    model_class,
+    start_mix,
     vec_env_class,
 )
 from train.algorithms import RANGES as HP_RANGES
@@ -48,7 +52,7 @@ EVAL_ENV_SEED = 10_000
 class TrainArgs:
     """Arguments of one training run."""
 
-    algo: str = "ppo"  # "ppo", "sac" or "residual"
+    algo: str = "ppo"  # one of train.algorithms.ALGOS: "ppo", "sac", "residual", "tqc", ...
     timesteps: int = 200_000  # total environment steps
     scenarios: tuple[str, ...] = DEFAULT_MIX  # training mix, drawn at every reset
     n_envs: int | None = None  # parallel envs (default: the hyperparameter file's)
@@ -72,6 +76,9 @@ class TrainArgs:
 
         if self.algo not in ALGOS:
             raise ValueError(f"--algo {self.algo!r} is not one of {list(ALGOS)}")
+        if self.init_from is not None and self.algo in OFF_POLICY:
+            raise ValueError("--init-from is for the on-policy algorithms (ppo, residual, "
+                             f"recurrent_ppo), not {self.algo}")
         if self.timesteps < 1:
             raise ValueError(f"--timesteps={self.timesteps} must be >= 1")
         for flag, value in (("--seed", self.seed), ("--eval-freq", self.eval_freq),
@@ -173,7 +180,8 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                          residual_scale=residual_scale(hp), env_kwargs=args.env_kwargs,
-                         cycle=True, episode_seed=EVAL_ENV_SEED + args.seed)
+                         cycle=True, episode_seed=EVAL_ENV_SEED + args.seed,
+                         memory=memory_spec(hp))
         eval_env = make_vec_env(fn, n_envs=1, seed=EVAL_ENV_SEED + args.seed)
         if venv_norm is not None:
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
@@ -210,7 +218,8 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
     return {"algo": args.algo, "residual": args.algo == "residual",
             "residual_scale": residual_scale(hp), "timesteps": int(model.num_timesteps),
             "seed": args.seed, "scenarios": list(args.scenarios),
-            "env_kwargs": dict(args.env_kwargs)}  # train --env: the env the model acts in
+            "env_kwargs": dict(args.env_kwargs),  # train --env: the env the model acts in
+            "memory": memory_spec(hp).record()}  # the observation's memory entries
 
 
 def save_model_files(stem: Path, model, venv, record: dict[str, Any]) -> None:
@@ -285,7 +294,8 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
     fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                      residual_scale=residual_scale(hp),
                      env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},
-                     area_scale=hp.get("area_scale"))
+                     area_scale=hp.get("area_scale"), memory=memory_spec(hp),
+                     start=start_mix(hp))
     # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
     (run / "monitor").mkdir(exist_ok=True)
     session = len([p for p in (run / "monitor").iterdir() if p.is_dir()])
@@ -299,7 +309,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
     init_norm = sidecars(init_model)[0] if init_model is not None else None
     if resume is not None and ckpt_norm.is_file():  # any algorithm: the run's statistics
         venv = VecNormalize.load(str(ckpt_norm), venv)
-    elif args.algo != "sac" or hp.get("normalize_reward"):
+    elif args.algo not in OFF_POLICY or hp.get("normalize_reward"):
         if init_norm is not None and init_norm.is_file():  # the model's statistics, updated on
             venv = VecNormalize.load(str(init_norm), venv)  # the new run's envs from there on
             venv.training = True  # ... with this run's return normalisation, not the model's
@@ -313,9 +323,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
         venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
     tb = str(run / "tb") if args.tensorboard else None
     if resume is not None and ckpt_model.is_file():
-        from stable_baselines3 import PPO, SAC
-
-        model = (SAC if args.algo == "sac" else PPO).load(str(ckpt_model), env=venv, device="cpu")
+        model = model_class(args.algo).load(str(ckpt_model), env=venv, device="cpu")
     else:
         model = build_model(args.algo, venv, hp, args.seed, tb)
         if init_model is not None:  # weights + optimiser state; hyperparameters: ours

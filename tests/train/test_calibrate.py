@@ -40,7 +40,7 @@ def test_calibrate_picks_the_least_score_of_each_group(tmp_path):
     result = calibrate(CalibrateArgs(seeds=1, quick=True, out=str(tmp_path)))
     log = result["grid"]
     assert len(log) == sum(len(list(_points(g))) for g in QUICK_GRIDS.values())
-    for group, grid in QUICK_GRIDS.items():
+    for grid in QUICK_GRIDS.values():
         rows = [r for r in log if set(r["values"]) == set(grid)]
         best = min(rows, key=lambda r: r["score"])
         assert {k: result["identified"][k] for k in grid} == best["values"]

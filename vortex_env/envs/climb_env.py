@@ -21,11 +21,14 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     as_config,
     as_float32_action,
     body_state,
+    check_start,
     checked_seed,
+    draw_start,
     heading_error,
     numerical_fault,
     resolve_options,
     speed_limit,
+    split_start_options,
     step_info,
     termination,
 )
@@ -105,7 +108,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     with ``fidelity="ideal"`` the fan starts at the steady state of F_ref. With
     ``randomize=True`` the
     physical parameters and the start pose are sampled (``RandomizationConfig``); the reset
-    ``info["randomized"]`` reports the sampled values.
+    ``info["randomized"]`` reports the sampled values. ``reset(options={"start": "random"})``
+    (or ``"segment"``, ``"corner"``, ``{"start_index": k}``) starts that episode part-way along
+    the trajectory, p_ref there and the robot on it (``vortex_env.envs.start``;
+    ``info["start_index"]`` says where).
 
     ``reset(seed=s)`` gives the same episode for the same ``s``, bit for bit (sensor noise and
     randomization come from the env's ``np_random``). ``reset()`` without a seed continues that
@@ -134,8 +140,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     the calibrated world has the non-idealities of a real robot (motion-capture latency, the
     EDF's vibration, servo and contact limits, a tether load cell, the spin-up; each a field of
     ``PhysicsConfig``, identified on the paper's Fig. 7 where the paper allows:
-    docs/REPRODUCTION.md); ``"ideal"`` is ``PhysicsConfig.ideal()``, all of them off. Any other ``ScenarioConfig`` field (``area_length``,
-    ``zeta``, ``v_scan``, ...) may be given too; ``physics``, ``task``, ``reward`` and
+    docs/REPRODUCTION.md); ``"ideal"`` is ``PhysicsConfig.ideal()``, all of them off. Any
+    other ``ScenarioConfig`` field (``area_length``, ``zeta``, ``v_scan``, ...) may be given too; ``physics``, ``task``, ``reward`` and
     ``randomization`` take config objects or nested dicts. An unknown keyword is a ``ValueError``
     that names it. ``reset(options={"scenario": name, <field>: value})`` changes the scenario from
     that episode on: a new preset with this env's ``gymnasium.make`` keywords (``tether``,
@@ -196,12 +202,13 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                          "render_fps": round(1.0 / self.physics_cfg.sim.control_dt)}
 
     # ------------------------------------------------------------------ configuration
-    def _configure(self, sc: ScenarioConfig) -> None:
+    def _configure(self, sc: ScenarioConfig, start=None) -> None:
         """Make scenario ``sc`` the env's, with its layout (path, trajectory, task, panel,
-        tether, start pose); on an error (the planner's, or a tether that cannot reach the
-        start) nothing is changed."""
+        tether, start pose); on an error (the planner's, a tether that cannot reach the
+        start, a ``start`` beyond the new trajectory) nothing is changed."""
         physics = self.physics_given.ideal() if sc.fidelity == "ideal" else self.physics_given
         lay = plan_layout(sc, physics, self.task_cfg)
+        check_start(start, lay.task)
         warn_if_turns_slide(sc, physics)
         self.physics_cfg = physics
         self.scenario, self.path, self.trajectory, self.task = (sc, lay.path, lay.trajectory,
@@ -215,13 +222,18 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         """Start an episode: ``(observation, info)``. ``seed`` (an int >= 0) seeds the episode;
         ``options`` may switch the scenario or set its fields (see the class docstring)."""
         seed = checked_seed(seed)  # checked first: a rejected reset changes nothing
+        start, options = split_start_options(options)  # this reset only (envs.start)
         if options:  # before reseeding: rejected options change nothing, not even the seed
-            self._apply_options(options)
+            self._apply_options(options, start)
+        check_start(start, self.task)
         super().reset(seed=seed)
         sc = self.scenario
         rng = self.np_random
         cfg, randomized = self.physics_cfg, {}
         x0, y0, yaw0 = self.start_pose
+        k0 = 0  # p_ref's first index
+        if start is not None:  # reference-state initialisation: part-way along the path
+            k0, (x0, y0, yaw0) = draw_start(self.task, start, rng)
         if sc.randomize:
             cfg, randomized = sample_physics(cfg, self.randomization_cfg, rng)
             r = self.randomization_cfg
@@ -253,7 +265,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self.adhesion.reset(self._f_ref0, throttle0)
         self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
         self.throttle = throttle0
-        self.task.reset()
+        self.task.reset(k0)
         self.yaw0 = yaw0
         self.steps = 0
         self._end_reason = None
@@ -285,6 +297,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                          self.f_ref, state[2] - yaw0, 0, dict.fromkeys(REWARD_TERMS, 0.0), None)
         if sc.randomize:
             info["randomized"] = randomized
+        if start is not None:
+            info["start_index"] = k0
         if self.render_history is not None:
             self.render_history.clear()
             self.render_history.record(self)
@@ -412,8 +426,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             self._renderer = None
 
     # ------------------------------------------------------------------ internals
-    def _apply_options(self, options: Mapping[str, Any]) -> None:
-        self._configure(resolve_options(self.scenario, options, self._make_overrides))
+    def _apply_options(self, options: Mapping[str, Any], start=None) -> None:
+        self._configure(resolve_options(self.scenario, options, self._make_overrides), start)
 
     def _read(self):
         x, y, yaw, _, _, w = body_state(self.world.robot._cbody)
