@@ -141,8 +141,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     EDF's vibration, servo and contact limits, a tether load cell, the spin-up; each a field of
     ``PhysicsConfig``, identified on the paper's Fig. 7 where the paper allows:
     docs/REPRODUCTION.md); ``"ideal"`` is ``PhysicsConfig.ideal()``, all of them off. Any
-    other ``ScenarioConfig`` field (``area_length``, ``zeta``, ``v_scan``, ...) may be given too; ``physics``, ``task``, ``reward`` and
-    ``randomization`` take config objects or nested dicts. An unknown keyword is a ``ValueError``
+    other ``ScenarioConfig`` field (``area_length``, ``zeta``, ``v_scan``, ...) may be given
+    too; ``physics``, ``task``, ``reward`` and ``randomization`` take config objects or nested
+    dicts. An unknown keyword is a ``ValueError``
     that names it. ``reset(options={"scenario": name, <field>: value})`` changes the scenario from
     that episode on: a new preset with this env's ``gymnasium.make`` keywords (``tether``,
     ``noise``, ...) and then the options' fields over it. A reset whose options are rejected
