@@ -218,19 +218,22 @@ def test_thrust_ripple_has_its_relative_size():
 
 # --------------------------------------------------------------------------- load transfer
 def test_inertial_load_transfer_unloads_the_front_wheels_when_accelerating():
-    """Floor, N = 40 N, the chassis' speed steps by 0.01 m/s in one 5 ms physics step: a =
-    2 m/s^2, -m a = -4.42 N, through the pitch filter (1 - exp(-0.005 / 0.02) = 0.2212):
-    -0.9776 N at h = 0.04 m, so each front wheel loses 0.9776 * 0.04 / (4 * 0.09) = 0.1086 N."""
+    """Floor, N = 40 N; over one 20 ms control period the chassis' speed rises by 0.01 m/s:
+    a = 0.5 m/s^2, -m a = -1.105 N, through the pitch lag sampled at the control period
+    (1 - exp(-0.02 / 0.02) = 0.6321): -0.6985 N at h = 0.04 m, so each front wheel loses
+    0.6985 * 0.04 / (4 * 0.09) = 0.0776 N and each rear wheel gains it."""
     w = World(PhysicsConfig(), Surface(0.0, G))
     w.reset((0.0, 0.0), 0.0, 0.64)
     robot = w.robot
+    robot.control_update()
     robot.pre_step(40.0, (0.0, 0.0))
     assert robot.wheel_loads == pytest.approx([10.0] * 4)
     robot.body.velocity = (0.01, 0.0)
+    robot.control_update()
     robot.pre_step(40.0, (0.0, 0.0))
-    d = 2.21 * 2.0 * (1 - math.exp(-0.25)) * 0.04 / 0.36
+    d = 2.21 * 0.5 * (1 - math.exp(-1.0)) * 0.04 / 0.36
     assert robot.wheel_loads == pytest.approx([10 - d, 10 - d, 10 + d, 10 + d], abs=1e-9)
-    assert d == pytest.approx(0.1086, abs=1e-4)
+    assert d == pytest.approx(0.0776, abs=1e-4)
 
 
 # --------------------------------------------------------------------------- sliding margin

@@ -18,8 +18,10 @@ Design (top-down friction the way pymunk's ``examples/tank.py`` does it, per whe
 Servos (``ServoConfig``): each wheel's servo follows its side's command, quantised to the speed
 resolution, zeroed in the dead band and multiplied by the wheel's gain (``wheel_gains``: radius
 tolerance and calibration), through a first-order lag ``servo_tau``; with a finite
-``stall_torque`` its speed is limited by the torque-speed line, the torque being the wheel's
-friction impulse of the last physics step times the wheel radius over the step.
+``stall_torque`` its target is limited by the torque-speed line, the torque being the wheel's
+friction impulse of the last physics step times the wheel radius over the step. The torque
+limit, the creep's slip angle and the d'Alembert force vary slowly: ``control_update`` sets them
+once per control period, before its physics steps.
 
 Creep (``ContactConfig.cornering_stiffness``): a rolling wheel under a side load drifts sideways
 at the slip angle ``beta = F_y / (C N)`` (F_y the external in-plane force's body-y part, N the
@@ -49,8 +51,8 @@ centre-of-mass height ``h`` (gravity's in-plane part and the tether's in-plane p
 ``(F_x, F_y)`` in the body frame moves ``F_x h / (4 a)`` onto each front wheel (off each rear
 one) and ``F_y h / (4 b)`` onto each left wheel. With ``robot.inertial_load_transfer`` the
 chassis' own acceleration counts too, as the d'Alembert force ``-m a`` at the CM height (``a``
-from the velocity change over the last physics step): the ceiling sawtooth's start-stop peaks of
-~2 m/s^2 move ~14 % of a wheel's load (5.5 N each there). A wheel with
+from the velocity change over the last control period, through the pitch lag ``pitch_tau``):
+the ceiling sawtooth's start-stop peaks of ~2 m/s^2 move ~14 % of a wheel's load. A wheel with
 ``N_i <= 0`` has lifted and carries no friction; its negative load is not moved onto the others
 (tipping is not modelled), so their limits then sum to more than ``mu N``: this happens only
 below ``N = m g h / a`` (9.6 N on a wall), far under the 36 N that holds the robot at all.
@@ -146,7 +148,8 @@ class Robot:
         self._four_b = 4.0 * b  # [m]
         self._com_height = cfg.com_height  # [m]
         self._mass = cfg.mass if cfg.inertial_load_transfer else 0.0  # d'Alembert mass [kg]
-        self._pitch_alpha = 1.0 - math.exp(-self.dt / cfg.pitch_tau)  # [-]
+        self._control_dt = sim.control_dt  # [s]
+        self._pitch_alpha = 1.0 - math.exp(-sim.control_dt / cfg.pitch_tau)  # [-]
         self._mu_static, self._mu_kinetic = cfg.mu_static, cfg.mu_kinetic  # [-]
         self._stick2 = cfg.stick_speed * cfg.stick_speed  # [m^2/s^2]
         # servo model (ServoConfig): per-wheel gains, quantum, dead band, torque-speed line
@@ -207,8 +210,11 @@ class Robot:
         self.cmd_left = self.cmd_right = 0.0  # commanded wheel ground speeds [m/s]
         self.targets = [0.0, 0.0, 0.0, 0.0]  # each servo's target speed [m/s] FL FR RL RR
         self.v_wheels = [0.0, 0.0, 0.0, 0.0]  # servo (actual) wheel ground speeds [m/s]
-        self._v_prev = (0.0, 0.0)  # chassis velocity of the last physics step [m/s]
+        self._v_prev = (0.0, 0.0)  # chassis velocity at the last control update [m/s]
         self._inertial = (0.0, 0.0)  # filtered d'Alembert force -m a, world frame [N]
+        self._limited = (0.0, 0.0, 0.0, 0.0)  # the servo targets after the torque limit [m/s]
+        self._beta = 0.0  # creep slip angle [rad]
+        self._inplane = (0.0, 0.0)  # in-plane force of the last physics step, world [N]
         self.wheel_sliding = [False] * 4
 
     def command(self, left: float, right: float) -> None:
@@ -250,6 +256,49 @@ class Robot:
         return self.normal_force <= 0.0
 
     # ------------------------------------------------------------------ physics step
+    def control_update(self) -> None:
+        """Once per control period, before its physics steps: what varies slowly enough.
+
+        * the torque-speed line: each servo's target limited by its wheel's friction impulse of
+          the last physics step (skipped where ``max_force dt``, the impulse's bound, cannot
+          make the limit bind);
+        * the creep's slip angle ``beta = F_y / (C N)`` from the last physics step's in-plane
+          force and normal force;
+        * the d'Alembert force ``-m a``, ``a`` the chassis' velocity change over the last
+          control period, through the pitch lag ``robot.pitch_tau`` (a first-order filter
+          sampled at the control period: the solver's velocity steps are impulsive, a real
+          chassis' load shift is not).
+        """
+        t0, t1, t2, t3 = self.targets
+        if self._torque_limited:
+            v0, droop, dt = self._no_load_speed, self._droop, self.dt
+            mf, cjoints = self._max_force, self._cjoints
+            if not -v0 + droop * mf[0] * dt < t0 < v0 - droop * mf[0] * dt:
+                t0 = _limit(t0, v0 - droop * _get_impulse(cjoints[0]))
+            if not -v0 + droop * mf[1] * dt < t1 < v0 - droop * mf[1] * dt:
+                t1 = _limit(t1, v0 - droop * _get_impulse(cjoints[1]))
+            if not -v0 + droop * mf[2] * dt < t2 < v0 - droop * mf[2] * dt:
+                t2 = _limit(t2, v0 - droop * _get_impulse(cjoints[2]))
+            if not -v0 + droop * mf[3] * dt < t3 < v0 - droop * mf[3] * dt:
+                t3 = _limit(t3, v0 - droop * _get_impulse(cjoints[3]))
+        self._limited = (t0, t1, t2, t3)
+        n = self.normal_force
+        if self._creep and n > 0.0:
+            fx_w, fy_w = self._inplane
+            angle = _get_angle(self._cbody)
+            self._beta = self._creep * (-_sin(angle) * fx_w + _cos(angle) * fy_w) / n
+        else:
+            self._beta = 0.0
+        if self._mass:
+            vel = _get_velocity(self._cbody)
+            vx, vy = vel.x, vel.y
+            px, py = self._v_prev
+            k = self._mass / self._control_dt
+            ix, iy = self._inertial
+            f = self._pitch_alpha
+            self._inertial = (ix + (-k * (vx - px) - ix) * f, iy + (-k * (vy - py) - iy) * f)
+            self._v_prev = (vx, vy)
+
     def pre_step(self, normal_force: float, inplane_force: tuple[float, float]) -> None:
         """Set servo speeds, wheel loads and friction limits for the next physics step.
 
@@ -263,22 +312,8 @@ class Robot:
         # __init__), the cffi functions module globals, and the four wheels written out.
         alpha = self._servo_alpha
         v = self.v_wheels
-        t0, t1, t2, t3 = self.targets
         cjoints = self._cjoints
-        if self._torque_limited:
-            # the torque-speed line, with last step's friction impulse as the wheel's load;
-            # the impulse is at most max_force dt, so a target below that bound's limit needs
-            # no impulse read (the common case off a wall)
-            v0, droop, dt = self._no_load_speed, self._droop, self.dt
-            mf = self._max_force
-            if not -v0 + droop * mf[0] * dt < t0 < v0 - droop * mf[0] * dt:
-                t0 = _limit(t0, v0 - droop * _get_impulse(cjoints[0]))
-            if not -v0 + droop * mf[1] * dt < t1 < v0 - droop * mf[1] * dt:
-                t1 = _limit(t1, v0 - droop * _get_impulse(cjoints[1]))
-            if not -v0 + droop * mf[2] * dt < t2 < v0 - droop * mf[2] * dt:
-                t2 = _limit(t2, v0 - droop * _get_impulse(cjoints[2]))
-            if not -v0 + droop * mf[3] * dt < t3 < v0 - droop * mf[3] * dt:
-                t3 = _limit(t3, v0 - droop * _get_impulse(cjoints[3]))
+        t0, t1, t2, t3 = self._limited
         v0 = v[0] + (t0 - v[0]) * alpha
         v1 = v[1] + (t1 - v[1]) * alpha
         v2 = v[2] + (t2 - v[2]) * alpha
@@ -289,28 +324,17 @@ class Robot:
         c = _cos(angle)
         s = _sin(angle)
         fx_w, fy_w = inplane_force
+        self._inplane = inplane_force
         vel = _get_velocity(cbody)
         vx = vel.x
         vy = vel.y
-        m = self._mass
-        if m:  # d'Alembert: -m a acts at the CM height like the external forces
-            # through the chassis' pitch/roll lag on its tyres (a first-order filter): the
-            # solver's velocity steps are impulsive, a real chassis' load shift is not
-            px, py = self._v_prev
-            k = m / self.dt
+        if self._mass:  # d'Alembert: -m a at the CM height, as of the last control period
             ix, iy = self._inertial
-            f = self._pitch_alpha
-            ix += (-k * (vx - px) - ix) * f
-            iy += (-k * (vy - py) - iy) * f
-            self._inertial = (ix, iy)
             fx_w += ix
             fy_w += iy
-            self._v_prev = (vx, vy)
         fx = c * fx_w + s * fy_w  # body frame
         fy = -s * fx_w + c * fy_w
-        # lateral creep of a rolling wheel: body-y velocity beta |v_i|, beta the slip angle
-        beta = self._creep * (-s * inplane_force[0] + c * inplane_force[1]) / normal_force \
-            if self._creep and normal_force > 0.0 else 0.0
+        beta = self._beta  # lateral creep: body-y velocity beta |v_i|, beta the slip angle
         if beta:
             c0, c1, c2, c3 = beta * abs(v0), beta * abs(v1), beta * abs(v2), beta * abs(v3)
             g = ((v0 * c - c0 * s, v0 * s + c0 * c), (v1 * c - c1 * s, v1 * s + c1 * c),

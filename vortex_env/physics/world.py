@@ -249,6 +249,7 @@ class World:
             return
         robot, edf, tether = self.robot, self.edf, self.tether
         robot.command(left, right)
+        robot.control_update()
         sim = self.cfg.sim
         dt = sim.physics_dt
         mgx, mgy = self._mg
