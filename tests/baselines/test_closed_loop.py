@@ -55,7 +55,9 @@ def test_sawtooth_returns_run_backwards_and_tracking_error_is_the_lag(seed):
     assert np.abs(trace.array("tether_twist")).max() < 0.2  # yaw - yaw0 [rad]
     lag = 1000 * TUNED.floor_gains.lag_set  # [mm]; the ceiling runs on the floor/ceiling gains
     late = 1000 * 0.02 * 0.06  # the motion capture's 20 ms latency at 0.06 m/s [mm]
-    assert lag - late - 0.5 <= m["max_tracking_error_scan_mm"] <= lag - late + 0.5
+    # the maximum over a run's ~1,000 scan steps sits above the mean lag by the lag control's
+    # noise (0.3 mm position noise per axis, differenced and filtered): within 0.8 mm
+    assert lag - late <= m["max_tracking_error_scan_mm"] <= lag - late + 0.8
 
 
 @pytest.mark.parametrize("seed", SEEDS)

@@ -171,9 +171,11 @@ def test_friction_field_has_unit_variance_and_is_seeded():
     rng = np.random.default_rng(0)
     pts = rng.uniform((0, 0), (30.0, 20.0), (20000, 2))
     assert np.std(f.unit_field(pts[:, 0], pts[:, 1])) == pytest.approx(1.0, rel=0.1)
-    # the table holds 1 + variation f at its grid points (cell 0.02 m)
-    for x, y in ((0.0, 0.0), (1.24, 0.5), (2.98, 1.96)):
+    # the grid holds 1 + variation f at its points (cell 0.02 m from the corner (0, 0)); a
+    # point near one reads that point's value, beyond the panel too
+    for x, y in ((0.0, 0.0), (1.24, 0.5), (2.98, 1.96), (-7.0, 31.0)):
         assert f.at(x, y) == pytest.approx(1.0 + 0.03 * float(f.unit_field(x, y)), abs=1e-12)
+    assert f.at(1.2449, 0.5049) == f.at(1.24, 0.5)  # the nearest grid point
     g = FrictionField(0.03, 0.2, (0.0, 0.0, 3.0, 2.0), np.random.default_rng(11))
     assert g.at(1.1, 0.7) == f.at(1.1, 0.7)
 

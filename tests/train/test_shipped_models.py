@@ -7,17 +7,16 @@ import pytest
 
 from train.__main__ import main
 
-#: shipped models trained in the calibrated world (the default since 2026-12-21)
-CALIBRATED: set[str] = set()
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
 
 def _world_of(name: str) -> list[str]:
-    """The ``--env`` of the world a shipped model was trained in: the models from before the
-    calibrated world (CHANGELOG 2026-12-21, README) are checked in ``fidelity="ideal"``."""
+    """The ``--env`` of the world a shipped model was trained in (its record's ``trained_in``):
+    the models from before the calibrated world (CHANGELOG 2026-12-21, README) are checked in
+    ``fidelity="ideal"``."""
     record = json.loads((MODELS / f"{name}.json").read_text())
-    trained = record.get("args", {}).get("env_kwargs", {}).get("fidelity")
-    return [] if trained or name in CALIBRATED else ["--env", "fidelity=ideal"]
+    assert record["trained_in"] in ("calibrated", "ideal")
+    return ["--env", f"fidelity={record['trained_in']}"]
 
 
 @pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo",

@@ -2,9 +2,9 @@
 
 ``mu(x, y) = mu_nominal * (1 + variation * f(x, y))``: ``f`` is a sum of ``MODES`` plane waves of
 one wavelength, random directions and phases, scaled to unit variance (each wave of random phase
-has variance 1/2). It is tabulated once per episode on a grid of ``CELLS_PER_WAVELENGTH`` cells
-per wavelength over the panel, and read at the nearest grid point: a lookup per wheel and control
-period instead of a sum of cosines.
+has variance 1/2). It is read at the nearest point of a grid of ``CELLS_PER_WAVELENGTH`` cells per
+wavelength, each point computed when a wheel first comes near it and kept: a lookup per wheel
+and control period, and no cost at reset however large the panel.
 """
 
 from __future__ import annotations
@@ -22,12 +22,13 @@ MIN_SCALE = 0.05
 
 
 class FrictionField:
-    """The multiplier of mu over ``panel`` ``(x0, y0, x1, y1)`` [m]; beyond it, the edge value.
+    """The multiplier of mu on a surface, its grid anchored at the panel's corner.
 
     Args:
         variation: relative standard deviation of mu [-].
         wavelength: the waves' wavelength [m].
-        panel: the bounds it is tabulated over [m].
+        panel: ``(x0, y0, x1, y1)`` [m]; the grid's origin is ``(x0, y0)`` (the field extends
+            beyond the panel).
         rng: the episode's generator (2 * ``MODES`` uniform draws).
     """
 
@@ -38,22 +39,18 @@ class FrictionField:
         self.variation, self.wavelength = variation, wavelength
         self.directions = np.stack([np.cos(angles), np.sin(angles)], axis=1)  # unit vectors
         self.phases = phases  # [rad]
-        x0, y0, x1, y1 = panel
+        self.x0, self.y0 = float(panel[0]), float(panel[1])
         self.cell = wavelength / CELLS_PER_WAVELENGTH  # [m]
-        self.x0, self.y0 = x0, y0
-        self.nx = int(math.ceil((x1 - x0) / self.cell)) + 1
-        self.ny = int(math.ceil((y1 - y0) / self.cell)) + 1
-        xs = x0 + self.cell * np.arange(self.nx)
-        ys = y0 + self.cell * np.arange(self.ny)
-        gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        table = np.maximum(MIN_SCALE, 1.0 + variation * self.unit_field(gx, gy))
-        self._table = table.ravel().tolist()  # row-major: index ix * ny + iy
         self._inv = 1.0 / self.cell
-        #: what ``at`` reads, for callers that inline it: (1 / cell, x0, y0, nx, ny, table)
-        self.lookup = (self._inv, self.x0, self.y0, self.nx, self.ny, self._table)
+        k = 2.0 * math.pi / wavelength
+        # the waves' wave vectors and phases as Python floats, for the point-by-point sum
+        self._waves = tuple((k * float(c), k * float(s), float(p))
+                            for (c, s), p in zip(self.directions, phases))
+        self._norm = math.sqrt(2.0 / MODES)
+        self._cache: dict[tuple[int, int], float] = {}
 
     def unit_field(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
-        """``f(x, y)``, the unit-variance field (exact, not tabulated) at points [m]."""
+        """``f(x, y)``, the unit-variance field (exact, not on the grid) at points [m]."""
         k = 2.0 * math.pi / self.wavelength
         x = np.asarray(x, dtype=float)[..., None]
         y = np.asarray(y, dtype=float)[..., None]
@@ -62,8 +59,16 @@ class FrictionField:
 
     def at(self, x: float, y: float) -> float:
         """The multiplier [-] at the grid point nearest ``(x, y)`` [m]."""
-        ix = int((x - self.x0) * self._inv + 0.5)
-        iy = int((y - self.y0) * self._inv + 0.5)
-        ix = 0 if ix < 0 else (self.nx - 1 if ix >= self.nx else ix)
-        iy = 0 if iy < 0 else (self.ny - 1 if iy >= self.ny else iy)
-        return self._table[ix * self.ny + iy]
+        ix = math.floor((x - self.x0) * self._inv + 0.5)
+        iy = math.floor((y - self.y0) * self._inv + 0.5)
+        key = (ix, iy)
+        value = self._cache.get(key)
+        if value is None:
+            gx, gy = self.x0 + ix * self.cell, self.y0 + iy * self.cell
+            f = 0.0
+            for kx, ky, phase in self._waves:
+                f += math.cos(kx * gx + ky * gy + phase)
+            value = 1.0 + self.variation * self._norm * f
+            value = value if value > MIN_SCALE else MIN_SCALE
+            self._cache[key] = value
+        return value

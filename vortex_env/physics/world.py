@@ -210,15 +210,10 @@ class World:
         yaw = self.robot.yaw
         c, s = math.cos(yaw), math.sin(yaw)
         scale = self.robot.mu_scale
-        # = field.at(wheel position) per wheel, inlined (tests/physics/test_fidelity.py)
-        inv, x0, y0, nx, ny, table = field.lookup
+        at = field.at
         i = 0
         for ox, oy in self.robot.wheel_offsets:
-            ix = int((x + c * ox - s * oy - x0) * inv + 0.5)
-            iy = int((y + s * ox + c * oy - y0) * inv + 0.5)
-            ix = 0 if ix < 0 else (nx - 1 if ix >= nx else ix)
-            iy = 0 if iy < 0 else (ny - 1 if iy >= ny else iy)
-            scale[i] = table[ix * ny + iy]
+            scale[i] = at(x + c * ox - s * oy, y + s * ox + c * oy)
             i += 1
 
     def _step_held(self, throttle: float) -> None:
