@@ -44,7 +44,10 @@ class ScenarioConfig:
     """One experiment: surface, scan area, path parameters and task options."""
 
     path: str = "sawtooth"  # coverage path kind: "sawtooth" or "pulse"
-    inclination_deg: float = 180.0  # surface inclination alpha [deg]: 0 floor, 90 wall, 180 ceiling
+    # flat panel's inclination alpha [deg]: 0 floor, 90 wall, 180 ceiling; None: 180 on a flat
+    # panel; on a cylinder it must not be given (a ValueError: the local inclination follows
+    # from area_angle_deg and the position)
+    inclination_deg: float | None = None
     area_length: float = 0.6  # scan area length S_L, along the scan lines [m]
     area_width: float = 0.1  # scan area width S_W, across the scan lines [m]
     zeta: float = 0.05  # distance between scan lines [m]
@@ -63,7 +66,7 @@ class ScenarioConfig:
     noise: bool = True  # sensor noise on
     obstacles: tuple[Mapping[str, Any], ...] = ()  # obstacle dicts, surface coordinates [m]
     # curved surfaces (vortex_env/physics/cylinder.py): "flat" (the panel above) or "cylinder";
-    # on a cylinder the robot drives in the unrolled surface and inclination_deg is not used:
+    # on a cylinder the robot drives in the unrolled surface and inclination_deg is not given:
     # the local inclination follows from area_angle_deg and the position
     surface: str = "flat"  # "flat" or "cylinder"
     radius: float = 1.88  # cylinder radius R [m] (cylinder only; 1.88 m: a narrow-body fuselage)
@@ -78,7 +81,18 @@ class ScenarioConfig:
 
     def __post_init__(self) -> None:
         check_choice("path", self.path, PATH_KINDS)
-        check_range("inclination_deg", self.inclination_deg, 0.0, 180.0)
+        check_choice("surface", self.surface, SURFACE_KINDS)
+        if self.surface == "cylinder":
+            if self.inclination_deg is not None:
+                raise ValueError(
+                    f"inclination_deg={self.inclination_deg!r} cannot be given with "
+                    "surface='cylinder': a cylinder's local inclination follows from "
+                    "area_angle_deg (0 to 180 deg from its top) and the position; give "
+                    "inclination_deg (0 to 180 deg) only with surface='flat'")
+        else:
+            if self.inclination_deg is None:
+                object.__setattr__(self, "inclination_deg", 180.0)  # the ceiling
+            check_range("inclination_deg", self.inclination_deg, 0.0, 180.0)
         check_range("area_length", self.area_length, 0.0, 1000.0, lo_open=True)
         check_range("area_width", self.area_width, 0.0, 1000.0, lo_open=True)
         check_range("zeta", self.zeta, MIN_ZETA, self.area_width)
@@ -108,7 +122,6 @@ class ScenarioConfig:
         for ob in self.obstacles:
             if not isinstance(ob, Mapping):
                 raise ValueError(f"obstacles entry {ob!r} must be a dict")
-        check_choice("surface", self.surface, SURFACE_KINDS)
         check_range("radius", self.radius, *RADIUS_RANGE)
         check_choice("cylinder_axis", self.cylinder_axis, CYLINDER_AXES)
         check_choice("cylinder_side", self.cylinder_side, CYLINDER_SIDES)
@@ -216,6 +229,8 @@ def resolve_scenario(name: str | ScenarioConfig, overrides: Mapping[str, Any] | 
             raise unknown_key_error(kind, key, valid + list(also_valid))
     data = {k: getattr(base, k) for k in valid}
     data.update(overrides)
+    if data["surface"] == "cylinder" and "inclination_deg" not in overrides:
+        data["inclination_deg"] = None  # a flat preset's own inclination: not given here
     if isinstance(data.get("area_origin"), list):
         data["area_origin"] = tuple(data["area_origin"])
     if isinstance(overrides.get("obstacles"), (list, tuple)):  # else ScenarioConfig says why

@@ -118,6 +118,35 @@ def test_surface_cylinder_keywords_and_their_errors():
     gym.make("vortex_env:VortexPulse-v0", surface="cylinder", radius=0.29)  # fits
 
 
+def test_an_inclination_given_on_a_cylinder_is_an_error_naming_both():
+    """A cylinder's local inclination follows from area_angle_deg and the position, so an
+    inclination_deg beside surface="cylinder" would be ignored: it is a ValueError instead,
+    at make, on a preset, in a ScenarioConfig and in reset options; a flat preset's own
+    inclination (the default env's ceiling, wall-sawtooth's 90 deg) is not one given."""
+    pattern = r"inclination_deg=90(\.0)? .*surface='cylinder'.*area_angle_deg"
+    with pytest.raises(ValueError, match=pattern):
+        gym.make("vortex_env:VortexSawtooth-v0", surface="cylinder", inclination_deg=90.0)
+    with pytest.raises(ValueError, match=pattern):
+        make_env("pipe-sawtooth", inclination_deg=90)
+    with pytest.raises(ValueError, match=pattern):
+        ScenarioConfig(surface="cylinder", inclination_deg=90.0)
+    env = make_env("wall-sawtooth", surface="cylinder")  # the preset's 90 deg is not given
+    assert env.unwrapped.scenario.inclination_deg is None
+    assert env.unwrapped.scenario.alpha == pytest.approx(math.pi / 2)  # area_angle_deg 90
+    with pytest.raises(ValueError, match=pattern):
+        env.reset(seed=0, options={"inclination_deg": 90.0})
+    env.reset(seed=0, options={"surface": "flat", "inclination_deg": 45.0})
+    assert env.unwrapped.scenario.alpha == pytest.approx(math.pi / 4)
+    # flat: as before, the ceiling unless given
+    assert ScenarioConfig().inclination_deg == 180.0
+    assert make_env("pipe-sawtooth", surface="flat").unwrapped.scenario.inclination_deg == 180.0
+    # the warning of a slope where turns slide names a cylinder's local inclination: 145 deg
+    # from the pipe's top is 35 deg, inside the band where sliding friction at F_ref cannot
+    # hold the robot with K = 0.66 (26.6 to 40.7 deg)
+    with pytest.warns(UserWarning, match=r"the local inclination 35 deg .* k_comp=0.66"):
+        make_env("pipe-sawtooth", area_angle_deg=145.0, k_comp=0.66)
+
+
 def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lifts_one():
     """The paper's Section III: along the axis (the sawtooth's lines, no turns) a rigid chassis
     keeps four wheels down; turning in place through 45 deg it does not."""

@@ -63,7 +63,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     p_ref runs along the planned trajectory (``paths``); the task is to stay on it, aligned, and
     attached. With ``surface="cylinder"`` the panel is a cylinder's unrolled surface (a fuselage,
     a pipe, a tank): the local inclination varies with the position (``physics/cylinder.py``,
-    ``physics/curved.py``; ``inclination_deg`` is then unused).
+    ``physics/curved.py``; ``inclination_deg`` is then not given: a ``ValueError``).
 
     ## Action Space
 

@@ -80,8 +80,11 @@ def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig) -> None:
     r, g = physics.robot, physics.sim.gravity
     margin = sliding_margin(r.mass, r.mu_static, r.mu_kinetic, sc.alpha, sc.k_comp, g)
     if margin < 0.0:
+        where = (f"inclination_deg={sc.inclination_deg:g}" if sc.surface == "flat" else
+                 f"the local inclination {math.degrees(sc.alpha):.4g} deg at the scan area's "
+                 "centre")
         warnings.warn(
-            f"inclination_deg={sc.inclination_deg:g} with k_comp={sc.k_comp:g}: sliding "
+            f"{where} with k_comp={sc.k_comp:g}: sliding "
             f"friction at F_ref falls {-margin:.2f} N short of gravity's in-plane pull, so a "
             "turning (skidding) robot slides away down-slope; raise k_comp", UserWarning,
             stacklevel=4)
