@@ -195,10 +195,15 @@ SCENARIOS: dict[str, ScenarioConfig] = {
         surface="cylinder", radius=1.88, cylinder_axis="horizontal", cylinder_side="outside",
         area_angle_deg=110.0, **{**_PULSE_PAPER, "area_length": 1.0, "area_width": 0.6}),
     # inside a drainage pipe of 1.2 m diameter (R = 0.6 m, assumed: a common concrete pipe),
-    # lines along the axis on its lower side, 135 deg from the top (local inclination 45 deg)
+    # lines along the axis on its lower side, 135 deg from the top (local inclination 45 deg).
+    # K = 1 (the paper's 0.66 is its ceiling's): the lower scan line lies at 42.6 deg, just
+    # above the band where sliding friction at F_ref cannot hold the robot (26.6-40.7 deg at
+    # K = 0.66); there K = 0.66 leaves sliding friction 0.36 N above the in-plane pull of
+    # 14.7 N, less than the friction field's 1-sigma 0.45 N, and a skidding wheel (the servos'
+    # gain mismatch) slides the robot down the pipe; K = 1 leaves 1.80 N (docs/REPRODUCTION.md)
     "pipe-sawtooth": ScenarioConfig(
         surface="cylinder", radius=0.6, cylinder_axis="horizontal", cylinder_side="inside",
-        area_angle_deg=135.0, **_SAWTOOTH_PAPER),
+        area_angle_deg=135.0, **{**_SAWTOOTH_PAPER, "k_comp": 1.0}),
 }
 
 #: the default scenario of each registered id

@@ -171,6 +171,29 @@ def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lif
     assert lifted.count(1) > 10  # three wheels for more than 0.2 s in the corner turn
 
 
+def test_the_pipe_presets_k_holds_a_skidding_robot_on_every_point_of_its_path():
+    """pipe-sawtooth's K = 1: sliding friction at F_ref exceeds the in-plane pull
+    (physics.adhesion.sliding_margin, the SPEC's mu 0.6 / 0.5) by 1.80 N or more at every
+    trajectory point. The least is at the lowest inclination, the lower scan line's, 45 deg
+    - 0.025 m / 0.6 m = 42.613 deg (with the paper's K = 0.66: 0.36 N there, less than the
+    friction field's 1-sigma 0.45 N, and the calibrated PID slides down the pipe,
+    docs/REPRODUCTION.md)."""
+    from vortex_env.physics.adhesion import sliding_margin
+
+    env = make_env("pipe-sawtooth").unwrapped
+    env.reset(seed=0)
+    surface, r, sc = env.world.surface, env.physics_cfg.robot, env.scenario
+    alphas = [surface.inclination_at(x, y) for x, y in env.trajectory.points]
+    assert math.degrees(min(alphas)) == pytest.approx(42.613, abs=1e-3)
+
+    def margin(alpha, k):
+        return sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, k)
+
+    assert sc.k_comp == 1.0
+    assert min(margin(a, sc.k_comp) for a in alphas) == pytest.approx(1.80, abs=0.01)
+    assert margin(min(alphas), 0.66) == pytest.approx(0.36, abs=0.01)
+
+
 def test_the_frame_shades_the_unrolled_fuselage_by_its_inclination():
     """fuselage-pulse: the area's centre (y_c = 0.3 m) at 110 deg; the panel spans the path's
     bounding box plus 0.6 m. At the panel's left edge (no grid line, area or path there), a
