@@ -37,6 +37,9 @@ from vortex_env.physics.tether import NoTether
 _get_position = cp.cpBodyGetPosition
 _set_gravity = cp.cpSpaceSetGravity
 
+#: yaw change after which the friction field is looked up again however little the robot moved:
+#: at the wheels' 0.13 m from the centre, 0.02 rad moves them 2.7 mm, under a grid cell [rad]
+FRICTION_YAW_STEP = 0.02
 #: standard-normal draws of the thrust ripple taken from the generator at a time [-]
 RIPPLE_BATCH = 256
 #: pymunk's collision slop [m]; its default (0.1) would be 10 cm in SI units
@@ -185,6 +188,7 @@ class World:
         self.throttle_energy = 0.0
         self.held_steps = 0
         self.tether.reset(self)
+        self._friction_pose = (math.inf, math.inf, math.inf)  # no lookup yet
         self._update_friction()
         # wheel loads and friction limits of the resting robot, so readings at reset are real
         m = self.cfg.robot.mass
@@ -208,6 +212,10 @@ class World:
             return
         x, y = self.robot.position
         yaw = self.robot.yaw
+        lx, ly, lyaw = self._friction_pose
+        if abs(x - lx) + abs(y - ly) < field.cell / 4 and abs(yaw - lyaw) < FRICTION_YAW_STEP:
+            return  # still within a quarter cell of the last lookup: the same grid points
+        self._friction_pose = (x, y, yaw)
         c, s = math.cos(yaw), math.sin(yaw)
         scale = self.robot.mu_scale
         at = field.at
