@@ -59,9 +59,11 @@ def test_expert_for_labels_a_presets_episodes_with_its_own_expert(tmp_path):
     import pytest
 
     def round0(name, **kw):
+        # the ideal world, where pursuit completes wall-pulse every time (in the calibrated
+        # one 4 of 5: docs/REPRODUCTION.md); this test is about which expert labels what
         args = ImitateArgs(**{**_tiny(tmp_path, name).__dict__, "rounds": 0, "expert": "pid",
                               "scenarios": ("wall-pulse", "paper-pulse-floor"),
-                              "expert_episodes": 4, **kw})
+                              "expert_episodes": 4, "env_kwargs": {"fidelity": "ideal"}, **kw})
         record = json.loads((imitate(args) / "model.json").read_text())
         return record["imitation"]["history"][0]["episodes"]
 
