@@ -140,10 +140,11 @@ def test_an_inclination_given_on_a_cylinder_is_an_error_naming_both():
     # flat: as before, the ceiling unless given
     assert ScenarioConfig().inclination_deg == 180.0
     assert make_env("pipe-sawtooth", surface="flat").unwrapped.scenario.inclination_deg == 180.0
-    # the warning of a slope where turns slide names a cylinder's local inclination: 145 deg
-    # from the pipe's top is 35 deg, inside the band where sliding friction at F_ref cannot
+    # the warning of a slope where turns slide names a cylinder's local inclination, the least
+    # favourable on the path: 145 deg from the pipe's top is 35 deg at the area's centre, and
+    # its lower line is at 32.6 deg, inside the band where sliding friction at F_ref cannot
     # hold the robot with K = 0.66 (26.6 to 40.7 deg)
-    with pytest.warns(UserWarning, match=r"the local inclination 35 deg .* k_comp=0.66"):
+    with pytest.warns(UserWarning, match=r"the local inclination 32.6\d deg .* k_comp=0.66"):
         make_env("pipe-sawtooth", area_angle_deg=145.0, k_comp=0.66)
 
 

@@ -259,9 +259,18 @@ def test_a_slope_where_turns_slide_warns_and_a_wall_does_not():
 
     with pytest.warns(UserWarning, match="inclination_deg=30 with k_comp=0.66"):
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=30.0).close()
+    # 45 deg: a margin of 0.82 N, under two standard deviations of the 3 % friction field,
+    # 2 * 0.03 * mu_k N = 0.06 * 0.5 * (16.93 + 15.33) = 0.97 N: a thin-margin warning
+    with pytest.warns(UserWarning, match=r"holds only 0.82 N .* \(0.97 N"):
+        gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=45.0).close()
+    # a pipe's lowest line (42.6 deg) at K = 0.66, though its area's centre (45 deg) is fine
+    with pytest.warns(UserWarning,
+                      match=r"local inclination 42.6\d deg on the path .* only 0.36 N"):
+        gym.make("vortex_env:VortexSawtooth-v0", scenario="pipe-sawtooth", k_comp=0.66).close()
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=90.0).close()
+        gym.make("vortex_env:VortexSawtooth-v0", scenario="pipe-sawtooth").close()  # K = 1
 
 
 # --------------------------------------------------------------------------- fidelity switch

@@ -210,7 +210,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         physics = self.physics_given.ideal() if sc.fidelity == "ideal" else self.physics_given
         lay = plan_layout(sc, physics, self.task_cfg)
         check_start(start, lay.task)
-        warn_if_turns_slide(sc, physics)
+        warn_if_turns_slide(sc, physics, lay.path.waypoints)
         self.physics_cfg = physics
         self.scenario, self.path, self.trajectory, self.task = (sc, lay.path, lay.trajectory,
                                                                 lay.task)

@@ -14,7 +14,7 @@ from vortex_env import paths
 from vortex_env.config import PhysicsConfig, TaskConfig
 from vortex_env.envs.surfaces import check_unrolled_panel
 from vortex_env.envs.task import CoverageTask
-from vortex_env.physics.adhesion import sliding_margin
+from vortex_env.physics.adhesion import critical_force, reference_force, sliding_margin
 from vortex_env.scenarios import ScenarioConfig
 
 
@@ -73,18 +73,41 @@ def plan_layout(sc: ScenarioConfig, physics: PhysicsConfig, task_cfg: TaskConfig
                   start_pose=(float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0])))
 
 
-def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig) -> None:
+def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig,
+                        waypoints: np.ndarray | None = None) -> None:
     """Warn (``UserWarning``) when sliding friction at F_ref cannot hold the robot on this
     inclination: it holds at rest, but every skid-steer turn slides it away down-slope
-    (``physics.adhesion.sliding_margin`` < 0). Raising ``k_comp`` is the remedy."""
+    (``physics.adhesion.sliding_margin`` < 0). On a cylinder the inclination varies: the
+    least margin over the path's ``waypoints`` [m] (surface coordinates) is the one judged.
+    Raising ``k_comp`` is the remedy."""
     r, g = physics.robot, physics.sim.gravity
-    margin = sliding_margin(r.mass, r.mu_static, r.mu_kinetic, sc.alpha, sc.k_comp, g)
+
+    def margin_at(alpha: float) -> float:
+        return sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, sc.k_comp, g)
+
+    alpha = sc.alpha
+    if sc.surface != "flat" and waypoints is not None and len(waypoints):
+        from vortex_env.envs.surfaces import make_surface
+
+        surface = make_surface(sc, g)
+        alpha = min((surface.inclination_at(float(x), float(y)) for x, y in waypoints),
+                    key=margin_at)
+    margin = margin_at(alpha)
+    # the friction field's two standard deviations of sliding friction at F_ref [N]
+    f_ref = reference_force(critical_force(r.mass, r.mu_static, alpha, g), sc.k_comp)
+    spread = 2.0 * physics.contact.mu_variation * r.mu_kinetic * (
+        f_ref + r.mass * g * math.cos(alpha))
+    where = (f"inclination_deg={sc.inclination_deg:g}" if sc.surface == "flat" else
+             f"the local inclination {math.degrees(alpha):.4g} deg on the path")
     if margin < 0.0:
-        where = (f"inclination_deg={sc.inclination_deg:g}" if sc.surface == "flat" else
-                 f"the local inclination {math.degrees(sc.alpha):.4g} deg at the scan area's "
-                 "centre")
         warnings.warn(
             f"{where} with k_comp={sc.k_comp:g}: sliding "
             f"friction at F_ref falls {-margin:.2f} N short of gravity's in-plane pull, so a "
             "turning (skidding) robot slides away down-slope; raise k_comp", UserWarning,
             stacklevel=4)
+    elif margin < spread:
+        warnings.warn(
+            f"{where} with k_comp={sc.k_comp:g}: sliding friction at F_ref holds only "
+            f"{margin:.2f} N beyond gravity's in-plane pull, less than two standard deviations "
+            f"of the friction field ({spread:.2f} N, contact.mu_variation): a turning robot may "
+            "slide away where the surface grips less; raise k_comp", UserWarning, stacklevel=4)
