@@ -24,6 +24,11 @@ from stable_baselines3.common.vec_env.base_vec_env import CloudpickleWrapper
 N_WORKERS = 2
 
 
+#: the commands a worker serves
+COMMANDS = ("step", "reset", "get_attr", "set_attr", "env_method", "env_is_wrapped", "render",
+            "spaces", "close")
+
+
 def _worker(remote, parent_remote, fns_wrapper: CloudpickleWrapper) -> None:
     """Serve one ``DummyVecEnv`` of the envs ``fns_wrapper`` makes, command by command."""
     parent_remote.close()
@@ -56,7 +61,7 @@ def _worker(remote, parent_remote, fns_wrapper: CloudpickleWrapper) -> None:
                 remote.close()
                 break
             else:
-                raise NotImplementedError(f"command {cmd!r}")
+                raise ValueError(f"worker command {cmd!r} is not one of {list(COMMANDS)}")
     except (EOFError, KeyboardInterrupt):
         venv.close()
 

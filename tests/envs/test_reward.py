@@ -49,7 +49,8 @@ def test_reward_is_weighted_sum_of_terms():
     # the terms are those of this step's info, by the formulas of reward.py:
     t = info["rewards"]
     assert t["tracking"] == pytest.approx(1.0 - min(info["tracking_error"] / 0.05, 1.0))
-    assert t["energy"] == pytest.approx(-info["throttle"] ** 1.5)  # EDF exponent 1.5
+    # -(EDF power / max power) = -(F / F_max)^1.5 = -(T^1.5)^1.5 = -T^2.25 (momentum theory)
+    assert t["energy"] == pytest.approx(-info["throttle"] ** 2.25)
     assert t["effort"] == pytest.approx(-0.04)  # -(0.2^2 + 0.2^2) / 2
     assert t["smoothness"] == pytest.approx(-0.04)  # previous action 0 after the reset
     assert info["segment"] == "pause" and not info["scan"]  # the 1 s pause at A1''

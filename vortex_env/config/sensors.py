@@ -44,11 +44,12 @@ class SensorConfig:
     # (assumed: the zero drift of such a cell between tares)
 
     def __post_init__(self) -> None:
-        for name in ("position_sigma", "yaw_sigma", "gyro_sigma", "imu_sigma",
-                     "load_cell_sigma", "imu_vibration", "gyro_vibration",
-                     "load_cell_vibration", "tether_sigma", "tether_bias"):
-            check_range(f"sensors.{name}", getattr(self, name), 0, 1 if "sigma" in name
-                        and "load_cell" not in name and "tether" not in name else 10)
+        # motion capture, gyro, IMU: [m], [rad], [rad/s]; forces: [N]
+        for name in ("position_sigma", "yaw_sigma", "gyro_sigma", "imu_sigma", "imu_vibration",
+                     "gyro_vibration"):
+            check_range(f"sensors.{name}", getattr(self, name), 0, 1)
+        for name in ("load_cell_sigma", "load_cell_vibration", "tether_sigma", "tether_bias"):
+            check_range(f"sensors.{name}", getattr(self, name), 0, 10)
         check_range("sensors.mocap_latency", self.mocap_latency, 0, 0.5)
         check_range("sensors.vibration_tau", self.vibration_tau, 1e-3, 10)
 

@@ -281,6 +281,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._speed_limit = speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity,
                                         self.panel)  # [m/s]
         self._hold_steps = self.world.held_steps  # the spin-up's steps, beyond max_steps [-]
+        # the EDF's electrical power ~ throttle**(curve exponent * power exponent) (EDF.power)
+        self._power_exponent = cfg.edf.exponent * cfg.edf.power_exponent  # [-]
         self._has_tether = self.world.tether.name != "none"
         self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
         self._reading = self._read()
@@ -288,7 +290,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._speed_meas = 0.0
         self.f_ref = self._measured_f_ref()
         self._obs_list = O.observation_list(self._reading, self.task, self._lookahead, 0.0,
-                                            self.f_ref, self.throttle, self._tether_reading())
+                                            self.f_ref, self.throttle,
+                                            self._tether_reading(self.world.robot.yaw))
         state = body_state(self.world.robot._cbody)
         rx, ry = self.task.reference()
         err = math.hypot(state[0] - rx, state[1] - ry)
@@ -361,7 +364,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             self._prev_xy = (r.x, r.y)
             self.f_ref = f_ref = self._measured_f_ref()
             self._obs_list = O.observation_list(r, task, self._lookahead, self._speed_meas,
-                                                f_ref, self.throttle, self._tether_reading())
+                                                f_ref, self.throttle, self._tether_reading(yaw))
         else:
             advanced, cov_gain = 0, 0.0
         idx = task.idx
@@ -376,7 +379,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         edf_throttle = world.edf.throttle
         reward, terms = step_reward(  # = (weighted_sum(terms), terms)
             err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
-            self._prev_action, edf_throttle, self.cfg.edf.exponent, reason, self.reward_cfg)
+            self._prev_action, edf_throttle, self._power_exponent, reason, self.reward_cfg)
         self._prev_action = act  # float32 values (the action was rounded on entry)
         truncated = reason is None and self.steps >= self.max_steps + self._hold_steps
         if reason is not None or truncated:
@@ -435,10 +438,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity,
                                  self.world.edf.throttle)
 
-    def _tether_reading(self) -> tuple[float, float]:
-        """The tether load cell's reading of the pull, surface frame [N] (zero: no tether)."""
+    def _tether_reading(self, yaw: float) -> tuple[float, float]:
+        """The tether load cell's reading of the pull on a robot at true ``yaw`` [rad],
+        surface frame [N] (zero: no tether)."""
         px, py = self.world.tether.pull
-        return self.sensors.tether_reading(px, py, self.world.robot.yaw, self._has_tether)
+        return self.sensors.tether_reading(px, py, yaw, self._has_tether)
 
     def _measured_f_ref(self) -> float:
         """F_ref from the IMU angles with the nominal mass and friction (the robot's own model)."""

@@ -59,7 +59,9 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
         action: this step's normalised action, entries in [-1, 1] [-].
         prev_action: the previous step's normalised action [-].
         throttle: the EDF throttle applied, in [0, 1] [-].
-        exponent: the EDF curve's exponent; the energy term is ``-throttle**exponent`` [-].
+        exponent: the exponent of the EDF's electrical power in the throttle (the curve's
+            exponent times ``edf.power_exponent``: ``EDF.power``); the energy term is
+            ``-throttle**exponent``, the power over its maximum [-].
         termination_reason: why the episode ended this step, or ``None``.
         cfg: the reward's weights and scales.
     """

@@ -234,6 +234,7 @@ class Robot:
         g0, g1, g2, g3 = self.wheel_gains
         t = self.targets
         t[0], t[1], t[2], t[3] = cl * g0, cr * g1, cl * g2, cr * g3
+        self._limited = (t[0], t[1], t[2], t[3])  # control_update applies the torque limit
 
     @property
     def v_left(self) -> float:

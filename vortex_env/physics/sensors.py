@@ -88,10 +88,10 @@ class Sensors:
     def delayed_pose(self, x: float, y: float, yaw: float) -> tuple[float, float, float]:
         """Record the true pose of this control period; return the one the motion capture
         reports (``mocap_latency`` late; the oldest pose kept until the buffer has filled)."""
+        if not self._delay_whole and not self._delay_frac:
+            return x, y, yaw  # no latency: nothing to keep
         poses = self._poses
         poses.append((x, y, yaw))
-        if not self._delay_whole and not self._delay_frac:
-            return x, y, yaw
         n = len(poses)
         i = n - 1 - self._delay_whole  # index of the pose delay_whole periods ago
         if i < 0:
