@@ -29,6 +29,7 @@ class LoopGains:
     lag_set: float = 0.02  # along-track distance to p_ref kept as a bearing lever [m]
     los_distance: float = 0.06  # line-of-sight guidance beyond this distance to p_ref [m]
     los_lookahead: float = 0.05  # line-of-sight look-ahead distance along the segment [m]
+    los_ki: float = 0.0  # integral line-of-sight: cross-track integral gain [1/s]; 0: plain LOS
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -56,6 +57,8 @@ class ControllerConfig:
     lag_gain: float = 1.0  # along-track: extra speed per m of lag past lag_set [1/s]; 0: off
     catchup_speed_max: float = 0.15  # cap on the lag-corrected speed target [m/s]
     lag_lead: float = 0.0  # the lag control acts on the lag predicted this far ahead [s]
+    los_integral_lags: float = 3.0  # the LOS cross-track integral (gains.los_ki) runs only
+    # within this many lag_set of p_ref: not in a catch-up after a turn, which would wind it up [-]
     heading_rate_from_gyro: bool = True  # heading D term from -yaw rate (gyro), not d(e)/dt
     gain_scheduling: bool = True  # wall gains where |cos alpha| < schedule_cos, else floor gains
     schedule_cos: float = 0.8  # |cos alpha| below which the wall gains apply [-]
@@ -72,6 +75,7 @@ class ControllerConfig:
         check_range("lag_gain", self.lag_gain, 0.0, 100.0)
         check_range("catchup_speed_max", self.catchup_speed_max, 0.0, 10.0, lo_open=True)
         check_range("lag_lead", self.lag_lead, 0.0, 10.0)
+        check_range("los_integral_lags", self.los_integral_lags, 0.0, 100.0)
         check_range("schedule_cos", self.schedule_cos, 0.0, 1.0)
         check_range("schedule_band", self.schedule_band, 0.0, 0.5)
         for name in ("floor_gains", "wall_gains"):

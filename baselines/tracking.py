@@ -61,6 +61,11 @@ def direction_filter(e_delta: float, backward: bool, mode: str, band: float) -> 
     return mag > HALF_PI + band
 
 
+#: a step of the segment heading (body frame) larger than any yaw change in one control period
+#: (0.3 rad in 20 ms is 15 rad/s) marks the next segment [rad]
+NEW_SEGMENT_JUMP = 0.3
+
+
 class TrackingController:
     """Heading PID + velocity PI (+ adhesion PI) for one robot."""
 
@@ -86,6 +91,8 @@ class TrackingController:
         self._gains = None
         self.backward = False
         self.v_filtered = 0.0
+        self.ct_integral = 0.0  # integral of the cross-track error on LOS guidance [m s]
+        self.ct_segment: float | None = None  # last step's segment heading, body frame [rad]
         self.started = False
         if self.adhesion is not None:
             self.adhesion.reset()
@@ -124,10 +131,21 @@ class TrackingController:
         if c.hold_radius > 0.0 and dist < c.hold_radius:
             e = float(obs[O.SEGMENT_HEADING])
         elif c.los_guidance and dist > g.los_distance:
-            # line-of-sight guidance: far behind p_ref (after a corner), steer onto the segment's
-            # line instead of cutting straight across to p_ref
+            # line-of-sight guidance: steer onto the segment's line (a point los_lookahead ahead
+            # on it) instead of cutting straight across to p_ref; with los_ki, integral LOS
+            ct = float(obs[O.CROSS_TRACK])
+            seg = float(obs[O.SEGMENT_HEADING])
+            if self.ct_segment is None or abs(wrap(seg - self.ct_segment)) > NEW_SEGMENT_JUMP:
+                # a new segment: the integral of the last one says nothing about this line
+                self.ct_integral = 0.0
+            self.ct_segment = seg
+            if g.los_ki > 0.0 and not pause and dist < c.los_integral_lags * g.lag_set:
+                # integral LOS: a steady crab or yaw disturbance leaves no steady cross-track
+                self.ct_integral += ct * self.dt
+                bound = g.los_lookahead / g.los_ki  # anti-windup: at most a 45 deg aim
+                self.ct_integral = max(-bound, min(bound, self.ct_integral))
             e = wrap(float(obs[O.SEGMENT_HEADING])
-                     + math.atan2(-float(obs[O.CROSS_TRACK]), g.los_lookahead))
+                     + math.atan2(-(ct + g.los_ki * self.ct_integral), g.los_lookahead))
         else:
             e = math.atan2(y, x)
         # Eq. 5: from the bearing (paper), or from the path segment's direction (addition)

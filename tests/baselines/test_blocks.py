@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from baselines import ControllerConfig, PIDPolicy, TrackingController
+from baselines import ControllerConfig, LoopGains, PIDPolicy, TrackingController
 from baselines.tracking import direction_filter, wrap
 from vortex_env.config import PhysicsConfig
 from vortex_env.control import PID
@@ -302,3 +302,60 @@ def test_pid_block_rejects_bad_parameters_by_name(kwargs, name):
     kp, ki, kd = args.pop("kp"), args.pop("ki"), args.pop("kd")
     with pytest.raises(ValueError, match=rf"^{name}="):
         PID(kp, ki, kd, **args)
+
+
+def _ilos_controller(los_ki=0.5):
+    gains = LoopGains(heading_kp=1.0, heading_kd=0.0, lag_set=0.0045, los_distance=0.0,
+                      los_lookahead=0.04, los_ki=los_ki)
+    return _controller(floor_gains=gains, hold_radius=0.002)
+
+
+def _ilos_obs(x, ct, seg=0.0):
+    obs = _obs(x, 0.0, seg=seg, dtype=np.float64)
+    obs[O.CROSS_TRACK] = ct
+    return obs
+
+
+def _turn_command(action):
+    left, right, _ = action
+    return 0.5 * (right - left)  # the heading PID's output u_w (no saturation here)
+
+
+def test_integral_los_aims_further_in_as_the_cross_track_integral_grows():
+    # robot 0.4 mm left of the line, p_ref 3 mm ahead (within 3 lag_set = 13.5 mm): after 50
+    # steps the integral is 50 * 0.02 s * 0.4 mm = 0.4 mm s, so the aim is
+    # atan(-(0.4 + 0.5 * 0.4) mm / 40 mm) = -0.014999 rad and u_w = kp e = -0.014999
+    ctrl = _ilos_controller()
+    for _ in range(50):
+        u_w = _turn_command(ctrl(_ilos_obs(0.003, 0.0004)))
+    assert ctrl.ct_integral == pytest.approx(50 * TS * 0.0004, rel=1e-12)
+    assert u_w == pytest.approx(math.atan2(-(0.0004 + 0.5 * 0.0004), 0.04), rel=1e-9)
+    # plain LOS (los_ki = 0): the aim stays atan(-0.4 / 40)
+    plain = _ilos_controller(los_ki=0.0)
+    for _ in range(50):
+        u_w = _turn_command(plain(_ilos_obs(0.003, 0.0004)))
+    assert u_w == pytest.approx(math.atan2(-0.0004, 0.04), rel=1e-9)
+
+
+def test_integral_los_does_not_integrate_in_a_catch_up():
+    # p_ref 5 cm ahead (a catch-up after a turn, beyond 3 lag_set): no integration
+    ctrl = _ilos_controller()
+    for _ in range(50):
+        ctrl(_ilos_obs(0.05, 0.0004))
+    assert ctrl.ct_integral == 0.0
+
+
+def test_integral_los_restarts_on_the_next_segment():
+    ctrl = _ilos_controller()
+    for _ in range(50):
+        ctrl(_ilos_obs(0.003, 0.0004))
+    # the segment heading steps by 1 rad (a new segment): the integral starts again
+    ctrl(_ilos_obs(0.003, 0.0004, seg=1.0))
+    assert ctrl.ct_integral == pytest.approx(TS * 0.0004, rel=1e-12)
+
+
+def test_integral_los_is_bounded_at_a_45_degree_aim():
+    ctrl = _ilos_controller()
+    for _ in range(2000):  # 40 s at 10 mm: 0.4 m s, far past the bound 0.04 / 0.5 = 0.08 m s
+        ctrl(_ilos_obs(0.003, 0.01))
+    assert ctrl.ct_integral == pytest.approx(0.04 / 0.5, rel=1e-12)

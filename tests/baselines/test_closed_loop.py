@@ -60,6 +60,26 @@ def test_sawtooth_returns_run_backwards_and_tracking_error_is_the_lag(seed):
     assert lag - late <= m["max_tracking_error_scan_mm"] <= lag - late + 0.8
 
 
+def test_integral_los_removes_the_steady_offset_plain_los_keeps():
+    """Seed 2's world (its servo gain mismatch and friction field) holds the robot 0.2-0.4 mm off
+    the line under plain LOS: a P heading loop needs a standing aim angle, which LOS makes
+    ``los_lookahead`` times it in cross-track. The cross-track integral (``los_ki``) takes it
+    out: the RMS on scan falls by more than half (0.24 to 0.06 mm measured)."""
+    from dataclasses import replace
+
+    from baselines.tuned import TUNED
+
+    rms = {}
+    for ki in (0.0, TUNED.floor_gains.los_ki):
+        cfg = replace(TUNED, floor_gains=replace(TUNED.floor_gains, los_ki=ki))
+        env = make_env("paper-sawtooth-ceiling", area_length=0.3)
+        m, _ = rollout(env, PIDPolicy(env, config=cfg), 2)
+        assert m["success"]
+        rms[ki] = m["rms_cross_track_scan_mm"]
+    assert TUNED.floor_gains.los_ki > 0.0
+    assert rms[TUNED.floor_gains.los_ki] < 0.5 * rms[0.0]
+
+
 @pytest.mark.parametrize("seed", SEEDS)
 def test_pulse_floor_meets_the_paper(seed):
     m, trace = _run("paper-pulse-floor", seed, area_length=1.0, area_width=0.6)  # 2 lines
