@@ -190,7 +190,7 @@ def build_parser() -> argparse.ArgumentParser:
     k = sub.add_parser("calibrate", help="identify the fidelity model's unknown parameters on "
                        "the paper's Fig. 7 (the ceiling sawtooth) with the PID",
                        formatter_class=DefaultsHelpFormatter)
-    k.add_argument("--seeds", type=_positive("--seeds"), default=3,
+    k.add_argument("--seeds", type=_positive("--seeds"), default=5,
                    help="episodes per grid point (seeds 0 .. N-1)")
     k.add_argument("--quick", action="store_true", help="small grids: a smoke run of the method")
     k.add_argument("--out", default=None, help="folder for calibration.json")
