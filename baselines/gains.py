@@ -59,6 +59,8 @@ class ControllerConfig:
     lag_lead: float = 0.0  # the lag control acts on the lag predicted this far ahead [s]
     los_integral_lags: float = 3.0  # the LOS cross-track integral (gains.los_ki) runs only
     # within this many lag_set of p_ref: not in a catch-up after a turn, which would wind it up [-]
+    los_integral_band: float = 0.001  # ... and only within this of the line: a standing offset,
+    # not the approach from a start pose or a corner [m]
     heading_rate_from_gyro: bool = True  # heading D term from -yaw rate (gyro), not d(e)/dt
     gain_scheduling: bool = True  # wall gains where |cos alpha| < schedule_cos, else floor gains
     schedule_cos: float = 0.8  # |cos alpha| below which the wall gains apply [-]
@@ -76,6 +78,7 @@ class ControllerConfig:
         check_range("catchup_speed_max", self.catchup_speed_max, 0.0, 10.0, lo_open=True)
         check_range("lag_lead", self.lag_lead, 0.0, 10.0)
         check_range("los_integral_lags", self.los_integral_lags, 0.0, 100.0)
+        check_range("los_integral_band", self.los_integral_band, 0.0, 1.0)
         check_range("schedule_cos", self.schedule_cos, 0.0, 1.0)
         check_range("schedule_band", self.schedule_band, 0.0, 0.5)
         for name in ("floor_gains", "wall_gains"):

@@ -139,7 +139,8 @@ class TrackingController:
                 # a new segment: the integral of the last one says nothing about this line
                 self.ct_integral = 0.0
             self.ct_segment = seg
-            if g.los_ki > 0.0 and not pause and dist < c.los_integral_lags * g.lag_set:
+            if (g.los_ki > 0.0 and not pause and dist < c.los_integral_lags * g.lag_set
+                    and abs(ct) < c.los_integral_band):
                 # integral LOS: a steady crab or yaw disturbance leaves no steady cross-track
                 self.ct_integral += ct * self.dt
                 bound = g.los_lookahead / g.los_ki  # anti-windup: at most a 45 deg aim

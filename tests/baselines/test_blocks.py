@@ -304,10 +304,10 @@ def test_pid_block_rejects_bad_parameters_by_name(kwargs, name):
         PID(kp, ki, kd, **args)
 
 
-def _ilos_controller(los_ki=0.5):
+def _ilos_controller(los_ki=0.5, **changes):
     gains = LoopGains(heading_kp=1.0, heading_kd=0.0, lag_set=0.0045, los_distance=0.0,
                       los_lookahead=0.04, los_ki=los_ki)
-    return _controller(floor_gains=gains, hold_radius=0.002)
+    return _controller(floor_gains=gains, hold_radius=0.002, **changes)
 
 
 def _ilos_obs(x, ct, seg=0.0):
@@ -355,7 +355,16 @@ def test_integral_los_restarts_on_the_next_segment():
 
 
 def test_integral_los_is_bounded_at_a_45_degree_aim():
-    ctrl = _ilos_controller()
+    ctrl = _ilos_controller(los_integral_band=0.05)  # the band widened to 5 cm
     for _ in range(2000):  # 40 s at 10 mm: 0.4 m s, far past the bound 0.04 / 0.5 = 0.08 m s
         ctrl(_ilos_obs(0.003, 0.01))
     assert ctrl.ct_integral == pytest.approx(0.04 / 0.5, rel=1e-12)
+
+
+def test_integral_los_does_not_integrate_an_approach_from_off_the_line():
+    # 2 mm off the line (a start pose or a corner's approach, not a standing offset): beyond
+    # los_integral_band = 1 mm, no integration even with p_ref 3 mm ahead
+    ctrl = _ilos_controller()
+    for _ in range(50):
+        ctrl(_ilos_obs(0.003, 0.002))
+    assert ctrl.ct_integral == 0.0
