@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from baselines import PIDPolicy
+from train.env_ids import ENV_IDS, env_id
 from train.extra_algos import (  # noqa: F401  (OFF_POLICY, model_class: train.training's)
     ALGO_KEYS,
     CONTRIB_ALGOS,
@@ -53,9 +54,6 @@ PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_
 SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "tau", "gamma",
             "train_freq", "gradient_steps")
 
-
-#: env ids a hyperparameter file may have a section for, besides ``default``
-ENV_IDS = ("VortexSawtooth-v0", "VortexPulse-v0")
 #: keys whose value is an integer >= 1, and keys whose value is a number
 INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
             "gradient_steps", "critic_warmup_steps", "frame_stack")
@@ -123,11 +121,11 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
     check_extra_hyperparam(where, key, value)
 
 
-def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None = None
+def load_hyperparams(algo: str, section: str = "default", path: str | Path | None = None
                      ) -> dict[str, Any]:
-    """Hyperparameters of ``algo`` for ``env_id``: the file's ``default`` section with the
-    ``env_id`` section (``VortexSawtooth-v0`` / ``VortexPulse-v0``) over it; plain YAML values,
-    each checked for its type, so that a bad file is a ``ValueError`` naming the key."""
+    """Hyperparameters of ``algo`` for the env id ``section``: the file's ``default`` section
+    with the ``section`` one (``VortexSawtooth-v0`` / ``VortexPulse-v0``) over it; plain YAML
+    values, each checked for its type, so that a bad file is a ``ValueError`` naming the key."""
     if algo not in ALGOS:
         raise ValueError(f"--algo {algo!r} is not one of {list(ALGOS)}")
     path = Path(path) if path else HYPERPARAMS_DIR / f"{algo}.yaml"
@@ -141,11 +139,11 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
         raise ValueError(f"{path}: expected a mapping of env id -> hyperparameters")
     from vortex_env.config import unknown_key_error
 
-    for section in data:
-        if section not in ("default", *ENV_IDS):
-            raise unknown_key_error(f"section of {path}", str(section), ["default", *ENV_IDS])
+    for name in data:
+        if name not in ("default", *ENV_IDS):
+            raise unknown_key_error(f"section of {path}", str(name), ["default", *ENV_IDS])
     hp = dict(data.get("default", {}) or {})
-    hp.update(data.get(env_id, {}) or {})
+    hp.update(data.get(section, {}) or {})
     allowed = set(NON_ALGO_KEYS) | set(
         SAC_KEYS if algo == "sac" else ALGO_KEYS.get(algo, PPO_KEYS)) | set(
         POLICY_KEYS.get(algo, ()))
@@ -167,15 +165,10 @@ def load_hyperparams(algo: str, env_id: str = "default", path: str | Path | None
     return hp
 
 
-def env_id_of(scenarios: tuple[str, ...]) -> str:
-    """The env id whose hyperparameter section applies to a mix: the one id its presets share
-    (by path kind), else ``default``."""
-    from vortex_env.scenarios import SCENARIOS
-
-    kinds = {SCENARIOS[s].path for s in scenarios if s in SCENARIOS}
-    if len(kinds) != 1:
-        return "default"
-    return "VortexPulse-v0" if kinds == {"pulse"} else "VortexSawtooth-v0"
+def hyperparams_section(scenarios: tuple[str, ...]) -> str:
+    """The section of a hyperparameter file that applies to a mix: the env id its presets share
+    (``train.env_ids.env_id``), else ``default``."""
+    return env_id(scenarios, mixed="default")
 
 
 def start_mix(hp: dict[str, Any]) -> tuple[float, str] | None:
@@ -305,18 +298,17 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
                 episode_seed: int | None = None, memory: MemorySpec | None = None,
                 start: tuple[float, str] | None = None):
     """A picklable env factory for SB3's ``make_vec_env``. The env's id is the one the mix's
-    presets share (``env_id_of``; ``VortexSawtooth-v0`` for a mixed one): the preset decides
-    the path either way, the id is what ``spec.id`` and the monitor logs show. ``memory``: the
-    observation's memory entries (``train.memory``); ``start``: ``(rsi_prob, rsi_start)``."""
+    presets share (``train.env_ids.env_id``; ``VortexSawtooth-v0`` for a mixed one).
+    ``memory``: the observation's memory entries (``train.memory``); ``start``:
+    ``(rsi_prob, rsi_start)``."""
     if residual and residual_scale is None:
         raise ValueError("make_env_fn(residual=True) needs residual_scale")
-    env_id = env_id_of(scenarios)
-    env_id = "VortexSawtooth-v0" if env_id == "default" else env_id
+    mix_id = env_id(scenarios)
 
     def _make() -> gym.Env:
         import vortex_env  # noqa: F401  (registers the ids in subprocesses)
 
-        env = gym.make(f"vortex_env:{env_id}", scenario=scenarios[0], **(env_kwargs or {}))
+        env = gym.make(f"vortex_env:{mix_id}", scenario=scenarios[0], **(env_kwargs or {}))
         overrides = {k: v for k, v in (env_kwargs or {}).items() if k in SCENARIO_FIELDS}
         env = ScenarioMix(env, scenarios, cycle, area_scale, overrides, episode_seed,
                           *(start or (0.0, "random")))

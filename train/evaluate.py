@@ -18,7 +18,7 @@ import gymnasium as gym
 import numpy as np
 
 import vortex_env  # noqa: F401  (registers the ids)
-from vortex_env.scenarios import SCENARIOS
+from train.env_ids import env_id
 
 #: seconds at the start excluded from the force-error statistics (the paper's transient) [s]
 FORCE_SETTLE_S = 5.0
@@ -65,10 +65,9 @@ class Trace:
 
 
 def make_env(scenario: str, **kwargs: Any) -> gym.Env:
-    """The env of a preset (its path kind picks the id), with extra kwargs."""
-    kind = SCENARIOS[scenario].path if scenario in SCENARIOS else "sawtooth"
-    env_id = "vortex_env:VortexPulse-v0" if kind == "pulse" else "vortex_env:VortexSawtooth-v0"
-    return gym.make(env_id, scenario=scenario, **kwargs)
+    """The env of a preset (``train.env_ids.env_id``: its path kind picks the id), with extra
+    kwargs."""
+    return gym.make(f"vortex_env:{env_id(scenario)}", scenario=scenario, **kwargs)
 
 
 def rollout(env: gym.Env, policy: Any, seed: int) -> tuple[dict[str, Any], Trace]:

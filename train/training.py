@@ -1,24 +1,20 @@
-"""One training run: a run folder, SB3 callbacks (``train.callbacks``), atomic checkpoints, resume.
+"""One training run: its SB3 model, envs and callbacks (``train.callbacks``), checkpoints, resume.
 
-A run folder holds ``config.json`` (resolved arguments and hyperparameters), ``command.txt``,
-``versions.json`` (packages, hardware), ``monitor/`` (episode logs), ``checkpoints/``,
-``evaluations.npz`` (SB3's ``EvalCallback`` log), ``best_model.zip`` with
-``best_model.vecnormalize.pkl`` and ``best_model.json`` (the model at the periodic evaluation
-with the highest mean return: one episode per preset on the eval env's own seeds, 10,000 +
-seed, never those of ``python -m train evaluate``'s default set), and at the end ``model.zip``
-with ``model.vecnormalize.pkl`` and ``model.json`` (the run record) beside it. Each of the two is
-a loadable model (``--policy runs/<name>/best_model.zip``).
+The files are written by ``train.run_folder``. A run folder holds ``config.json`` (resolved
+arguments and hyperparameters, package versions and hardware), ``command.txt``, ``monitor/``
+(episode logs), ``checkpoints/``, ``evaluations.npz`` (SB3's ``EvalCallback`` log),
+``best_model.zip`` with ``best_model.vecnormalize.pkl`` and ``best_model.json`` (the model at the
+periodic evaluation with the highest mean return: one episode per preset on the eval env's own
+seeds, 10,000 + seed, never those of ``python -m train evaluate``'s default set), and at the end
+``model.zip`` with ``model.vecnormalize.pkl`` and ``model.json`` (the run record) beside it. Each
+of the two is a loadable model (``--policy runs/<name>/best_model.zip``).
 """
 
 from __future__ import annotations
 
 import json
-import os
-import platform
-import shlex
 import shutil
 import signal
-import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -30,7 +26,7 @@ from train.algorithms import (
     DEFAULT_MIX,
     OFF_POLICY,
     build_model,
-    env_id_of,
+    hyperparams_section,
     load_hyperparams,
     make_env_fn,
     memory_spec,
@@ -39,10 +35,21 @@ from train.algorithms import (
     vec_env_class,
 )
 from train.algorithms import RANGES as HP_RANGES
-from train.policies import RESIDUAL_SCALE, resolve_model, sidecars
+from train.policies import RESIDUAL_SCALE, resolve_model
+from train.run_folder import (
+    BEST_NAME,
+    CHECKPOINT_NAME,
+    command_line,
+    new_monitor_dir,
+    read_config,
+    save_checkpoint,
+    save_model_files,
+    sidecars,
+    versions,
+    write_commands,
+    write_config,
+)
 
-CHECKPOINT_NAME = "last"
-BEST_NAME = "best_model"  # SB3 EvalCallback's file name
 #: the periodic evaluation's episode seed is this plus the run's seed: every evaluation round
 #: replays the same episode per scenario (disjoint from the training envs' seeds 0..n_envs-1)
 EVAL_ENV_SEED = 10_000
@@ -102,81 +109,22 @@ class TrainArgs:
                 raise unknown_key_error("scenario", s, list(SCENARIOS))
 
 
-def versions() -> dict[str, Any]:
-    """Package versions and a hardware summary."""
-    import gymnasium
-    import pymunk
-    import stable_baselines3
-    import torch
-
-    return {"python": sys.version.split()[0], "numpy": np.__version__,
-            "gymnasium": gymnasium.__version__, "pymunk": pymunk.version,
-            "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
-            "project_commit": _project_commit(),
-            "platform": platform.platform(), "processor": _processor(),
-            "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads()}
-
-
-def _processor() -> str:
-    """The CPU's model name (``platform.processor()`` is empty on many Linux systems)."""
-    name = platform.processor()
-    cpuinfo = Path("/proc/cpuinfo")
-    if not name and cpuinfo.is_file():
-        for line in cpuinfo.read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    return name
-
-
-def _project_commit() -> str | None:
-    """The git commit of this checkout (``+dirty`` with uncommitted changes), None outside git."""
-    import subprocess
-
-    root = Path(__file__).resolve().parent.parent
-    try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
-                              text=True, timeout=10, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain",
-                                "--untracked-files=no"], capture_output=True, text=True,
-                               timeout=10, check=True).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return head + ("+dirty" if dirty else "")
-
-
-def atomic_save(save, path: Path) -> None:
-    """Call ``save(tmp)`` then rename onto ``path``: a reader never sees a half-written file."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    save(tmp)
-    os.replace(tmp, path)
-
-
 def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: bool):
     from stable_baselines3.common.callbacks import CallbackList, EvalCallback
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.callbacks import (
-        AtomicCheckpoint,
-        CriticWarmup,
-        FreezeObsNormalization,
-        ProgressLines,
-        SaveBestSidecars,
-    )
+    from train.callbacks import AtomicCheckpoint, ProgressLines, SaveBestSidecars
+    from train.experiments.fine_tune import fine_tune_callbacks
 
     def record(model) -> dict[str, Any]:
         return model_record(args, hp, model)
 
     ckpt = AtomicCheckpoint(args.checkpoint_freq,
                             lambda model: save_checkpoint(model, run, record(model)))
-    cbs = []
-    if hp.get("freeze_obs_normalization") and venv_norm is not None:
-        # first in the list: the saves below see the kept statistics
-        cbs.append(FreezeObsNormalization(venv_norm.obs_rms))
-    cbs.append(ckpt)
+    first, later = fine_tune_callbacks(hp, venv_norm)  # --init-from from an imitation
+    cbs = [*first, ckpt, *later]
     evaluation = None
-    if hp.get("critic_warmup_steps"):
-        cbs.append(CriticWarmup(int(hp["critic_warmup_steps"])))
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                          residual_scale=residual_scale(hp), env_kwargs=args.env_kwargs,
@@ -222,25 +170,6 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
             "memory": memory_spec(hp).record()}  # the observation's memory entries
 
 
-def save_model_files(stem: Path, model, venv, record: dict[str, Any]) -> None:
-    """Atomically write a loadable model: ``<stem>.zip`` (unless ``model`` is None: SB3's
-    ``EvalCallback`` wrote it), ``<stem>.vecnormalize.pkl`` (when ``venv`` normalises) and
-    ``<stem>.json``, its record (``train.policies.load_model`` reads it)."""
-    if model is not None:
-        atomic_save(lambda p: model.save(str(p)), stem.with_name(stem.name + ".zip"))
-    if hasattr(venv, "obs_rms"):
-        atomic_save(lambda p: venv.save(str(p)), stem.with_name(stem.name + ".vecnormalize.pkl"))
-    atomic_save(lambda p: p.write_text(json.dumps(record, indent=1)),
-                stem.with_name(stem.name + ".json"))
-
-
-def save_checkpoint(model, run: Path, record: dict[str, Any]) -> None:
-    """``checkpoints/last.*`` (``save_model_files``), with ``model_record``'s record: so that
-    the checkpoint loads as what it is, e.g. a residual policy."""
-    (run / "checkpoints").mkdir(parents=True, exist_ok=True)
-    save_model_files(run / "checkpoints" / CHECKPOINT_NAME, model, model.get_env(), record)
-
-
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     """Train; return the run folder. SIGINT stops cleanly after saving a checkpoint."""
     import torch
@@ -249,10 +178,7 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
     torch.set_num_threads(max(1, args.torch_threads))
     resume = Path(args.resume) if args.resume else None
     if resume is not None:
-        if not (resume / "config.json").is_file():
-            raise ValueError(f"--resume {str(resume)!r}: not a run folder (no config.json)")
-        saved = json.loads((resume / "config.json").read_text())
-        prev = saved["args"]
+        prev = read_config(resume)["args"]
         args = TrainArgs(**{**prev, "scenarios": tuple(prev["scenarios"]),
                             "timesteps": args.timesteps, "resume": str(resume),
                             "progress_bar": args.progress_bar})
@@ -263,7 +189,7 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
         if run.is_dir() and any(run.iterdir()):  # its files would mix with this run's
             raise ValueError(f"run folder {str(run)!r} exists; choose another --name, or "
                              f"--resume it")
-    hp = load_hyperparams(args.algo, env_id_of(args.scenarios), args.hyperparams)
+    hp = load_hyperparams(args.algo, hyperparams_section(args.scenarios), args.hyperparams)
     if args.tensorboard:
         try:
             import tensorboard  # noqa: F401  (SB3's logger needs it)
@@ -296,10 +222,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
                      env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},
                      area_scale=hp.get("area_scale"), memory=memory_spec(hp),
                      start=start_mix(hp))
-    # one monitor folder per session, so a resumed run keeps the earlier sessions' episode logs
-    (run / "monitor").mkdir(exist_ok=True)
-    session = len([p for p in (run / "monitor").iterdir() if p.is_dir()])
-    monitor_dir = run / "monitor" / f"session{session}"
+    monitor_dir = new_monitor_dir(run)  # one per session: a resumed run keeps the earlier logs
     venv = make_vec_env(fn, n_envs=n_envs, seed=args.seed, monitor_dir=str(monitor_dir),
                         vec_env_cls=vec_env_class(hp))
     ckpt_model = run / "checkpoints" / f"{CHECKPOINT_NAME}.zip"
@@ -332,15 +255,11 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
             except (ValueError, RuntimeError, KeyError) as exc:
                 raise ValueError(f"--init-from {args.init_from!r} does not fit this run's "
                                  f"observation/action spaces or network: {exc}") from exc
-    cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
-    # command.txt: the run's command, then one line per --resume session
-    commands = ((run / "command.txt").read_text().splitlines() if resume is not None
-                and (run / "command.txt").is_file() else []) + [cmd]
-    (run / "command.txt").write_text("\n".join(commands) + "\n")
+    commands = write_commands(run, command_line(argv), resumed=resume is not None)
     record = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
               "n_envs": n_envs, "versions": versions()}
     if resume is None:  # a resumed run keeps the config it was started with
-        (run / "config.json").write_text(json.dumps(record, indent=1))
+        write_config(run, record)
     from train.callbacks import progress_bar_draws
 
     # the progress bar on a terminal; elsewhere (a file, a pipe), where it does not draw, lines

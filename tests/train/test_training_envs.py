@@ -101,14 +101,14 @@ def test_hyperparams_are_plain_typed_values(tmp_path):
 
 
 def test_an_env_id_section_applies_to_a_mix_of_that_id(tmp_path):
-    from train.algorithms import env_id_of
+    from train.algorithms import hyperparams_section
 
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  n_steps: 64\nVortexPulse-v0:\n  n_steps: 32\n")
-    assert env_id_of(("paper-pulse-floor", "wall-pulse")) == "VortexPulse-v0"
-    assert env_id_of(DEFAULT_MIX) == "default"  # both ids: the default section alone
-    assert load_hyperparams("ppo", env_id_of(("wall-pulse",)), f)["n_steps"] == 32
-    assert load_hyperparams("ppo", env_id_of(DEFAULT_MIX), f)["n_steps"] == 64
+    assert hyperparams_section(("paper-pulse-floor", "wall-pulse")) == "VortexPulse-v0"
+    assert hyperparams_section(DEFAULT_MIX) == "default"  # both ids: the default section alone
+    assert load_hyperparams("ppo", hyperparams_section(("wall-pulse",)), f)["n_steps"] == 32
+    assert load_hyperparams("ppo", hyperparams_section(DEFAULT_MIX), f)["n_steps"] == 64
 
 
 def test_hyperparams_out_of_range_are_named(tmp_path):

@@ -39,7 +39,7 @@ def config_hash(config: Mapping[str, Any], n: int = 16) -> str:
 
 def model_files(path: str | Path) -> list[Path]:
     """A model file and those of its sidecars that exist (all of them define the policy)."""
-    from train.policies import sidecars
+    from train.run_folder import sidecars
 
     path = Path(path)
     return [path, *(p for p in sidecars(path) if p.is_file())]
