@@ -20,8 +20,8 @@ from pathlib import Path
 
 from train.algorithms import DEFAULT_MIX
 from train.argtypes import DefaultsHelpFormatter, at_least
+from train.argtypes import scenario as _scenario
 from train.policies import BUILTIN_POLICIES
-from vortex_env.scenarios import SCENARIOS
 
 PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
 EVAL_MIX = DEFAULT_MIX  # the four presets: compare's and train's default
@@ -29,25 +29,6 @@ EVAL_MIX = DEFAULT_MIX  # the four presets: compare's and train's default
 
 def _positive(name: str):
     return at_least(name, 1)
-
-
-def _expert_for(text: str) -> tuple[str, str]:
-    """``PRESET=POLICY`` of ``imitate --expert-for``."""
-    preset, sep, policy = text.partition("=")
-    if not sep or not policy:
-        raise argparse.ArgumentTypeError(f"--expert-for {text!r}: expected PRESET=POLICY")
-    return _scenario(preset), policy
-
-
-def _scenario(text: str) -> str:
-    if text not in SCENARIOS:
-        import difflib
-
-        near = difflib.get_close_matches(text, list(SCENARIOS), n=1)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise argparse.ArgumentTypeError(f"unknown scenario {text!r}{hint} "
-                                         f"Valid: {sorted(SCENARIOS)}")
-    return text
 
 
 _PY_LITERALS = {"True": True, "False": False, "None": None}
@@ -104,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "--quick 4,096)")
     p.add_argument("--out", default="runs/main", help="folder of the main job's outputs")
     sub = p.add_subparsers(dest="command")
+    from train.experiments.multi_expert import add_expert_for_argument
     from train.imitation import ImitateArgs
     from train.training import TrainArgs
 
@@ -148,9 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
                                    formatter_class=DefaultsHelpFormatter)
     m.add_argument("--expert", default=M.expert, help=_policy_help())
-    m.add_argument("--expert-for", dest="expert_for", action="append", type=_expert_for,
-                   default=[], metavar="PRESET=POLICY",
-                   help="another expert on that preset (repeatable)")
+    add_expert_for_argument(m)  # an experiment: train.experiments.multi_expert
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(M.scenarios), help="presets drawn at every reset")
     m.add_argument("--rounds", type=at_least("--rounds", 0), default=M.rounds,

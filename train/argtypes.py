@@ -1,5 +1,6 @@
 """argparse helpers shared by the command lines: integer types whose errors name the flag and
-the allowed range, and a help formatter that shows the defaults."""
+the allowed range, a scenario preset type with a did-you-mean hint, and a help formatter that
+shows the defaults."""
 
 from __future__ import annotations
 
@@ -21,6 +22,20 @@ def at_least(name: str, lo: int, hi: int | None = None):
         return v
 
     return parse
+
+
+def scenario(text: str) -> str:
+    """An argparse type: a scenario preset's name, else an error with the nearest one."""
+    from vortex_env.scenarios import SCENARIOS
+
+    if text not in SCENARIOS:
+        import difflib
+
+        near = difflib.get_close_matches(text, list(SCENARIOS), n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise argparse.ArgumentTypeError(f"unknown scenario {text!r}{hint} "
+                                         f"Valid: {sorted(SCENARIOS)}")
+    return text
 
 
 class DefaultsHelpFormatter(argparse.HelpFormatter):

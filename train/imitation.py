@@ -13,8 +13,8 @@ the same way): evaluate it with ``--policy``, or start PPO from it with
 ``train --init-from`` (the same ``net_arch`` in the hyperparameter file; with
 ``critic_warmup_steps`` and ``freeze_obs_normalization``, docs/TRAINING.md).
 
-``--expert-for PRESET=POLICY`` (repeatable) labels that preset's episodes with another expert:
-one network distilled from several policies, each where it is best.
+``--expert-for PRESET=POLICY`` (repeatable, an experiment: ``train.experiments.multi_expert``)
+labels that preset's episodes with another expert.
 
 Why: on ``wall-pulse`` the one maneuver known to work (spin in place at full speed, then sprint;
 see ``baselines.pursuit``) is a narrow one that PPO did not find by itself.
@@ -22,8 +22,6 @@ see ``baselines.pursuit``) is a narrow one that PPO did not find by itself.
 
 from __future__ import annotations
 
-import json
-import shlex
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -33,8 +31,15 @@ from typing import Any
 import numpy as np
 
 from train.algorithms import build_model, load_hyperparams, make_env_fn
+from train.experiments.multi_expert import check_expert_for, experts_by_preset
 from train.policies import check_policy, make_policy_factory
-from train.training import save_model_files, versions
+from train.run_folder import (
+    command_line,
+    save_model_files,
+    versions,
+    write_commands,
+    write_config,
+)
 
 
 @dataclass
@@ -75,13 +80,8 @@ class ImitateArgs:
         for s in self.scenarios:
             if s not in SCENARIOS:
                 raise ValueError(f"unknown scenario {s!r}; valid: {sorted(SCENARIOS)}")
-        for s in self.expert_for:
-            if s not in self.scenarios:
-                raise ValueError(f"--expert-for {s}=...: {s!r} is not one of the --scenario "
-                                 f"presets {list(self.scenarios)}")
+        check_expert_for(self.expert_for, self.scenarios)
         check_policy(self.expert, "--expert")
-        for s, spec in self.expert_for.items():
-            check_policy(spec, f"--expert-for {s}")
 
 
 def _fit(model, venv, obs: np.ndarray, actions: np.ndarray, epochs: int, batch_size: int,
@@ -144,7 +144,7 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     env = fn()
     # a mismatched model: ValueError, no folder
     default_expert = make_policy_factory(args.expert)[1](env)
-    experts = {s: make_policy_factory(spec)[1](env) for s, spec in args.expert_for.items()}
+    experts = experts_by_preset(args.expert_for, env)
     run.mkdir(parents=True, exist_ok=True)
     data_obs: list[np.ndarray] = []
     data_act: list[np.ndarray] = []
@@ -174,7 +174,7 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
                     break
         return outcomes
 
-    cmd = " ".join(shlex.quote(a) for a in ["python", "-m", "train", *(argv or sys.argv[1:])])
+    cmd = command_line(argv)
     config = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
               "versions": versions()}
 
@@ -203,8 +203,8 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
               file=sys.stderr)
         save(run / "rounds" / f"round{r}", history, time.time() - t0)  # to pick a round by
     wall = time.time() - t0
-    (run / "command.txt").write_text(cmd + "\n")
-    (run / "config.json").write_text(json.dumps(config, indent=1))
+    write_commands(run, cmd)
+    write_config(run, config)
     save(run / "model", history, wall)
     venv.close()
     return run

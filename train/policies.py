@@ -21,10 +21,12 @@ from typing import Any
 
 import numpy as np
 
-from baselines import ControllerConfig, PIDPolicy, PIDPursuitPolicy, PursuitPolicy
+from baselines import ControllerConfig, PIDPolicy, PursuitPolicy
+from train.experiments.pid_pursuit import EXPERIMENT_POLICIES
+from train.run_folder import sidecars
 
-#: the policies known by name (the rest are model files)
-BUILTIN_POLICIES = ("pid", "pid-paper", "pursuit", "pid+pursuit")
+#: the policies known by name (the rest are model files); ``train.experiments`` adds its own
+BUILTIN_POLICIES = ("pid", "pid-paper", "pursuit", *EXPERIMENT_POLICIES)
 #: default bound on the residual correction, as a fraction of the action range [-]
 RESIDUAL_SCALE = 0.3
 #: the package's folder; in a wheel the shipped models are in its ``models/`` (package data)
@@ -137,12 +139,6 @@ class LearnedPolicy:
         return action, state
 
 
-def sidecars(model_path: Path) -> tuple[Path, Path]:
-    """The VecNormalize statistics and run-record files that belong to a model file."""
-    stem = model_path.with_suffix("")
-    return Path(f"{stem}.vecnormalize.pkl"), Path(f"{stem}.json")
-
-
 def trained_env_kwargs(spec: str) -> dict[str, Any]:
     """The ``gymnasium.make`` kwargs a model was trained with (``train --env``, recorded in its
     ``.json``), so that it is evaluated on the env it acts in; ``{}`` for the PID or no record."""
@@ -168,6 +164,28 @@ def read_record(path: Path) -> dict[str, Any]:
     return record
 
 
+def model_algorithm(path: Path, record: dict[str, Any]) -> tuple[str, bool]:
+    """``(algo, residual)`` of the model file ``path`` with the record ``record``.
+
+    Read from the record (``algo`` and ``residual``, which every model saved by this package has:
+    ``train.run_folder.save_model_files``); ``residual`` defaults to ``algo == "residual"``. Only
+    a model without a record, or whose record has no ``algo`` (a bare SB3 ``.zip``), falls back to
+    its file name: ``sac`` if the name contains "sac", else ``ppo``, and a residual policy if it
+    contains "residual". A ``ValueError`` naming the record for an algorithm it does not know.
+    """
+    from train.extra_algos import model_class
+
+    algo = record.get("algo")
+    if not algo:  # no record: the file name is all there is
+        return ("sac" if "sac" in path.name else "ppo"), bool(record.get(
+            "residual", "residual" in path.name))
+    try:
+        model_class(algo)
+    except ValueError as exc:
+        raise ValueError(f"run record {str(sidecars(path)[1])!r}: {exc}") from None
+    return str(algo), bool(record.get("residual", algo == "residual"))
+
+
 def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     """Load a trained model (a file, or a shipped model's name) for ``env``; a clear
     ``ValueError`` if there is no such model, or it is corrupt or mismatched."""
@@ -177,8 +195,7 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     path = resolve_model(path)
     norm_path, record_path = sidecars(path)
     record = read_record(record_path)
-    algo = record.get("algo") or ("sac" if "sac" in path.name else "ppo")
-    residual = record.get("residual", "residual" in path.name)
+    algo, residual = model_algorithm(path, record)
     cls = model_class(algo)
     memory, raw_env = MemorySpec.from_mapping(record.get("memory")), env
     if memory.active:  # the model sees the observation with its memory entries
@@ -218,8 +235,7 @@ def paper_loop_config() -> ControllerConfig:
                                   heading_limit=TUNED.heading_limit)
 
 
-def make_policy_factory(spec: str) -> tuple[
-        str, Callable[[Any], PIDPolicy | PursuitPolicy | PIDPursuitPolicy | LearnedPolicy]]:
+def make_policy_factory(spec: str) -> tuple[str, Callable[[Any], Any]]:
     """``spec`` -> (name, factory(env) -> policy).
 
     ``spec`` is one of :data:`BUILTIN_POLICIES`, a shipped model's name or a model file (its
@@ -233,8 +249,8 @@ def make_policy_factory(spec: str) -> tuple[
         return "pid-paper", lambda env: PIDPolicy(env, cfg)
     if spec == "pursuit":  # baselines.PursuitPolicy: fast in-place turns (not the paper's)
         return "pursuit", lambda env: PursuitPolicy(env)
-    if spec == "pid+pursuit":  # the PID on scan lines, pursuit at the corners (an experiment)
-        return "pid+pursuit", lambda env: PIDPursuitPolicy(env)
+    if spec in EXPERIMENT_POLICIES:  # e.g. pid+pursuit (train.experiments.pid_pursuit)
+        return spec, EXPERIMENT_POLICIES[spec]
     return Path(spec).stem, lambda env: load_model(spec, env)
 
 
