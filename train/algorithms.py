@@ -121,27 +121,70 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
     check_extra_hyperparam(where, key, value)
 
 
-def load_hyperparams(algo: str, section: str = "default", path: str | Path | None = None
-                     ) -> dict[str, Any]:
-    """Hyperparameters of ``algo`` for the env id ``section``: the file's ``default`` section
-    with the ``section`` one (``VortexSawtooth-v0`` / ``VortexPulse-v0``) over it; plain YAML
-    values, each checked for its type, so that a bad file is a ``ValueError`` naming the key."""
-    if algo not in ALGOS:
-        raise ValueError(f"--algo {algo!r} is not one of {list(ALGOS)}")
-    path = Path(path) if path else HYPERPARAMS_DIR / f"{algo}.yaml"
-    if not path.is_file():
-        raise ValueError(f"--hyperparams {str(path)!r}: no such file")
+def read_hyperparams_file(path: Path, _chain: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """The sections of a hyperparameter file (``default``, env ids -> mappings), with those of
+    its ``base`` file under them.
+
+    ``base: ppo.yaml`` (a path relative to the file's folder) makes the file the base's
+    sections with the file's keys over them: a key the file sets replaces the base's, except
+    that mappings (``train_env``) merge key by key; the base may have a base in turn. A
+    ``ValueError`` names the file for a missing base, a cycle of bases, or a file that is not
+    plain YAML values.
+    """
+    from vortex_env.config import unknown_key_error
+
+    where = path.resolve()
+    if where in _chain:
+        loop = " -> ".join(p.name for p in (*_chain[_chain.index(where):], where))
+        raise ValueError(f"{_chain[-1]}: the base files form a cycle ({loop})")
     try:
         data = yaml.load(path.read_text(), Loader=_PlainLoader) or {}  # noqa: S506 (safe loader)
     except yaml.YAMLError as exc:  # a !!python tag, bad syntax: not plain values
         raise ValueError(f"{path}: not plain YAML values: {exc}") from exc
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a mapping of env id -> hyperparameters")
+    base = data.pop("base", None)
+    for name, section in data.items():
+        if name not in ("default", *ENV_IDS):
+            raise unknown_key_error(f"section of {path}", str(name),
+                                    ["base", "default", *ENV_IDS])
+        if section is not None and not isinstance(section, dict):
+            raise ValueError(f"{path}: section {name!r} must be a mapping of hyperparameters")
+    data = {name: section or {} for name, section in data.items()}
+    if base is None:
+        return data
+    if not isinstance(base, str) or not base:
+        raise ValueError(f"{path}: base={base!r} must be a file name, e.g. base: ppo.yaml")
+    base_path = path.parent / base
+    if not base_path.is_file():
+        raise ValueError(f"{path}: base {base!r}: no such file ({base_path})")
+    return _merged(read_hyperparams_file(base_path, (*_chain, where)), data)
+
+
+def _merged(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``over``'s keys over it; mappings on both sides merge key by key."""
+    out = dict(base)
+    for key, value in over.items():
+        below = out.get(key)
+        out[key] = (_merged(below, value) if isinstance(below, dict) and isinstance(value, dict)
+                    else value)
+    return out
+
+
+def load_hyperparams(algo: str, section: str = "default", path: str | Path | None = None
+                     ) -> dict[str, Any]:
+    """Hyperparameters of ``algo`` for the env id ``section``: the file's ``default`` section
+    with the ``section`` one (``VortexSawtooth-v0`` / ``VortexPulse-v0``) over it; plain YAML
+    values, each checked for its type, so that a bad file is a ``ValueError`` naming the key.
+    The file may name a ``base`` file it inherits from (:func:`read_hyperparams_file`)."""
+    if algo not in ALGOS:
+        raise ValueError(f"--algo {algo!r} is not one of {list(ALGOS)}")
+    path = Path(path) if path else HYPERPARAMS_DIR / f"{algo}.yaml"
+    if not path.is_file():
+        raise ValueError(f"--hyperparams {str(path)!r}: no such file")
+    data = read_hyperparams_file(path)
     from vortex_env.config import unknown_key_error
 
-    for name in data:
-        if name not in ("default", *ENV_IDS):
-            raise unknown_key_error(f"section of {path}", str(name), ["default", *ENV_IDS])
     hp = dict(data.get("default", {}) or {})
     hp.update(data.get(section, {}) or {})
     allowed = set(NON_ALGO_KEYS) | set(

@@ -1,5 +1,6 @@
 # PPO hyperparameters (stable-baselines3 names). Plain values only; read with yaml.safe_load.
-# Keys: an env id, or "default". See docs/TRAINING.md for what was tried.
+# Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and set only the keys
+# that differ (train.algorithms.read_hyperparams_file). See docs/TRAINING.md for what was tried.
 default:
   n_envs: 8            # envs per rollout: one batched policy call serves all 8
   vec_env: dummy       # stepped in turn in this process (faster than subprocesses here)

@@ -1,24 +1,10 @@
-# PPO, fine-tuning stage for precision (the third stage of models/ppo_default, docs/TRAINING.md):
+# PPO fine-tuning for precision, stage 3 of models/ppo_default's recipe (docs/TRAINING.md):
 # ppo.yaml with a lower learning rate and a sharper cross-track reward in the training envs.
 # Use with --init-from: python -m train train --init-from MODEL --hyperparams <this file> ...
+# (log_std_init of ppo.yaml is unused with --init-from: the loaded policy's log-std is kept)
+base: ppo.yaml
 default:
-  n_envs: 8
-  vec_env: dummy
-  policy: MlpPolicy
   learning_rate: 0.0001  # ppo.yaml's 3e-4 / 3: refine the loaded policy, do not relearn it
-  n_steps: 512
-  batch_size: 512
-  n_epochs: 10
-  gamma: 0.995
-  gae_lambda: 0.95
-  clip_range: 0.2
-  ent_coef: 0.0
-  vf_coef: 0.5
-  max_grad_norm: 0.5
-  log_std_init: -1.0   # unused with --init-from (the loaded policy's log-std is kept)
-  net_arch: [64, 64]
-  normalize_reward: true
-  area_scale: [0.2, 1.0]
   train_env:           # gymnasium.make kwargs of the training envs only (evaluation: defaults)
     reward:
       cross_track: 2.0         # 4x the env's default weight (0.5) ...

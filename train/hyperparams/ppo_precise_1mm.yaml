@@ -1,25 +1,10 @@
-# PPO, the second precision stage of models/ppo_default (docs/TRAINING.md): ppo_precise.yaml with
-# half its learning rate and the cross-track term twice as heavy at half the scale.
-# Use with --init-from on the first precision stage's model.
+# PPO fine-tuning for precision, stage 4 of models/ppo_default's recipe (docs/TRAINING.md):
+# ppo_precise.yaml with half its learning rate and the cross-track term twice as heavy at half
+# the scale. Use with --init-from on the model of stage 3 (ppo_precise.yaml).
+base: ppo_precise.yaml
 default:
-  n_envs: 8
-  vec_env: dummy
-  policy: MlpPolicy
   learning_rate: 0.00005
-  n_steps: 512
-  batch_size: 512
-  n_epochs: 10
-  gamma: 0.995
-  gae_lambda: 0.95
-  clip_range: 0.2
-  ent_coef: 0.0
-  vf_coef: 0.5
-  max_grad_norm: 0.5
-  log_std_init: -1.0   # unused with --init-from (the loaded policy's log-std is kept)
-  net_arch: [64, 64]
-  normalize_reward: true
-  area_scale: [0.2, 1.0]
-  train_env:           # gymnasium.make kwargs of the training envs only (evaluation: defaults)
+  train_env:
     reward:
       cross_track: 4.0         # 8x the env's default weight ...
       cross_track_scale: 0.001  # ... at 1 mm

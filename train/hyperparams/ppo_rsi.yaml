@@ -1,23 +1,6 @@
 # PPO with reference-state initialisation: ppo.yaml, plus 80 % of the training resets started
 # at a uniformly drawn trajectory point (docs/TRAINING.md, "Levers").
-# Keys: an env id, or "default". See docs/TRAINING.md for what was tried.
+base: ppo.yaml
 default:
-  n_envs: 8            # envs per rollout: one batched policy call serves all 8
-  vec_env: dummy       # stepped in turn in this process (faster than subprocesses here)
-  policy: MlpPolicy
-  learning_rate: 0.0003
-  n_steps: 512         # rollout length per env (8 x 512 = 4096 steps per update)
-  batch_size: 512
-  n_epochs: 10
-  gamma: 0.995         # long episodes (4,000-7,000 steps): a long horizon
-  gae_lambda: 0.95
-  clip_range: 0.2
-  ent_coef: 0.0
-  vf_coef: 0.5
-  max_grad_norm: 0.5
-  log_std_init: -1.0   # initial exploration noise (std ~0.37 of the action range)
-  net_arch: [64, 64]
-  normalize_reward: true
-  area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's (corners more often)
   rsi_prob: 0.8          # 80 % of training resets start part-way along the path
   rsi_start: random      # at a uniformly drawn trajectory point
