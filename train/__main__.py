@@ -7,7 +7,9 @@
     python -m train compare --policies pid ppo_default --episodes 3   # a shipped model by name
     python -m train imitate --expert pursuit --scenario wall-pulse   # DAgger into a PPO network
     python -m train calibrate             # identify the world's unknowns on Fig. 7
-    python -m train.tune_pid --write      # re-tune the PID gains
+    python -m train sweep --grid tiny     # a YAML grid of cells and trials on Ray
+    python -m train tune-pid --write      # re-tune the PID gains (baselines/tuned.py)
+    python -m train ablation              # the PID with each of its additions off
 """
 
 from __future__ import annotations
@@ -179,6 +181,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray",
                                    formatter_class=DefaultsHelpFormatter))
+    from train import ablation, tune_pid
+
+    for name, module, text in (
+            ("tune-pid", tune_pid, "re-tune the PID's gains by a grid search over seeds, per "
+             "surface class (--write: into baselines/tuned.py)"),
+            ("ablation", ablation, "the PID with each of its additions switched off alone, on "
+             "the same seeds: a markdown table")):
+        module.add_arguments(sub.add_parser(name, help=text,
+                                            description=module.__doc__.splitlines()[0],
+                                            formatter_class=DefaultsHelpFormatter))
     return p
 
 
@@ -307,6 +319,14 @@ def main(argv: list[str] | None = None) -> int:
         from train.calibrate import CalibrateArgs, calibrate
 
         calibrate(CalibrateArgs(seeds=a.seeds, quick=a.quick, out=a.out))
+    elif a.command == "tune-pid":
+        from train.tune_pid import args_from, tune_pid
+
+        tune_pid(args_from(a))
+    elif a.command == "ablation":
+        from train.ablation import ablation, args_from
+
+        ablation(args_from(a))
     elif a.command == "sweep":
         from train.sweep import cli as sweep_cli
 

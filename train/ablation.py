@@ -1,6 +1,8 @@
 """Ablation of the controller's additions: each switched off alone, on the same seeds.
 
-    python -m train.ablation --episodes 2 --out runs/ablation
+    python -m train ablation --episodes 2 --out runs/ablation
+
+(``python -m train.ablation ...`` is the same command.)
 
 Prints a markdown table (success rate and worst max cross-track error on scan segments per
 scenario) for the shipped controller, each addition off, and the paper's literal loop.
@@ -10,6 +12,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -46,17 +50,32 @@ def variants() -> dict[str, ControllerConfig]:
     return out
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Run every variant on :data:`SCENARIOS`; print the table and write ``ablation.md`` and
-    ``results.json`` to ``--out``. ``argv`` defaults to ``sys.argv[1:]``."""
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--episodes", type=at_least("--episodes", 1), default=2,
+@dataclass
+class AblationArgs:
+    """Arguments of ``python -m train ablation``."""
+
+    episodes: int = 2  # seeds per scenario
+    seed: int = 0  # first seed
+    out: str = "runs/ablation"  # folder for ablation.md and results.json
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of ``ablation`` (defaults: :class:`AblationArgs`)."""
+    d = AblationArgs()
+    p.add_argument("--episodes", type=at_least("--episodes", 1), default=d.episodes,
                    help="seeds per scenario")
-    p.add_argument("--seed", type=at_least("--seed", 0), default=0, help="first seed")
-    p.add_argument("--out", default="runs/ablation")
-    a = p.parse_args(argv)
-    if a.episodes < 1:
-        p.error(f"--episodes={a.episodes} must be >= 1")
+    p.add_argument("--seed", type=at_least("--seed", 0), default=d.seed, help="first seed")
+    p.add_argument("--out", default=d.out, help="folder for ablation.md and results.json")
+
+
+def args_from(a: argparse.Namespace) -> AblationArgs:
+    """:class:`AblationArgs` from the parsed command line."""
+    return AblationArgs(episodes=a.episodes, seed=a.seed, out=a.out)
+
+
+def ablation(a: AblationArgs) -> Path:
+    """Run every variant on :data:`SCENARIOS`; print the table and write ``ablation.md`` and
+    ``results.json`` to ``a.out``, which is returned."""
     rows, records = [], []
     for label, cfg in variants().items():
         cells = []
@@ -78,7 +97,15 @@ def main(argv: list[str] | None = None) -> None:
     (out / "ablation.md").write_text(note + table + "\n")
     (out / "results.json").write_text(json.dumps(records, indent=1, default=float))
     print("\n" + table)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m train.ablation ARGS``: an alias of ``python -m train ablation ARGS``."""
+    from train.__main__ import main as train_main
+
+    return train_main(["ablation", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

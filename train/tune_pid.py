@@ -1,7 +1,9 @@
 """Tune the reference controller's gains by a grid search over seeds, per surface class.
 
-    python -m train.tune_pid            # print the ranking
-    python -m train.tune_pid --write    # and rewrite baselines/tuned.py with the winners
+    python -m train tune-pid            # print the ranking
+    python -m train tune-pid --write    # and rewrite baselines/tuned.py with the winners
+
+(``python -m train.tune_pid ...`` is the same command.)
 
 Two gain sets are tuned (``ControllerConfig.floor_gains`` for floor and ceiling, ``wall_gains``
 for inclined and vertical surfaces; the controller schedules them on the measured inclination).
@@ -17,14 +19,17 @@ import argparse
 import itertools
 import math
 import os
+import sys
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from baselines import LoopGains, PIDPolicy
 from baselines.tuned import TUNED
+from train.argtypes import at_least
 from train.evaluate import make_env, rollout
 from vortex_env.config import replace
 
@@ -103,22 +108,42 @@ TUNED = ControllerConfig(
     path.write_text(text)
 
 
-def main(argv: list[str] | None = None) -> None:
-    """The command line (see the module docstring); ``argv`` defaults to ``sys.argv[1:]``."""
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--seeds", type=int, default=2, help="seeds per scenario (>= 1)")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes")
-    p.add_argument("--classes", nargs="+", default=list(CLASSES), choices=list(CLASSES))
+@dataclass
+class TunePidArgs:
+    """Arguments of ``python -m train tune-pid``."""
+
+    seeds: int = 2  # seeds per scenario
+    workers: int = field(default_factory=lambda: os.cpu_count() or 1)  # processes
+    classes: tuple[str, ...] = tuple(CLASSES)  # surface classes to tune
+    write: bool = False  # rewrite baselines/tuned.py with the winners
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of ``tune-pid`` (defaults: :class:`TunePidArgs`)."""
+    d = TunePidArgs()
+    p.add_argument("--seeds", type=at_least("--seeds", 1), default=d.seeds,
+                   help="seeds per scenario")
+    p.add_argument("--workers", type=int, default=d.workers, help="processes")
+    p.add_argument("--classes", nargs="+", default=list(d.classes), choices=list(CLASSES),
+                   help="surface classes to tune")
     p.add_argument("--write", action="store_true", help="rewrite baselines/tuned.py")
-    a = p.parse_args(argv)
-    if a.seeds < 1:
-        p.error(f"--seeds={a.seeds} must be >= 1")
+
+
+def args_from(a: argparse.Namespace) -> TunePidArgs:
+    """:class:`TunePidArgs` from the parsed command line."""
+    return TunePidArgs(seeds=a.seeds, workers=a.workers, classes=tuple(a.classes), write=a.write)
+
+
+def tune_pid(args: TunePidArgs) -> dict[str, LoopGains]:
+    """Rank every candidate of each class in ``args.classes``, print the ranking and return the
+    best gain set per class (``floor``, ``wall``: the shipped one for a class not tuned); with
+    ``args.write``, rewrite ``baselines/tuned.py`` with them."""
     best = {"floor": TUNED.floor_gains, "wall": TUNED.wall_gains}
-    with ProcessPoolExecutor(max_workers=max(1, a.workers)) as pool:
-        for cls in a.classes:
+    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
+        for cls in args.classes:
             ranked = []
             for g in candidates(cls):
-                s = score(cls, g, a.seeds, pool)
+                s = score(cls, g, args.seeds, pool)
                 ranked.append((-s[0], math.ceil(s[1] / CT_QUANTUM), s[2], g))
                 print(f"{cls:5s} kp={g.heading_kp:<4} kd={g.heading_kd:<5} lag={g.lag_set:<5} "
                       f"los={g.los_lookahead:<5} success={s[0]:.2f} worst_ct={s[1]:8.2f} mm "
@@ -126,14 +151,19 @@ def main(argv: list[str] | None = None) -> None:
             ranked.sort(key=lambda r: r[:3])
             best[cls] = ranked[0][3]
             print(f"best {cls}: {best[cls]}")
-    if a.write:
+    if args.write:
         path = Path(__file__).resolve().parent.parent / "baselines" / "tuned.py"
         write_tuned(best["floor"], best["wall"], path)
         print(f"wrote {path}")
+    return best
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m train.tune_pid ARGS``: an alias of ``python -m train tune-pid ARGS``."""
+    from train.__main__ import main as train_main
+
+    return train_main(["tune-pid", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":
-    main()
-
-
-
+    sys.exit(main())
