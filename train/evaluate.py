@@ -1,6 +1,7 @@
 """One rollout loop for any policy with ``predict()``, its metrics, and ``results.json`` records.
 
-A record is ``{"policy": str, "scenario": str, "seed": int, "metrics": {...}}`` (``API.md``).
+A record is ``{"policy": str, "scenario": str, "seed": int, "metrics": {...}}`` (the metrics:
+docs/API.md).
 Episode ``k`` of an evaluation with seed ``S`` is reset with seed ``S + k``; policies act
 deterministically, so the same model and seeds give the same table.
 """

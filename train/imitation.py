@@ -16,8 +16,8 @@ the same way): evaluate it with ``--policy``, or start PPO from it with
 ``--expert-for PRESET=POLICY`` (repeatable, an experiment: ``train.experiments.multi_expert``)
 labels that preset's episodes with another expert.
 
-Why: on ``wall-pulse`` the one maneuver known to work (spin in place at full speed, then sprint;
-see ``baselines.pursuit``) is a narrow one that PPO did not find by itself.
+Why: on ``wall-pulse`` the maneuver that completes the preset (spin in place at full speed, then
+sprint; see ``baselines.pursuit``) is a narrow one that PPO from reward alone does not find.
 """
 
 from __future__ import annotations

@@ -5,8 +5,9 @@ two cores costs more than the step itself (docs/TRAINING.md: 2 subprocesses ran 
 against ~3,000 for 8 envs in one process). Here each of ``n_workers`` processes steps a
 ``DummyVecEnv`` of its share of the envs, and the main process makes one round trip per
 worker per step. Env order, seeds, auto-reset and infos are those of a ``DummyVecEnv`` of all
-the envs. Measured by ``benchmarks/ppo_settings.py`` (docs/TRAINING.md, "Levers"); not a
-``vec_env`` choice of the hyperparameter files, since it did not double PPO's fps.
+the envs. ``benchmarks/ppo_settings.py`` measures it (docs/TRAINING.md, "Levers"); it is not a
+``vec_env`` choice of the hyperparameter files: on two cores it does not double PPO's fps over
+one process's ``DummyVecEnv``.
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ MODELS = Path(__file__).resolve().parents[2] / "models"
 
 def _world_of(name: str) -> list[str]:
     """The ``--env`` of the world a shipped model was trained in (its record's ``trained_in``):
-    the models from before the calibrated world (CHANGELOG 2026-12-21, README) are checked in
+    the models trained in the ideal world (README's model table) are checked in
     ``fidelity="ideal"``."""
     record = json.loads((MODELS / f"{name}.json").read_text())
     assert record["trained_in"] in ("calibrated", "ideal")
