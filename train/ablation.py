@@ -20,7 +20,7 @@ import numpy as np
 
 from baselines import ControllerConfig, PIDPolicy
 from baselines.tuned import TUNED
-from train.argtypes import at_least
+from train.argtypes import DefaultsHelpFormatter, at_least
 from train.evaluate import evaluate
 from train.policies import paper_loop_config
 from vortex_env.config import replace
@@ -101,10 +101,14 @@ def ablation(a: AblationArgs) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m train.ablation ARGS``: an alias of ``python -m train ablation ARGS``."""
-    from train.__main__ import main as train_main
-
-    return train_main(["ablation", *(sys.argv[1:] if argv is None else argv)])
+    """``python -m train.ablation ARGS``: the same command as ``python -m train ablation ARGS``
+    (the same options and function); ``argv`` defaults to ``sys.argv[1:]``."""
+    p = argparse.ArgumentParser(prog="python -m train.ablation",
+                                description=__doc__.splitlines()[0],
+                                formatter_class=DefaultsHelpFormatter)
+    add_arguments(p)
+    ablation(args_from(p.parse_args(argv)))
+    return 0
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ import numpy as np
 
 from baselines import LoopGains, PIDPolicy
 from baselines.tuned import TUNED
-from train.argtypes import at_least
+from train.argtypes import DefaultsHelpFormatter, at_least
 from train.evaluate import make_env, rollout
 from vortex_env.config import replace
 
@@ -159,10 +159,14 @@ def tune_pid(args: TunePidArgs) -> dict[str, LoopGains]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m train.tune_pid ARGS``: an alias of ``python -m train tune-pid ARGS``."""
-    from train.__main__ import main as train_main
-
-    return train_main(["tune-pid", *(sys.argv[1:] if argv is None else argv)])
+    """``python -m train.tune_pid ARGS``: the same command as ``python -m train tune-pid ARGS``
+    (the same options and function); ``argv`` defaults to ``sys.argv[1:]``."""
+    p = argparse.ArgumentParser(prog="python -m train.tune_pid",
+                                description=__doc__.splitlines()[0],
+                                formatter_class=DefaultsHelpFormatter)
+    add_arguments(p)
+    tune_pid(args_from(p.parse_args(argv)))
+    return 0
 
 
 if __name__ == "__main__":
