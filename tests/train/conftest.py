@@ -26,3 +26,9 @@ def tiny_hp(tmp_path):
         return str(path)
 
     return make
+
+
+@pytest.fixture(scope="session")
+def tiny_hp_text():
+    """The small hyperparameter files' text by algorithm, for module-scoped fixtures."""
+    return {"ppo": TINY_PPO, "sac": TINY_SAC}

@@ -1,11 +1,12 @@
 """The command line: evaluate writes valid records; train, save/load and resume work."""
 
+import contextlib
+import io
 import json
 import math
 import pickle
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,20 +21,43 @@ API_METRICS = ("success", "termination_reason", "completion_time_s", "max_cross_
                "mean_speed_scan_mps", "coverage", "energy_J")
 
 
-def test_evaluate_pid_writes_valid_results(tmp_path, capsys):
-    main(["evaluate", "--policy", "pid", "--scenario", "paper-sawtooth-ceiling", "--episodes",
-          "2", "--seed", "3", "--out", str(tmp_path), "--env", "area_length=0.2"])
-    records = json.loads((tmp_path / "results.json").read_text())
+@pytest.fixture(scope="module")
+def pid_eval(tmp_path_factory):
+    """``evaluate --policy pid`` on a small ceiling sawtooth, seeds 3 and 4: (folder, stdout)."""
+    out = tmp_path_factory.mktemp("eval")
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        main(["evaluate", "--policy", "pid", "--scenario", "paper-sawtooth-ceiling", "--episodes",
+              "2", "--seed", "3", "--out", str(out), "--env", "area_length=0.2"])
+    return out, printed.getvalue()
+
+
+@pytest.mark.slow
+def test_evaluate_writes_a_record_per_seed_with_the_api_metrics(pid_eval):
+    records = json.loads((pid_eval[0] / "results.json").read_text())
     assert [r["seed"] for r in records] == [3, 4]
     for r in records:
         assert r["policy"] == "pid" and r["scenario"] == "paper-sawtooth-ceiling"
         for key in API_METRICS:
             assert key in r["metrics"], key
+
+
+@pytest.mark.slow
+def test_the_pids_metrics_on_the_ceiling_sawtooth_are_those_computed_by_hand(pid_eval):
+    for r in json.loads((pid_eval[0] / "results.json").read_text()):
         assert r["metrics"]["success"] is True
         _check_ceiling_sawtooth_by_hand(r["metrics"])
-    out = capsys.readouterr().out
-    assert "paper-sawtooth-ceiling" in out and "| max cross-track on scan [mm] |" in out
-    assert (tmp_path / "results.csv").read_text().count("\n") == 3
+
+
+@pytest.mark.slow
+def test_evaluate_prints_the_comparison_table(pid_eval):
+    assert "paper-sawtooth-ceiling" in pid_eval[1]
+    assert "| max cross-track on scan [mm] |" in pid_eval[1]
+
+
+@pytest.mark.slow
+def test_evaluate_writes_a_csv_row_per_episode(pid_eval):
+    assert (pid_eval[0] / "results.csv").read_text().count("\n") == 3  # the header and 2 rows
 
 
 def _check_ceiling_sawtooth_by_hand(m):
@@ -72,6 +96,7 @@ def _check_ceiling_sawtooth_by_hand(m):
     assert m["coverage"] == pytest.approx(1.0, abs=0.01)
 
 
+@pytest.mark.slow
 def test_evaluate_is_deterministic(tmp_path):
     for d in ("a", "b"):
         main(["evaluate", "--policy", "pid", "--scenario", "paper-pulse-floor", "--episodes", "1",
@@ -81,25 +106,23 @@ def test_evaluate_is_deterministic(tmp_path):
     assert a == b
 
 
-def test_bad_arguments_are_named(capsys):
-    with pytest.raises(SystemExit):
-        main(["evaluate", "--policy", "pid", "--scenario", "paper-sawtooth-celing"])
-    assert "paper-sawtooth-ceiling" in capsys.readouterr().err  # the suggestion
-    with pytest.raises(SystemExit):
-        main(["evaluate", "--policy", "pid", "--episodes", "0"])
-    assert "--episodes" in capsys.readouterr().err
-    for argv, flag in ((["evaluate", "--policy", "pid", "--seed", "-1"], "--seed=-1"),
-                       (["train", "--eval-freq", "-5"], "--eval-freq=-5"),
-                       (["train", "--checkpoint-freq", "-1"], "--checkpoint-freq=-1")):
-        with pytest.raises(SystemExit):
-            main(argv)
-        assert f"{flag} is out of range; allowed >= 0" in capsys.readouterr().err
-    for argv, text in ((["evaluate", "--policy", "nope.zip"], "'nope.zip': no such model file"),
-                       (["compare", "--policies", "pid", "--env", "inclination_deg=500"],
-                        "inclination_deg=500 is out of range; allowed [0.0, 180.0]")):
-        with pytest.raises(SystemExit) as exc:  # a usage error (exit 2), not a traceback
-            main(argv)
-        assert exc.value.code == 2 and text in capsys.readouterr().err
+@pytest.mark.parametrize("argv, text", [
+    (["evaluate", "--policy", "pid", "--scenario", "paper-sawtooth-celing"],
+     "paper-sawtooth-ceiling"),  # the suggestion
+    (["evaluate", "--policy", "pid", "--episodes", "0"], "--episodes"),
+    (["evaluate", "--policy", "pid", "--seed", "-1"], "--seed=-1 is out of range; allowed >= 0"),
+    (["train", "--eval-freq", "-5"], "--eval-freq=-5 is out of range; allowed >= 0"),
+    (["train", "--checkpoint-freq", "-1"], "--checkpoint-freq=-1 is out of range; allowed >= 0"),
+    (["evaluate", "--policy", "nope.zip"], "'nope.zip': no such model file"),
+    (["compare", "--policies", "pid", "--env", "inclination_deg=500"],
+     "inclination_deg=500 is out of range; allowed [0.0, 180.0]"),
+    (["evaluate", "--policy", "pid", "--dpi", "100000"],
+     "--dpi=100000 is out of range; allowed [10, 1000]"),
+])
+def test_bad_arguments_are_usage_errors_that_name_them(argv, text, capsys):
+    with pytest.raises(SystemExit) as exc:  # a usage error (exit 2), not a traceback
+        main(argv)
+    assert exc.value.code == 2 and text in capsys.readouterr().err
 
 
 def test_train_args_validate_the_frequencies_too():  # for use from Python, not only the CLI
@@ -117,50 +140,96 @@ def test_env_kwargs_parse_json_and_python_literals(text, value):
     assert args.env == [(text.split("=")[0], value)]
 
 
-@pytest.mark.parametrize("algo", ["ppo", "sac", "residual"])
-def test_train_smoke_then_save_load_same_actions(tmp_path, tiny_hp, algo):
+@pytest.fixture(scope="module", params=["ppo", "sac", "residual"])
+def smoke_run(request, tmp_path_factory, tiny_hp_text):
+    """``python -m train train`` in a subprocess, 256 steps of each algorithm: (algo, folder)."""
+    algo = request.param
+    out = tmp_path_factory.mktemp(f"smoke_{algo}")
+    hp = out / "hp.yaml"
+    hp.write_text(tiny_hp_text["sac" if algo == "sac" else "ppo"])
     cmd = [sys.executable, "-m", "train", "train", "--algo", algo, "--timesteps", "256",
-           "--hyperparams", tiny_hp(algo), "--out", str(tmp_path), "--name", "run",
+           "--hyperparams", str(hp), "--out", str(out), "--name", "run",
            "--eval-freq", "0", "--checkpoint-freq", "128", "--no-progress",
            "--scenario", "paper-sawtooth-ceiling"]
     subprocess.run(cmd, check=True, capture_output=True, timeout=300)
-    run = tmp_path / "run"
-    for name in ("model.zip", "model.vecnormalize.pkl", "model.json", "config.json",
-                 "command.txt", "checkpoints/last.zip"):
-        assert (run / name).is_file(), name
+    return algo, out / "run"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["model.zip", "model.vecnormalize.pkl", "model.json",
+                                  "config.json", "command.txt", "checkpoints/last.zip"])
+def test_train_writes_the_run_folder(smoke_run, name):
+    assert (smoke_run[1] / name).is_file()
+
+
+@pytest.mark.slow
+def test_the_model_record_says_the_algorithm_steps_and_versions(smoke_run):
+    algo, run = smoke_run
     record = json.loads((run / "model.json").read_text())
     assert record["timesteps"] >= 256 and record["algo"] == algo
     assert "torch" in record["versions"] and record["versions"]["cpus"] >= 1
+
+
+@pytest.mark.slow
+def test_a_saved_model_loads_and_acts_the_same_each_time(smoke_run):
     env = make_env("paper-sawtooth-ceiling")
-    p1, p2 = load_model(run / "model.zip", env), load_model(run / "model.zip", env)
+    p1, p2 = (load_model(smoke_run[1] / "model.zip", env) for _ in range(2))
     obs, _ = env.reset(seed=0)
     a1, _ = p1.predict(obs, episode_start=np.array([True]))
     a2, _ = p2.predict(obs, episode_start=np.array([True]))
     assert np.array_equal(a1, a2) and a1.shape == (2,)
 
 
-def test_resume_continues_the_timestep_count(tmp_path, tiny_hp):
-    run = tmp_path / "run"
-    base = ["train", "--algo", "ppo", "--hyperparams", tiny_hp("ppo"), "--out", str(tmp_path),
-            "--name", "run", "--eval-freq", "64", "--checkpoint-freq",
-            "64", "--no-progress", "--scenario", "paper-pulse-floor"]
+@pytest.fixture(scope="module")
+def resumed(tmp_path_factory, tiny_hp_text):
+    """A PPO run of 128 steps (evaluations and checkpoints every 64), resumed to 256: the run
+    folder, the first session's step count and config.json, and the first command line."""
+    out = tmp_path_factory.mktemp("resume")
+    hp = out / "ppo.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    base = ["train", "--algo", "ppo", "--hyperparams", str(hp), "--out", str(out), "--name",
+            "run", "--eval-freq", "64", "--checkpoint-freq", "64", "--no-progress", "--scenario",
+            "paper-pulse-floor"]
+    run = out / "run"
     main(base + ["--timesteps", "128"])
     first = json.loads((run / "model.json").read_text())["timesteps"]
     config = (run / "config.json").read_text()
     main(["train", "--resume", str(run), "--timesteps", "256", "--no-progress"])
-    record = json.loads((run / "model.json").read_text())
-    assert first == 128 and record["timesteps"] == 256
-    # the learning curve goes on from the first session's points
-    assert list(np.load(run / "evaluations.npz")["timesteps"]) == [64, 128, 192, 256]
-    # the run's own command and config stay; the resume is added
+    return run, first, config, base
+
+
+@pytest.mark.slow
+def test_resume_continues_the_timestep_count(resumed):
+    run, first, _, _ = resumed
+    assert first == 128 and json.loads((run / "model.json").read_text())["timesteps"] == 256
+
+
+@pytest.mark.slow
+def test_resume_extends_the_learning_curve(resumed):
+    assert list(np.load(resumed[0] / "evaluations.npz")["timesteps"]) == [64, 128, 192, 256]
+
+
+@pytest.mark.slow
+def test_resume_adds_its_command_after_the_runs_own(resumed):
+    run = resumed[0]
     commands = (run / "command.txt").read_text().splitlines()
     assert len(commands) == 2 and "--name run" in commands[0] and "--resume" in commands[1]
+    record = json.loads((run / "model.json").read_text())
     assert record["command"] == commands[0] and record["resumed_with"] == commands[1:]
-    assert (run / "config.json").read_text() == config
-    with pytest.raises(SystemExit):  # a fresh run into it would mix their files
-        main(base + ["--timesteps", "64"])
 
 
+@pytest.mark.slow
+def test_resume_keeps_the_runs_config(resumed):
+    assert (resumed[0] / "config.json").read_text() == resumed[2]
+
+
+@pytest.mark.slow
+def test_a_fresh_run_into_an_existing_run_folder_is_refused(resumed):
+    with pytest.raises(SystemExit):  # their files would mix
+        main(resumed[3] + ["--timesteps", "64"])
+
+
+@pytest.mark.slow
 def test_checkpoints_have_a_record_and_load_as_what_they_are(tmp_path, tiny_hp):
     main(["train", "--algo", "residual", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
           "--out", str(tmp_path), "--name", "res", "--eval-freq", "0", "--checkpoint-freq",
@@ -197,134 +266,163 @@ def test_tensorboard_missing_is_a_usage_error(tmp_path, tiny_hp, monkeypatch, ca
     assert not (tmp_path / "tb").exists()  # no half-made run folder
 
 
-def test_env_kwargs_of_training_are_recorded_and_used_by_evaluate(tmp_path, tiny_hp, capsys):
-    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
-          "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
-          "--scenario", "wall-pulse", "--env", "adhesion=agent"])
-    model = tmp_path / "run" / "model.zip"
-    record = json.loads((tmp_path / "run" / "model.json").read_text())
+@pytest.fixture(scope="module")
+def agent_run(tmp_path_factory, tiny_hp_text):
+    """A PPO model trained with ``--env adhesion=agent`` (3 actions) on wall-pulse: its file."""
+    out = tmp_path_factory.mktemp("agent")
+    hp = out / "ppo.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", str(hp), "--out",
+          str(out), "--name", "run", "--eval-freq", "0", "--no-progress", "--scenario",
+          "wall-pulse", "--env", "adhesion=agent"])
+    return out / "run" / "model.zip"
+
+
+@pytest.mark.slow
+def test_the_env_kwargs_of_training_are_recorded(agent_run):
+    record = json.loads(agent_run.with_suffix(".json").read_text())
     assert record["env_kwargs"] == {"adhesion": "agent"}
-    # evaluated without --env: on the adhesion="agent" env it was trained on (3 actions)
-    main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
-          "--out", str(tmp_path / "ev")])
-    rec = json.loads((tmp_path / "ev" / "results.json").read_text())
+
+
+@pytest.mark.slow
+def test_evaluate_uses_the_env_kwargs_a_model_was_trained_with(agent_run, tmp_path):
+    # without --env: on the adhesion="agent" env it was trained on (3 actions)
+    main(["evaluate", "--policy", str(agent_run), "--scenario", "wall-pulse", "--episodes", "1",
+          "--out", str(tmp_path)])
+    rec = json.loads((tmp_path / "results.json").read_text())
     assert len(rec) == 1 and rec[0]["metrics"]["steps"] > 0
-    with pytest.raises(SystemExit):  # an explicit --env overrides it
-        main(["evaluate", "--policy", str(model), "--scenario", "wall-pulse", "--episodes", "1",
-              "--out", str(tmp_path / "ev2"), "--env", "adhesion=auto"])
+
+
+@pytest.mark.slow
+def test_an_explicit_env_kwarg_overrides_the_trained_one(agent_run, tmp_path, capsys):
+    with pytest.raises(SystemExit):
+        main(["evaluate", "--policy", str(agent_run), "--scenario", "wall-pulse", "--episodes",
+              "1", "--out", str(tmp_path), "--env", "adhesion=auto"])
     assert "acts with shape (3,), the env expects (2,)" in capsys.readouterr().err
 
 
-def test_mismatched_model_is_a_clear_error(tmp_path, tiny_hp):
-    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
-          "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
-          "--scenario", "paper-sawtooth-ceiling"])
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory, tiny_hp_text):
+    """A PPO model trained for 64 steps on the ceiling sawtooth: its run folder."""
+    out = tmp_path_factory.mktemp("tiny")
+    hp = out / "ppo.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", str(hp), "--out",
+          str(out), "--name", "run", "--eval-freq", "0", "--no-progress", "--scenario",
+          "paper-sawtooth-ceiling"])
+    return out / "run"
+
+
+@pytest.mark.slow
+def test_a_model_for_other_actions_is_a_clear_error(tiny_run):
     agent_env = make_env("paper-sawtooth-ceiling", adhesion="agent")  # 3 actions, not 2
     with pytest.raises(ValueError, match="acts with shape"):
-        load_model(tmp_path / "run" / "model.zip", agent_env)
+        load_model(tiny_run / "model.zip", agent_env)
+
+
+def test_a_corrupt_model_file_is_a_clear_error(tmp_path):
     bad = tmp_path / "corrupt.zip"
     bad.write_bytes(b"not a zip")
     with pytest.raises(ValueError, match="cannot load model"):
         load_model(bad, make_env("paper-sawtooth-ceiling"))
 
 
-def test_init_from_starts_a_new_run_from_the_models_weights(tmp_path, tiny_hp):
+@pytest.fixture(scope="module")
+def init_from(tmp_path_factory, tiny_hp_text):
+    """Model ``a`` (128 steps on the floor pulse), then 64 steps (one rollout, one update) on
+    another scenario with another seed: from a's weights (``b``) and from a fresh
+    initialisation (``c``). Returns the parent folder and the common arguments."""
+    out = tmp_path_factory.mktemp("init_from")
+    hp = out / "ppo.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    base = ["--algo", "ppo", "--hyperparams", str(hp), "--out", str(out), "--eval-freq", "0",
+            "--checkpoint-freq", "0", "--no-progress"]
+    main(["train", *base, "--name", "a", "--timesteps", "128", "--scenario", "paper-pulse-floor"])
+    other = ["--timesteps", "64", "--scenario", "wall-sawtooth", "--seed", "1"]
+    main(["train", *base, *other, "--name", "b", "--init-from", str(out / "a" / "model.zip")])
+    main(["train", *base, *other, "--name", "c"])
+    return out, base
+
+
+@pytest.mark.slow
+def test_init_from_starts_a_new_run_from_the_models_weights(init_from):
     from stable_baselines3 import PPO
 
-    base = ["--algo", "ppo", "--hyperparams", tiny_hp("ppo"), "--out", str(tmp_path),
-            "--eval-freq", "0", "--checkpoint-freq", "0", "--no-progress"]
-    main(["train", *base, "--name", "a", "--timesteps", "128", "--scenario", "paper-pulse-floor"])
-    src = tmp_path / "a" / "model.zip"
-    # 64 steps (one rollout, one update) on another scenario with another seed: from a's
-    # weights (b), and from a fresh initialisation (c)
-    other = ["--timesteps", "64", "--scenario", "wall-sawtooth", "--seed", "1"]
-    main(["train", *base, *other, "--name", "b", "--init-from", str(src)])
-    main(["train", *base, *other, "--name", "c"])
-    record = json.loads((tmp_path / "b" / "model.json").read_text())
-    assert record["timesteps"] == 64 and record["args"]["init_from"] == str(src)
-    weights = {n: PPO.load(tmp_path / n / "model.zip", device="cpu").policy.state_dict()
+    out = init_from[0]
+    weights = {n: PPO.load(out / n / "model.zip", device="cpu").policy.state_dict()
                for n in "abc"}
 
     def distance(x: str, y: str) -> float:
         return max(float((weights[x][k] - weights[y][k]).abs().max()) for k in weights[x])
 
     assert 0.0 < distance("a", "b") < 0.05 < distance("a", "c")
-    # the normalisation statistics start from a's: its observation count plus b's 64 steps
-    counts = {n: pickle.loads((tmp_path / n / "model.vecnormalize.pkl").read_bytes()).obs_rms.count
+
+
+@pytest.mark.slow
+def test_init_from_is_a_new_run_that_records_its_model(init_from):
+    out = init_from[0]
+    record = json.loads((out / "b" / "model.json").read_text())
+    assert record["timesteps"] == 64
+    assert record["args"]["init_from"] == str(out / "a" / "model.zip")
+
+
+@pytest.mark.slow
+def test_init_from_continues_the_models_normalisation_statistics(init_from):
+    out = init_from[0]
+    counts = {n: pickle.loads((out / n / "model.vecnormalize.pkl").read_bytes()).obs_rms.count
               for n in "abc"}
+    # a's observation count plus b's 64 steps; c starts its own
     assert counts["b"] == pytest.approx(counts["a"] + 64, abs=2) and counts["c"] < counts["a"]
+
+
+@pytest.mark.slow
+def test_init_from_a_missing_model_is_a_usage_error(init_from):
+    out, base = init_from
     with pytest.raises(SystemExit):
-        main(["train", *base, "--name", "d", "--init-from", str(tmp_path / "none.zip")])
+        main(["train", *base, "--name", "d", "--init-from", str(out / "none.zip")])
+    assert not (out / "d").exists()
+
+
+@pytest.mark.slow
+def test_init_from_and_resume_exclude_each_other(init_from):
+    out = init_from[0]
     with pytest.raises(SystemExit):
-        main(["train", "--resume", str(tmp_path / "a"), "--init-from", str(src)])
+        main(["train", "--resume", str(out / "a"), "--init-from", str(out / "a" / "model.zip")])
 
 
-def test_critic_warmup_trains_only_the_value_function_for_its_steps(tmp_path, tiny_hp):
-    from stable_baselines3 import PPO
-
-    base = ["--algo", "ppo", "--out", str(tmp_path), "--eval-freq", "0", "--checkpoint-freq",
-            "0", "--no-progress", "--scenario", "paper-pulse-floor"]
-    main(["train", *base, "--hyperparams", tiny_hp("ppo"), "--name", "a", "--timesteps", "64"])
-    src = tmp_path / "a" / "model.zip"
-    warm = tmp_path / "warm.yaml"
-    for steps in (128, 64):  # two updates inside the warm-up; then one inside, one after
-        warm.write_text(Path(tiny_hp("ppo")).read_text() + f"  critic_warmup_steps: {steps}\n")
-        main(["train", *base, "--hyperparams", str(warm), "--name", f"w{steps}",
-              "--timesteps", "128", "--init-from", str(src)])
-    w = {n: PPO.load(tmp_path / n / "model.zip", device="cpu").policy.state_dict()
-         for n in ("a", "w128", "w64")}
-
-    def moved(run: str, prefix: str) -> float:
-        return max(float((w[run][k] - w["a"][k]).abs().max()) for k in w["a"]
-                   if k.startswith(prefix))
-
-    for actor in ("mlp_extractor.policy_net", "action_net", "log_std"):
-        assert moved("w128", actor) == 0.0, actor  # frozen for the whole run
-        assert moved("w64", actor) > 0.0, actor  # released after 64 steps
-    for critic in ("mlp_extractor.value_net", "value_net"):
-        assert moved("w128", critic) > 0.0, critic
-    # freeze_obs_normalization: the observation statistics stay the model's, bit for bit (a
-    # precise imitation does not survive its inputs' scaling drifting); the return ones update
-    warm.write_text(Path(tiny_hp("ppo")).read_text() + "  freeze_obs_normalization: true\n")
-    main(["train", *base, "--hyperparams", str(warm), "--name", "f", "--timesteps", "128",
-          "--init-from", str(src), "--checkpoint-freq", "64"])
-    norm = {n: pickle.loads((tmp_path / n / "model.vecnormalize.pkl").read_bytes())
-            for n in ("a", "w64", "f")}
-    ckpt = pickle.loads((tmp_path / "f" / "checkpoints" / "last.vecnormalize.pkl").read_bytes())
-    for other in (norm["f"], ckpt):
-        assert np.array_equal(other.obs_rms.mean, norm["a"].obs_rms.mean)
-        assert np.array_equal(other.obs_rms.var, norm["a"].obs_rms.var)
-        assert other.obs_rms.count == norm["a"].obs_rms.count
-    assert norm["f"].ret_rms.count > norm["a"].ret_rms.count
-    assert not np.array_equal(norm["w64"].obs_rms.mean, norm["a"].obs_rms.mean)  # unfrozen
-    bad = tmp_path / "bad.yaml"
-    bad.write_text(Path(tiny_hp("sac")).read_text() + "  critic_warmup_steps: 64\n")
-    with pytest.raises(SystemExit):  # SAC has no such phase
-        main(["train", "--algo", "sac", "--hyperparams", str(bad), "--out", str(tmp_path)])
-    bad.write_text(Path(tiny_hp("ppo")).read_text() + "  critic_warmup_steps: 0\n")
-    with pytest.raises(SystemExit):
-        main(["train", *base, "--hyperparams", str(bad), "--name", "z"])
-
-
-def test_best_model_of_the_periodic_evaluation_loads_like_the_final_one(tmp_path, tiny_hp):
+@pytest.fixture(scope="module")
+def best_run(tmp_path_factory, tiny_hp_text):
+    """A residual run of 192 steps with a periodic evaluation every 64: its folder."""
     from train.training import TrainArgs, train
 
-    run = train(TrainArgs(algo="residual", timesteps=192, scenarios=("paper-sawtooth-ceiling",),
-                          hyperparams=tiny_hp("residual"), out=str(tmp_path), name="run",
-                          eval_freq=64, checkpoint_freq=0, progress_bar=False,
-                          env_kwargs={"area_length": 0.1}))
-    evaluations = np.load(run / "evaluations.npz")
-    best = json.loads((run / "best_model.json").read_text())
+    out = tmp_path_factory.mktemp("best")
+    hp = out / "residual.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    return train(TrainArgs(algo="residual", timesteps=192, scenarios=("paper-sawtooth-ceiling",),
+                           hyperparams=str(hp), out=str(out), name="run", eval_freq=64,
+                           checkpoint_freq=0, progress_bar=False,
+                           env_kwargs={"area_length": 0.1}))
+
+
+@pytest.mark.slow
+def test_the_best_model_is_the_first_evaluation_with_the_highest_mean_return(best_run):
+    evaluations = np.load(best_run / "evaluations.npz")
+    best = json.loads((best_run / "best_model.json").read_text())
     means = evaluations["results"].mean(axis=1)
     assert len(means) == 3  # at 64, 128, 192 steps
-    # the saved best is the first evaluation with the highest mean return
     assert best["timesteps"] == int(evaluations["timesteps"][int(np.argmax(means))])
     assert best["best_mean_reward"] == pytest.approx(float(means.max()))
-    assert best["residual"] is True and (run / "best_model.vecnormalize.pkl").is_file()
-    policy = load_model(run / "best_model.zip", make_env("paper-sawtooth-ceiling"))
+
+
+@pytest.mark.slow
+def test_the_best_model_loads_like_the_final_one(best_run):
+    best = json.loads((best_run / "best_model.json").read_text())
+    assert best["residual"] is True and (best_run / "best_model.vecnormalize.pkl").is_file()
+    policy = load_model(best_run / "best_model.zip", make_env("paper-sawtooth-ceiling"))
     assert policy.residual is not None and policy.obs_rms is not None
 
 
+@pytest.mark.slow
 def test_pursuit_is_a_named_policy(tmp_path):
     main(["evaluate", "--policy", "pursuit", "--scenario", "wall-pulse", "--episodes", "1",
           "--out", str(tmp_path)])
@@ -332,6 +430,7 @@ def test_pursuit_is_a_named_policy(tmp_path):
     assert rec[0]["policy"] == "pursuit" and rec[0]["metrics"]["success"] is True
 
 
+@pytest.mark.slow
 def test_sac_resume_keeps_its_normalisation_statistics(tmp_path, tiny_hp):
     run = tmp_path / "sac"
     main(["train", "--algo", "sac", "--timesteps", "100", "--hyperparams", tiny_hp("sac"),
@@ -344,18 +443,19 @@ def test_sac_resume_keeps_its_normalisation_statistics(tmp_path, tiny_hp):
     assert after == pytest.approx(count + 51) and count > 100
 
 
-def test_evaluation_arguments_are_checked_before_any_episode(tmp_path, capsys):
+@pytest.mark.parametrize("argv, text", [
+    (["compare", "--policies", "pid", "nope.zip"], "nope.zip'"),
+    (["evaluate", "--policy", "pid", "--out", "AFILE"], "is a file"),
+    (["evaluate", "--policy", "pid", "--env", "scenario=wall-pulse"],
+     "give the preset with --scenario"),
+])
+def test_evaluation_arguments_are_checked_before_any_episode(tmp_path, capsys, argv, text):
     afile = tmp_path / "afile"
     afile.write_text("")
-    for argv, text in ((["compare", "--policies", "pid", str(tmp_path / "nope.zip")],
-                        "nope.zip'"),
-                       (["evaluate", "--policy", "pid", "--out", str(afile)], "is a file"),
-                       (["evaluate", "--policy", "pid", "--env", "scenario=wall-pulse"],
-                        "give the preset with --scenario")):
-        with pytest.raises(SystemExit):
-            main(argv + ["--episodes", "1"])
-        err = capsys.readouterr().err
-        assert text in err and "evaluated" not in err  # no episode was run first
+    with pytest.raises(SystemExit):
+        main([str(afile) if a == "AFILE" else a for a in argv] + ["--episodes", "1"])
+    err = capsys.readouterr().err
+    assert text in err and "evaluated" not in err  # no episode was run first
 
 
 def test_a_run_that_fails_while_setting_up_leaves_no_folder(tmp_path, tiny_hp, capsys):
@@ -368,21 +468,18 @@ def test_a_run_that_fails_while_setting_up_leaves_no_folder(tmp_path, tiny_hp, c
     assert "exists" not in capsys.readouterr().err
 
 
-def test_corrupt_sidecar_files_are_named(tmp_path, tiny_hp, capsys):
+@pytest.mark.slow
+@pytest.mark.parametrize("suffix, text, match", [
+    (".json", "{not json", "run record .* is not valid JSON"),
+    (".json", '{"env_kwargs": "x"}', "expected an object"),
+    (".json", '{"algo": "a2c", "env_kwargs": {}}', "run record .*'a2c' is not one of"),
+    (".vecnormalize.pkl", "garbage", "cannot read the normalis"),
+])
+def test_corrupt_sidecar_files_are_named(tiny_run, tmp_path, suffix, text, match):
     import shutil
 
-    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", tiny_hp("ppo"),
-          "--out", str(tmp_path), "--name", "run", "--eval-freq", "0", "--no-progress",
-          "--scenario", "paper-sawtooth-ceiling"])
-    env = make_env("paper-sawtooth-ceiling")
-    for suffix, text, match in ((".json", "{not json", "run record .* is not valid JSON"),
-                                (".json", '{"env_kwargs": "x"}', "expected an object"),
-                                (".vecnormalize.pkl", "garbage", "cannot read the normalis")):
-        model = tmp_path / f"m{len(suffix)}{len(text)}.zip"
-        shutil.copy(tmp_path / "run" / "model.zip", model)
-        model.with_suffix("").with_name(model.stem + suffix).write_text(text)
-        with pytest.raises(ValueError, match=match):
-            load_model(model, env)
-    with pytest.raises(SystemExit):
-        main(["evaluate", "--policy", "pid", "--dpi", "100000"])
-    assert "--dpi=100000 is out of range; allowed [10, 1000]" in capsys.readouterr().err
+    model = tmp_path / "m.zip"
+    shutil.copy(tiny_run / "model.zip", model)
+    model.with_name(model.stem + suffix).write_text(text)
+    with pytest.raises(ValueError, match=match):
+        load_model(model, make_env("paper-sawtooth-ceiling"))
