@@ -66,10 +66,13 @@ def test_metrics_of_a_completed_episode_by_hand():
     assert (m["coverage"], m["energy_J"], m["return"]) == (0.75, 123.5, 4.25)
 
 
-def test_metrics_of_a_failed_and_a_truncated_episode():
+def test_metrics_of_a_failed_episode():
     m = episode_metrics(_trace(), INFO, "lost_path", False, -3.0)
     assert m["success"] is False and m["termination_reason"] == "lost_path"
     assert m["completion_time_s"] is None and m["episode_time_s"] == 8.0
+
+
+def test_metrics_of_a_truncated_episode():
     m = episode_metrics(_trace(), INFO, None, True, 0.0)
     assert m["success"] is False and m["termination_reason"] == "truncated"
     assert m["completion_time_s"] is None
@@ -115,6 +118,9 @@ def test_wheel_metrics_by_hand():
     assert m["three_wheel_fraction"] == pytest.approx(0.375, abs=1e-12)
     assert m["wheel_lift_fraction"] == pytest.approx(0.5, abs=1e-12)
     assert m["sliding_wheel_fraction"] == pytest.approx(0.25, abs=1e-12)
-    # a trace without the counts (made by hand, as above): four wheels down, none sliding
-    m = episode_metrics(_trace(), INFO, "completed", False, 0.0)
+
+
+def test_a_trace_without_wheel_counts_has_four_wheels_down_none_sliding():
+    m = episode_metrics(_trace(), INFO, "completed", False, 0.0)  # made by hand: no counts
     assert m["three_wheel_fraction"] == m["wheel_lift_fraction"] == 0.0
+    assert m["sliding_wheel_fraction"] == 0.0

@@ -60,6 +60,7 @@ def test_train_help_lists_the_new_algorithms():
         assert algo in text
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["tqc", "crossq", "recurrent_ppo"])
 def test_new_algorithm_trains_saves_loads_and_predicts_the_same_actions(tmp_path, algo):
     run = _train(tmp_path, algo)
@@ -88,6 +89,7 @@ def test_new_algorithm_trains_saves_loads_and_predicts_the_same_actions(tmp_path
     assert a_loaded.shape == (8, 2) and np.abs(a_loaded).max() <= 1.0
 
 
+@pytest.mark.slow
 def test_recurrent_ppo_carries_its_state_across_predict_calls(tmp_path):
     run = _train(tmp_path, "recurrent_ppo", 128)
     env = make_env("paper-sawtooth-ceiling")
@@ -115,25 +117,28 @@ def test_recurrent_ppo_carries_its_state_across_predict_calls(tmp_path):
     np.testing.assert_array_equal(trace.array("x"), np.array(xs))
 
 
-def test_off_policy_models_refuse_init_from_and_tqc_quantiles_are_checked(tmp_path):
+@pytest.mark.parametrize("algo", ["tqc", "crossq"])
+def test_off_policy_models_refuse_init_from(tmp_path, algo):
     from train.training import TrainArgs
 
     model = tmp_path / "m.zip"
     model.write_bytes(b"")
-    for algo in ("tqc", "crossq"):
-        with pytest.raises(ValueError, match=f"--init-from is for the on-policy .*not {algo}"):
-            TrainArgs(algo=algo, init_from=str(model)).validate()
+    with pytest.raises(ValueError, match=f"--init-from is for the on-policy .*not {algo}"):
+        TrainArgs(algo=algo, init_from=str(model)).validate()
+
+
+@pytest.mark.parametrize("algo, text, match", [
+    ("tqc", "n_quantiles: 5\n  top_quantiles_to_drop_per_net: 5",
+     r"top_quantiles_to_drop_per_net=5 is out of range; allowed \[0, n_quantiles - 1\] = "
+     r"\[0, 4\]"),
+    ("recurrent_ppo", "lstm_hidden_size: 0", "lstm_hidden_size=0 must be an integer >= 1"),
+    ("tqc", "policy_delay: 2", "policy_delay"),  # CrossQ's key, not TQC's
+])
+def test_the_new_algorithms_hyperparameters_are_checked(tmp_path, algo, text, match):
     f = tmp_path / "hp.yaml"
-    f.write_text("default:\n  n_quantiles: 5\n  top_quantiles_to_drop_per_net: 5\n")
-    with pytest.raises(ValueError, match=r"top_quantiles_to_drop_per_net=5 is out of range; "
-                                         r"allowed \[0, n_quantiles - 1\] = \[0, 4\]"):
-        load_hyperparams("tqc", path=f)
-    f.write_text("default:\n  lstm_hidden_size: 0\n")
-    with pytest.raises(ValueError, match="lstm_hidden_size=0 must be an integer >= 1"):
-        load_hyperparams("recurrent_ppo", path=f)
-    f.write_text("default:\n  policy_delay: 2\n")  # CrossQ's key, not TQC's
-    with pytest.raises(ValueError, match="policy_delay"):
-        load_hyperparams("tqc", path=f)
+    f.write_text(f"default:\n  {text}\n")
+    with pytest.raises(ValueError, match=match):
+        load_hyperparams(algo, path=f)
 
 
 def test_shipped_files_of_the_new_algorithms_are_sized_for_two_cores():

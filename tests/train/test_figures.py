@@ -29,6 +29,7 @@ def _png_size(path):
     return img.shape[1], img.shape[0]
 
 
+@pytest.mark.slow
 def test_plot_command_writes_figures_of_figsize_times_dpi(tmp_path):
     fig_dir = tmp_path / "figs"
     records = _evaluate(tmp_path, "--plot", str(fig_dir), "--dpi", "50")
@@ -40,7 +41,8 @@ def test_plot_command_writes_figures_of_figsize_times_dpi(tmp_path):
     assert _png_size(files[0]) == (round(w * 50), round(h * 50))
 
 
-def test_overlay_and_learning_curve_sizes(tmp_path):
+@pytest.mark.slow
+def test_overlay_figures_are_figsize_times_dpi(tmp_path):
     from baselines import PIDPolicy
     from train.evaluate import make_env, rollout
 
@@ -54,6 +56,9 @@ def test_overlay_and_learning_curve_sizes(tmp_path):
     w, h = plots.PAPER_FIGSIZE
     for f in files:
         assert _png_size(f) == (round(w * 40), round(h * 40))
+
+
+def test_the_learning_curve_is_figsize_times_dpi(tmp_path):
     lc = plots.learning_curve(np.array([0, 1000, 2000]), np.array([[1.0, 2.0], [2.0, 3.0],
                                                                    [4.0, 4.5]]),
                               3.0, tmp_path / "lc.png", dpi=70)
@@ -61,6 +66,7 @@ def test_overlay_and_learning_curve_sizes(tmp_path):
     assert _png_size(lc) == (round(lw * 70), round(lh * 70))
 
 
+@pytest.mark.slow
 def test_video_command_writes_an_mp4_of_the_episode(tmp_path):
     pytest.importorskip("moviepy")
     iio = pytest.importorskip("imageio.v3")

@@ -48,6 +48,7 @@ def _wait_for_steps(path, proc, minimum, timeout=120.0):
         time.sleep(0.05)
 
 
+@pytest.mark.slow
 def test_sigkill_then_resume_from_last_checkpoint(tmp_path, tiny_hp):
     proc = _start(tmp_path, tiny_hp("ppo"), 100_000)
     ckpt = tmp_path / "run" / "checkpoints" / "last.zip"
@@ -65,6 +66,7 @@ def test_sigkill_then_resume_from_last_checkpoint(tmp_path, tiny_hp):
     assert record["timesteps"] == target
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 def test_sigint_stops_cleanly_after_saving(tmp_path, tiny_hp):
     proc = _start(tmp_path, tiny_hp("ppo"), 100_000)

@@ -4,7 +4,10 @@ import json
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.slow
 def test_quick_main_job_writes_the_comparison(tmp_path):
     out = tmp_path / "main"
     proc = subprocess.run([sys.executable, "-m", "train", "--quick", "--out", str(out)],

@@ -108,6 +108,7 @@ def test_memory_keys_are_checked(tmp_path):
         load_hyperparams("residual", path=f)
 
 
+@pytest.mark.slow
 def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path):
     hp = tmp_path / "ppo.yaml"
     hp.write_text("default:\n  n_envs: 1\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"

@@ -40,6 +40,7 @@ def test_in_a_wheel_the_names_are_the_package_data(tmp_path, monkeypatch):
         policies.resolve_model("ppo_default")
 
 
+@pytest.mark.slow
 def test_a_name_works_from_any_folder_as_the_path_does_in_the_clone(tmp_path, monkeypatch):
     monkeypatch.chdir(ROOT)  # the path, relative, inside the clone: as before
     main(["evaluate", "--policy", "models/ppo_default.zip", *SMALL, "--out", str(tmp_path / "p")])
@@ -52,6 +53,7 @@ def test_a_name_works_from_any_folder_as_the_path_does_in_the_clone(tmp_path, mo
     assert by_name[0]["metrics"]["success"] is True
 
 
+@pytest.mark.slow
 def test_compare_takes_names_beside_the_named_policies(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     main(["compare", "--policies", "pid", "residual_default", *SMALL, "--out", "c"])
@@ -98,6 +100,7 @@ def test_an_unknown_name_on_the_command_line_is_a_usage_error(tmp_path, monkeypa
     assert not (tmp_path / "runs").exists()  # checked before any episode ran
 
 
+@pytest.mark.slow
 def test_init_from_a_shipped_name_starts_from_its_weights(tmp_path, monkeypatch):
     from stable_baselines3 import PPO
 

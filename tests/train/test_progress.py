@@ -1,6 +1,7 @@
 """Training's progress where SB3's progress bar does not draw (output to a file or a pipe):
 lines on stderr with the steps, fps and the latest evaluation."""
 
+import contextlib
 import io
 import math
 import re
@@ -67,25 +68,52 @@ def test_bad_settings_are_named(kwargs, words):
         ProgressLines(**kwargs)
 
 
-def test_a_run_not_on_a_terminal_writes_lines_to_stderr(tmp_path, tiny_hp, capsys):
-    run = train(TrainArgs(algo="ppo", timesteps=640, scenarios=("paper-sawtooth-ceiling",),
-                          hyperparams=tiny_hp("ppo"), out=str(tmp_path), name="p",
-                          eval_freq=320, checkpoint_freq=0))
-    captured = capsys.readouterr()  # not a terminal: no bar, lines
-    lines = [s for s in captured.err.splitlines() if s.startswith("train: ")]
+@pytest.fixture(scope="module")
+def not_a_terminal(tmp_path_factory, tiny_hp_text):
+    """A 640-step PPO run (evaluations at 320 and 640) whose output is not a terminal: the
+    run folder, its ``train: `` lines on stderr, and what it wrote to stdout."""
+    tmp = tmp_path_factory.mktemp("progress")
+    hp = tmp / "ppo.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    err, out = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        run = train(TrainArgs(algo="ppo", timesteps=640, scenarios=("paper-sawtooth-ceiling",),
+                              hyperparams=str(hp), out=str(tmp), name="p", eval_freq=320,
+                              checkpoint_freq=0))
+    lines = [s for s in err.getvalue().splitlines() if s.startswith("train: ")]
+    return run, lines, out.getvalue()
+
+
+@pytest.mark.slow
+def test_a_run_not_on_a_terminal_writes_lines_of_its_steps_to_stderr(not_a_terminal):
+    _, lines, _ = not_a_terminal
     steps = [int(re.match(r"train: ([\d,]+) / 640 steps", s)[1].replace(",", "")) for s in lines]
     assert len(lines) >= 10 and steps == sorted(steps) and steps[-1] == 640
     assert all(" fps, " in s for s in lines) and "in all" in lines[-1]
+
+
+@pytest.mark.slow
+def test_the_last_line_reports_the_last_and_best_evaluation(not_a_terminal):
+    run, lines, _ = not_a_terminal
     log = np.load(run / "evaluations.npz")  # the periodic evaluations at 320 and 640 steps
     assert list(log["timesteps"]) == [320, 640]
     assert lines[-1].endswith(f"; evaluation at 640 steps: mean return "
                               f"{log['results'][-1].mean():.1f} (best "
                               f"{log['results'].mean(axis=1).max():.1f})")
+
+
+@pytest.mark.slow
+def test_the_line_at_an_evaluations_step_reports_it(not_a_terminal):
     assert any(s.startswith("train: 320 / 640 steps") and "evaluation at 320 steps" in s
-               for s in lines)
-    assert "━" not in captured.out  # SB3's (rich) bar was not drawn at the end either
+               for s in not_a_terminal[1])
 
 
+@pytest.mark.slow
+def test_sb3s_progress_bar_is_not_drawn(not_a_terminal):
+    assert "━" not in not_a_terminal[2]
+
+
+@pytest.mark.slow
 def test_no_progress_writes_no_lines(tmp_path, tiny_hp, capsys):
     train(TrainArgs(algo="ppo", timesteps=128, scenarios=("paper-sawtooth-ceiling",),
                     hyperparams=tiny_hp("ppo"), out=str(tmp_path), name="q", eval_freq=0,

@@ -49,6 +49,7 @@ def test_corner_starts_come_from_the_corner_pool():
     assert set(spy.starts) <= pool
 
 
+@pytest.mark.slow
 def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: segment\n")

@@ -19,6 +19,7 @@ def _world_of(name: str) -> list[str]:
     return ["--env", f"fidelity={record['trained_in']}"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo",
                                   "ppo_from_distilled"])
 def test_shipped_model_evaluates(tmp_path, name):
@@ -44,6 +45,7 @@ def test_shipped_model_evaluates(tmp_path, name):
     assert metrics["max_cross_track_scan_mm"] < 4.0
 
 
+@pytest.mark.slow
 def test_shipped_imitation_completes_wall_pulse(tmp_path):
     model = MODELS / "imitation_wall_pulse.zip"
     record = json.loads((MODELS / "imitation_wall_pulse.json").read_text())

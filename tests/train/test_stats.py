@@ -1,6 +1,8 @@
 """``train.stats``: the bootstrap interval and the IQM against hand computations, the recipe
 syntax, and ``compare``'s interval tables over episodes and over training seeds."""
 
+import contextlib
+import io
 import json
 
 import numpy as np
@@ -55,47 +57,73 @@ def test_stratified_bootstrap_resamples_runs_within_each_preset():
         iqm_ci(np.ones(3))
 
 
-def test_recipe_syntax():
+def test_a_recipe_is_name_equals_models():
     assert parse_recipe("models/ppo_default.zip") is None
     assert parse_recipe("ppo=runs/a/model.zip,runs/b/model.zip") == (
         "ppo", ["runs/a/model.zip", "runs/b/model.zip"])
+
+
+def test_expand_policies_tags_each_model_with_its_recipe():
     assert expand_policies(["pid", "r=a.zip,b.zip"]) == [("pid", None), ("a.zip", "r"),
                                                          ("b.zip", "r")]
-    for bad in ("=a.zip", "name="):
-        with pytest.raises(ValueError, match="a recipe is NAME=MODEL1,MODEL2"):
-            parse_recipe(bad)
 
 
-def test_compare_prints_intervals_over_episodes_and_over_training_seeds(tmp_path, capsys):
-    hp = tmp_path / "ppo.yaml"
+@pytest.mark.parametrize("bad", ["=a.zip", "name="])
+def test_a_recipe_without_a_name_or_models_is_named(bad):
+    with pytest.raises(ValueError, match="a recipe is NAME=MODEL1,MODEL2"):
+        parse_recipe(bad)
+
+
+@pytest.fixture(scope="module")
+def recipe_compare(tmp_path_factory):
+    """``compare --policies pid tiny=S0,S1`` with two tiny PPO models (training seeds 0, 1), 2
+    episodes each: (model files, records, stdout)."""
+    tmp = tmp_path_factory.mktemp("recipe")
+    hp = tmp / "ppo.yaml"
     hp.write_text("default:\n  n_envs: 1\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"
                   "  net_arch: [8]\n")
     models = []
     for seed in (0, 1):
         main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", str(hp), "--seed",
-              str(seed), "--out", str(tmp_path), "--name", f"s{seed}", "--eval-freq", "0",
+              str(seed), "--out", str(tmp), "--name", f"s{seed}", "--eval-freq", "0",
               "--checkpoint-freq", "0", "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
-        models.append(str(tmp_path / f"s{seed}" / "model.zip"))
-    capsys.readouterr()
-    out = tmp_path / "cmp"
-    main(["compare", "--policies", "pid", f"tiny={','.join(models)}", "--scenario",
-          "paper-sawtooth-ceiling", "--episodes", "2", "--env", "area_length=0.05",
-          "--out", str(out)])
-    text = capsys.readouterr().out
-    records = json.loads((out / "results.json").read_text())
+        models.append(str(tmp / f"s{seed}" / "model.zip"))
+    out = tmp / "cmp"
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        main(["compare", "--policies", "pid", f"tiny={','.join(models)}", "--scenario",
+              "paper-sawtooth-ceiling", "--episodes", "2", "--env", "area_length=0.05",
+              "--out", str(out)])
+    return models, json.loads((out / "results.json").read_text()), printed.getvalue()
+
+
+@pytest.mark.slow
+def test_a_recipes_records_say_which_model_they_are_of(recipe_compare):
+    models, records, _ = recipe_compare
     tiny = [r for r in records if r["policy"] == "tiny"]
     assert len(tiny) == 4 and {r["model"] for r in tiny} == set(models)
     assert all("model" not in r for r in records if r["policy"] == "pid")
+
+
+@pytest.mark.slow
+def test_compare_prints_intervals_over_episodes(recipe_compare):
+    _, records, text = recipe_compare
     lines = text.splitlines()
     s = np.mean([r["metrics"]["success"] for r in records if r["policy"] == "pid"])
     assert any(line.startswith(f"| pid | paper-sawtooth-ceiling | 2 | {s:.2f} [")
                for line in lines)
     assert any(line.startswith("| tiny | paper-sawtooth-ceiling | 4 | ") for line in lines)
-    # over training seeds: one score per model (its mean over 2 episodes); the IQM of two
-    # scores trims nothing: their mean
+
+
+@pytest.mark.slow
+def test_compare_prints_a_recipes_interval_over_training_seeds(recipe_compare):
+    models, records, text = recipe_compare
+    tiny = [r for r in records if r["policy"] == "tiny"]
+    # one score per model (its mean over 2 episodes); the IQM of two scores trims nothing:
+    # their mean
     per_model = [np.mean([r["metrics"]["return"] for r in tiny if r["model"] == m])
                  for m in models]
-    row = next(line for line in lines if line.startswith("| tiny | 2 | 1 |"))
+    row = next(line for line in text.splitlines() if line.startswith("| tiny | 2 | 1 |"))
     assert row.rstrip().endswith(f"| {np.mean(per_model):.1f} [{min(per_model):.1f}, "
                                  f"{max(per_model):.1f}] |")  # resampling 2 runs: min to max
     assert "across training seeds" in text

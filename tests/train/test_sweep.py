@@ -230,6 +230,7 @@ def test_stats_interval():
 
 # ---------------------------------------------------------------------------- on Ray
 
+@pytest.mark.slow
 def test_tiny_sweep_on_local_ray(tmp_path, capsys):
     hint = 'pip install -c constraints.txt -e ".[sweep]"'
     pytest.importorskip("ray", reason=f"Ray is an optional extra: {hint}")

@@ -45,18 +45,23 @@ def test_area_scale_out_of_range_is_an_error():
         ScenarioMix(env.env, ("paper-pulse-floor",), area_scale=0.5)
 
 
-def test_hyperparams_vec_env_and_train_env(tmp_path):
+@pytest.mark.parametrize("text, key", [("vec_env: threads", "vec_env"),
+                                       ("train_env: 3", "train_env")])
+def test_a_bad_vec_env_or_train_env_is_named(tmp_path, text, key):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("default:\n  vec_env: threads\n")
-    with pytest.raises(ValueError, match="vec_env"):
+    bad.write_text(f"default:\n  {text}\n")
+    with pytest.raises(ValueError, match=key):
         load_hyperparams("ppo", path=bad)
-    bad.write_text("default:\n  train_env: 3\n")
-    with pytest.raises(ValueError, match="train_env"):
-        load_hyperparams("ppo", path=bad)
+
+
+def test_vec_env_names_sb3s_vector_env_class():
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     assert vec_env_class({}) is DummyVecEnv
     assert vec_env_class({"vec_env": "subproc"}) is SubprocVecEnv
+
+
+def test_the_residual_file_sets_a_train_env_reward():
     hp = load_hyperparams("residual")
     assert hp["train_env"]["reward"]["cross_track_scale"] > 0
 
@@ -80,22 +85,28 @@ def test_every_shipped_hyperparameter_file_is_valid_and_its_train_env_builds():
     assert precise["train_env"]["reward"]["cross_track_scale"] < 0.01  # sharper than the env's
 
 
-def test_hyperparams_are_plain_typed_values(tmp_path):
+def test_hyperparams_read_1e_minus_3_as_a_number(tmp_path):
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  learning_rate: 1e-3\n  n_steps: 64\n")
     assert load_hyperparams("ppo", path=f)["learning_rate"] == 0.001  # a number, as written
-    for text, match in (
-            ("default:\n  learning_rate: !!python/object/apply:os.system ['true']\n",
-             "not plain YAML"),
-            ("default:\n  learning_rate: true\n", "learning_rate=True must be a plain"),
-            ("default:\n  n_steps: 2.5\n", "n_steps=2.5 must be an integer"),
-            ("default:\n  net_arch: [lambda, 64]\n", "net_arch=.* must be a list of layer"),
-            ("default:\n  learning_rate: [1, 2]\n", "learning_rate=.* must be a plain"),
-            ("VortexSawtoth-v0:\n  n_steps: 64\n", "VortexSawtooth-v0"),  # a typo'd section
-    ):
-        f.write_text(text)
-        with pytest.raises(ValueError, match=match):
-            load_hyperparams("ppo", path=f)
+
+
+@pytest.mark.parametrize("text, match", [
+    ("default:\n  learning_rate: !!python/object/apply:os.system ['true']\n", "not plain YAML"),
+    ("default:\n  learning_rate: true\n", "learning_rate=True must be a plain"),
+    ("default:\n  n_steps: 2.5\n", "n_steps=2.5 must be an integer"),
+    ("default:\n  net_arch: [lambda, 64]\n", "net_arch=.* must be a list of layer"),
+    ("default:\n  learning_rate: [1, 2]\n", "learning_rate=.* must be a plain"),
+    ("VortexSawtoth-v0:\n  n_steps: 64\n", "VortexSawtooth-v0"),  # a typo'd section
+])
+def test_hyperparams_are_plain_typed_values(tmp_path, text, match):
+    f = tmp_path / "hp.yaml"
+    f.write_text(text)
+    with pytest.raises(ValueError, match=match):
+        load_hyperparams("ppo", path=f)
+
+
+def test_a_missing_hyperparameter_file_is_named(tmp_path):
     with pytest.raises(ValueError, match="no such file"):
         load_hyperparams("ppo", path=tmp_path / "missing.yaml")
 
@@ -126,8 +137,18 @@ def test_training_envs_carry_the_id_their_presets_share():
     assert make_env_fn(("paper-pulse-floor", "wall-pulse"))().spec.id == "VortexPulse-v0"
     assert make_env_fn(("wall-sawtooth",))().spec.id == "VortexSawtooth-v0"
     assert make_env_fn(DEFAULT_MIX)().spec.id == "VortexSawtooth-v0"  # mixed: the first id
+
+
+def test_a_residual_env_needs_its_scale():
     with pytest.raises(ValueError, match="residual_scale"):
         make_env_fn(DEFAULT_MIX, residual=True)
+
+
+def test_evaluation_envs_carry_the_id_of_their_preset():
+    from train.evaluate import make_env
+
+    assert make_env("paper-pulse-floor").spec.id == "VortexPulse-v0"
+    assert make_env("paper-sawtooth-ceiling").spec.id == "VortexSawtooth-v0"
 
 
 def test_periodic_evaluation_replays_the_pid_levels_episodes():
