@@ -2,8 +2,9 @@
 (``ppo_default``, ...: :func:`shipped_models`), or a trained model file; all with ``predict()``.
 
 A trained model is a stable-baselines3 ``.zip``; beside it may lie ``<stem>.vecnormalize.pkl``
-(observation normalisation statistics) and ``<stem>.json`` (its run record, which says whether it
-is a residual policy and the residual scale). Model files are pickles: load only trusted ones.
+(observation normalisation statistics) and ``<stem>.json`` (its run record: the algorithm,
+whether it is a residual policy, the residual scale; :func:`model_algorithm`). Model files are
+pickles: load only trusted ones.
 
 The shipped models are the repository's ``models/`` folder; a wheel carries them as package data
 in ``train/models/`` (pyproject.toml maps the one to the other), so their names resolve from any
