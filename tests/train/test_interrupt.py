@@ -36,7 +36,7 @@ def _checkpoint_steps(path) -> int:
 
 def _wait_for_steps(path, proc, minimum, timeout=120.0):
     """Wait until the checkpoint at ``path`` holds at least ``minimum`` timesteps. Checkpoints
-    are written to a temporary file and renamed (train.training.atomic_save), so reading one
+    are written to a temporary file and renamed (train.run_folder.atomic_save), so reading one
     while training goes on sees either the previous or the new one, complete."""
     _wait_for(path, proc, timeout)
     t0 = time.time()
