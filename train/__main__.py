@@ -7,7 +7,9 @@
     python -m train compare --policies pid ppo_default --episodes 3   # a shipped model by name
     python -m train imitate --expert pursuit --scenario wall-pulse   # DAgger into a PPO network
     python -m train calibrate             # identify the world's unknowns on Fig. 7
-    python -m train.tune_pid --write      # re-tune the PID gains
+    python -m train sweep --grid tiny     # a YAML grid of cells and trials on Ray
+    python -m train tune-pid --write      # re-tune the PID gains (baselines/tuned.py)
+    python -m train ablation              # the PID with each of its additions off
 """
 
 from __future__ import annotations
@@ -20,8 +22,8 @@ from pathlib import Path
 
 from train.algorithms import DEFAULT_MIX
 from train.argtypes import DefaultsHelpFormatter, at_least
+from train.argtypes import scenario as _scenario
 from train.policies import BUILTIN_POLICIES
-from vortex_env.scenarios import SCENARIOS
 
 PAPER_SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor")
 EVAL_MIX = DEFAULT_MIX  # the four presets: compare's and train's default
@@ -29,25 +31,6 @@ EVAL_MIX = DEFAULT_MIX  # the four presets: compare's and train's default
 
 def _positive(name: str):
     return at_least(name, 1)
-
-
-def _expert_for(text: str) -> tuple[str, str]:
-    """``PRESET=POLICY`` of ``imitate --expert-for``."""
-    preset, sep, policy = text.partition("=")
-    if not sep or not policy:
-        raise argparse.ArgumentTypeError(f"--expert-for {text!r}: expected PRESET=POLICY")
-    return _scenario(preset), policy
-
-
-def _scenario(text: str) -> str:
-    if text not in SCENARIOS:
-        import difflib
-
-        near = difflib.get_close_matches(text, list(SCENARIOS), n=1)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise argparse.ArgumentTypeError(f"unknown scenario {text!r}{hint} "
-                                         f"Valid: {sorted(SCENARIOS)}")
-    return text
 
 
 _PY_LITERALS = {"True": True, "False": False, "None": None}
@@ -104,6 +87,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "--quick 4,096)")
     p.add_argument("--out", default="runs/main", help="folder of the main job's outputs")
     sub = p.add_subparsers(dest="command")
+    from train.experiments.multi_expert import add_expert_for_argument
     from train.imitation import ImitateArgs
     from train.training import TrainArgs
 
@@ -148,9 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("imitate", help="fit a PPO network to another policy's actions (DAgger)",
                                    formatter_class=DefaultsHelpFormatter)
     m.add_argument("--expert", default=M.expert, help=_policy_help())
-    m.add_argument("--expert-for", dest="expert_for", action="append", type=_expert_for,
-                   default=[], metavar="PRESET=POLICY",
-                   help="another expert on that preset (repeatable)")
+    add_expert_for_argument(m)  # an experiment: train.experiments.multi_expert
     m.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(M.scenarios), help="presets drawn at every reset")
     m.add_argument("--rounds", type=at_least("--rounds", 0), default=M.rounds,
@@ -199,6 +181,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray",
                                    formatter_class=DefaultsHelpFormatter))
+    from train import ablation, tune_pid
+
+    for name, module, text in (
+            ("tune-pid", tune_pid, "re-tune the PID's gains by a grid search over seeds, per "
+             "surface class (--write: into baselines/tuned.py)"),
+            ("ablation", ablation, "the PID with each of its additions switched off alone, on "
+             "the same seeds: a markdown table")):
+        module.add_arguments(sub.add_parser(name, help=text,
+                                            description=module.__doc__.splitlines()[0],
+                                            formatter_class=DefaultsHelpFormatter))
     return p
 
 
@@ -327,6 +319,14 @@ def main(argv: list[str] | None = None) -> int:
         from train.calibrate import CalibrateArgs, calibrate
 
         calibrate(CalibrateArgs(seeds=a.seeds, quick=a.quick, out=a.out))
+    elif a.command == "tune-pid":
+        from train.tune_pid import args_from, tune_pid
+
+        tune_pid(args_from(a))
+    elif a.command == "ablation":
+        from train.ablation import ablation, args_from
+
+        ablation(args_from(a))
     elif a.command == "sweep":
         from train.sweep import cli as sweep_cli
 

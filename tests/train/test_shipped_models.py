@@ -12,13 +12,14 @@ MODELS = Path(__file__).resolve().parents[2] / "models"
 
 def _world_of(name: str) -> list[str]:
     """The ``--env`` of the world a shipped model was trained in (its record's ``trained_in``):
-    the models from before the calibrated world (CHANGELOG 2026-12-21, README) are checked in
+    the models trained in the ideal world (README's model table) are checked in
     ``fidelity="ideal"``."""
     record = json.loads((MODELS / f"{name}.json").read_text())
     assert record["trained_in"] in ("calibrated", "ideal")
     return ["--env", f"fidelity={record['trained_in']}"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ppo_default", "residual_default", "distilled_pid_ppo",
                                   "ppo_from_distilled"])
 def test_shipped_model_evaluates(tmp_path, name):
@@ -44,6 +45,7 @@ def test_shipped_model_evaluates(tmp_path, name):
     assert metrics["max_cross_track_scan_mm"] < 4.0
 
 
+@pytest.mark.slow
 def test_shipped_imitation_completes_wall_pulse(tmp_path):
     model = MODELS / "imitation_wall_pulse.zip"
     record = json.loads((MODELS / "imitation_wall_pulse.json").read_text())
