@@ -22,12 +22,12 @@ import os
 import sys
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
 
-from baselines import LoopGains, PIDPolicy
+from baselines import ControllerConfig, LoopGains, PIDPolicy
 from baselines.tuned import TUNED
 from train.argtypes import DefaultsHelpFormatter, at_least
 from train.evaluate import make_env, rollout
@@ -82,29 +82,31 @@ def candidates(cls: str) -> Iterator[LoopGains]:
 
 
 def write_tuned(floor: LoopGains, wall: LoopGains, path: Path) -> None:
-    """Rewrite ``baselines/tuned.py`` with the chosen gain sets."""
+    """Rewrite ``baselines/tuned.py`` with the chosen gain sets.
+
+    Every ``LoopGains`` field is written, and every switch of the shipped ``TUNED`` that differs
+    from ``ControllerConfig()``'s default, so a rewrite changes the gains and nothing else. The
+    file's docstring (where and how its values were chosen) is kept if it has one.
+    """
 
     def fmt(g: LoopGains) -> str:
-        return ("LoopGains(\n        "
-                f"heading_kp={g.heading_kp!r}, heading_ki={g.heading_ki!r}, "
-                f"heading_kd={g.heading_kd!r},\n        "
-                f"velocity_kp={g.velocity_kp!r}, velocity_ki={g.velocity_ki!r}, "
-                f"lag_set={g.lag_set!r},\n        "
-                f"los_distance={g.los_distance!r}, los_lookahead={g.los_lookahead!r},\n    )")
+        args = ", ".join(f"{f.name}={getattr(g, f.name)!r}" for f in fields(LoopGains))
+        return "LoopGains(" + args + ")"
 
-    text = f'''"""The shipped controller gains, found by ``python -m train.tune_pid``.
-
-Re-tune after changing the model: ``python -m train.tune_pid --write`` rewrites this file.
-"""
-
-from baselines.gains import ControllerConfig, LoopGains
-
-TUNED = ControllerConfig(
-    heading_limit={TUNED.heading_limit!r},
-    floor_gains={fmt(floor)},
-    wall_gains={fmt(wall)},
-)
-'''
+    default = ControllerConfig()
+    switches = [f"    {f.name}={getattr(TUNED, f.name)!r},\n" for f in fields(ControllerConfig)
+                if f.name not in ("floor_gains", "wall_gains")
+                and getattr(TUNED, f.name) != getattr(default, f.name)]
+    docstring = ('"""The shipped controller gains, found by ``python -m train tune-pid``.\n\n'
+                 'Re-tune after changing the model: ``python -m train tune-pid --write`` rewrites '
+                 'this file.\n"""')
+    if path.exists():
+        old = path.read_text()
+        if old.startswith('"""') and old.count('"""') >= 2:
+            docstring = old[:old.index('"""', 3) + 3]
+    text = (f"{docstring}\n\nfrom baselines.gains import ControllerConfig, LoopGains\n\n"
+            "TUNED = ControllerConfig(\n" + "".join(switches)
+            + f"    floor_gains={fmt(floor)},\n    wall_gains={fmt(wall)},\n)\n")
     path.write_text(text)
 
 

@@ -53,3 +53,24 @@ def test_bad_counts_are_usage_errors_naming_the_flag(argv, flag, capsys):
     with pytest.raises(SystemExit) as exc:
         build_parser().parse_args(argv)
     assert exc.value.code == 2 and f"{flag} is out of range" in capsys.readouterr().err
+
+
+def test_tune_pid_write_keeps_every_switch_and_the_docstring(tmp_path):
+    """A rewrite of tuned.py changes the two gain sets and nothing else: the shipped switches
+    (hold radius, lag control, LOS integral band, ...) and the file's docstring survive."""
+    import importlib.util
+    from dataclasses import replace
+
+    from baselines.tuned import TUNED
+    from train.tune_pid import write_tuned
+
+    path = tmp_path / "tuned.py"
+    path.write_text('"""Where these values come from."""\n')
+    floor = replace(TUNED.floor_gains, heading_kp=7.0)
+    wall = replace(TUNED.wall_gains, los_ki=0.25)
+    write_tuned(floor, wall, path)
+    spec = importlib.util.spec_from_file_location("tuned_copy", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.TUNED == replace(TUNED, floor_gains=floor, wall_gains=wall)
+    assert module.__doc__ == "Where these values come from."
