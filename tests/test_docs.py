@@ -186,3 +186,58 @@ def test_no_reference_to_a_tracker_the_reader_lacks(path):
     text = path.read_text()
     found = re.findall(r"\bissue \d+\b|\bthe [\w-]+ issue\b|\bthe issue\b", text, flags=re.I)
     assert not found, f"{path.name} refers to {found}: name the file or say what it asked"
+
+
+_INTERVAL = re.compile(r"^([\[(])(-?[\d.e+-]+), (-?[\d.e+-]+)([\])])")
+
+
+def _intervals(rows: list[str], column: int) -> dict[str, tuple[str, float, float, str]]:
+    """``name -> (left bracket, lo, hi, right bracket)`` of the rows whose cell ``column`` starts
+    with a numeric interval such as ``[0, 180]`` or ``(0, 1000]``."""
+    out = {}
+    for row in rows:
+        cells = row.strip("|").split(" | ")
+        names = re.findall(r"`([^`]+)`", cells[0])
+        m = _INTERVAL.match(cells[column].strip())
+        if m and len(names) == 1:
+            out[names[0]] = (m.group(1), float(m.group(2)), float(m.group(3)), m.group(4))
+    return out
+
+
+def _check_interval(build, name, interval):
+    left, lo, hi, right = interval
+    step = max(abs(lo), abs(hi), 1.0) * 1e-3
+    for bad in (lo - step, hi + step):
+        with pytest.raises(ValueError, match=re.escape(name)):
+            build(name, bad)
+    if left == "(":
+        with pytest.raises(ValueError, match=re.escape(name)):
+            build(name, lo)
+    else:
+        build(name, lo)
+    if right == "]":
+        build(name, hi)
+
+
+def test_documented_ranges_are_the_validated_ones():
+    """Each numeric range docs/API.md gives for a scenario keyword or a ``task=`` field: the
+    values just outside it are rejected (by a ``ValueError`` naming the field) and its closed
+    ends are accepted."""
+    kwargs, task = tables(section(API, "## Keyword arguments"))[:2]
+    scenario_ranges = _intervals(kwargs, 1)
+    task_ranges = _intervals(task, 1)
+    assert {"inclination_deg", "area_length", "radius", "time_limit_factor"} <= set(scenario_ranges)
+    assert {"lost_distance", "finish_radius"} <= set(task_ranges)
+
+    def scenario(name, value):
+        extra = {"surface": "cylinder"} if name in ("radius", "area_angle_deg") else {}
+        ScenarioConfig(**{name: value, **extra})
+
+    def task_field(name, value):
+        TaskConfig(**{name: value})
+
+    for name, interval in scenario_ranges.items():
+        _check_interval(scenario, name, interval)
+    for name, interval in task_ranges.items():
+        if name != "max_advance":  # an integer count: its range is not a float interval
+            _check_interval(task_field, name, interval)
