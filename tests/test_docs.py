@@ -241,3 +241,27 @@ def test_documented_ranges_are_the_validated_ones():
     for name, interval in task_ranges.items():
         if name != "max_advance":  # an integer count: its range is not a float interval
             _check_interval(task_field, name, interval)
+
+
+def test_command_line_defaults_are_the_parsers():
+    """Every ``(default N)`` / ``default N`` docs/API.md gives for a numeric option is the
+    parser's default."""
+    parser, subcommands = _cli()
+    checked = 0
+    for title, p in [("### `python -m train` (the main job)", parser),
+                     *((f"### `python -m train {n}`", s) for n, s in subcommands.items())]:
+        defaults = {s: a.default for a in p._actions for s in a.option_strings}
+        for row in tables(section(API, title))[0]:
+            cells = row.strip("|").split(" | ")
+            m = re.search(r"default (\d[\d,]*)(?![\d.])", cells[1])
+            if not m:
+                continue
+            option = re.findall(r"`([^`]+)`", cells[0])[0]
+            value = defaults[option]
+            if isinstance(value, list):  # e.g. --net-arch: "default 256 256"
+                continue
+            if option == "--timesteps" and p is parser:
+                from train.main_job import FULL_TIMESTEPS as value  # None in the parser
+            assert int(m.group(1).replace(",", "")) == value, (title, option)
+            checked += 1
+    assert checked >= 10
