@@ -10,7 +10,7 @@ has a cross-track integral (``los_ki``): with a P heading loop, a servo gain mis
 angle needs a standing aim angle, which plain LOS holds as a standing offset of ``los_lookahead``
 times it, and p_ref 3 mm ahead turns every 0.1 mm of that offset into 0.03 rad of heading error.
 ``los_lookahead`` and ``los_ki`` were chosen on seeds 5-14 of both paper presets (seeds 0-4 are
-the reported ones). Re-tune after changing the model: ``python -m train.tune_pid --write``
+the reported ones). Re-tune after changing the model: ``python -m train tune-pid --write``
 rewrites this file; then re-run ``python -m train calibrate``, whose fit depends on the
 controller.
 """

@@ -133,7 +133,7 @@ def _options(parser) -> set[str]:
 
 def test_command_line_subcommands_and_options_are_the_parsers():
     parser, subcommands = _cli()
-    headings = set(re.findall(r"^### `python -m train (\w+)`", API, flags=re.M))
+    headings = set(re.findall(r"^### `python -m train ([\w-]+)`", API, flags=re.M))
     assert headings == set(subcommands)
     main = first_column(tables(section(API, "### `python -m train` (the main job)"))[0])
     assert main == _options(parser)

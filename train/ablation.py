@@ -30,6 +30,7 @@ SCENARIOS = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth")
 ABLATIONS = {
     "hold radius": {"hold_radius": 0.0},
     "line-of-sight guidance": {"los_guidance": False},
+    "LOS cross-track integral": {"los_integral_band": 0.0},
     "speed filter": {"speed_filter_tau": 0.0},
     "integrator reset / hold at pauses": {"reset_integrator_at_pause": False},
     "segment direction filter (-> Eq. 5)": {"direction_mode": "paper"},
