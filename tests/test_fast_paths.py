@@ -41,7 +41,7 @@ from vortex_env.config import (
 )
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
-from vortex_env.envs.episode import body_state, heading_error, step_info
+from vortex_env.envs.episode import heading_error, step_info
 from vortex_env.envs.task import PAUSE, SCAN, TRANSIT, CoverageTask
 from vortex_env.physics import tether_lumped as TL
 from vortex_env.physics.adhesion import (
@@ -202,7 +202,7 @@ def test_observation_list_is_the_composition_of_the_reference_functions(task, lo
     checked = 0
     for idx in _indices(task):
         task.idx = idx
-        for r in _readings(rng, task._px[idx], task._py[idx], 30):
+        for r in _readings(rng, task.view.px[idx], task.view.py[idx], 30):
             speed, f_ref, throttle = (float(v) for v in rng.uniform(-1, 1, 3))
             tether = (float(rng.normal(0, 20)), float(rng.normal(0, 20)))
             got = O.observation_list(r, task, lookahead, speed, f_ref, throttle, tether)
@@ -261,7 +261,7 @@ def test_cross_track_is_the_minimum_of_the_segment_distances(task):
     included), at the segments' ends, on their lines and beyond their ends."""
     rng = np.random.default_rng(202)
     first = {}
-    for i, j in enumerate(task._seg):
+    for i, j in enumerate(task.view.seg):
         first.setdefault(j, i)
     checked = 0
     for j, idx in first.items():
@@ -554,7 +554,7 @@ def test_heading_error_inlines_wrap():
 
 def test_step_info_speed_is_forward_speed():
     """``step_info``'s ``"speed"`` inlines ``Robot.forward_speed()`` on the state read by
-    ``body_state``: bit for bit, for headings at +-pi, +-pi/2, many turns and random, and
+    ``Robot.state``: bit for bit, for headings at +-pi, +-pi/2, many turns and random, and
     velocities zero, along, across and random."""
     world = World(PhysicsConfig(), Surface(0.5 * PI))
     world.reset((0.0, 0.0), 0.0, 0.5)
@@ -569,7 +569,7 @@ def test_step_info_speed_is_forward_speed():
         for vx, vy in velocities:
             body.angle = angle
             body.velocity = (vx, vy)
-            state = body_state(world.robot._cbody)
+            state = world.robot.state()
             info = step_info(world, task, state, 0.2, 0.2, 0.0, 0.0, 0.0, 36.0, 40.0, 0.0, 0, {},
                              None)
             assert info["speed"] == world.robot.forward_speed(), (angle, vx, vy)

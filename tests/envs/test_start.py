@@ -142,7 +142,7 @@ def test_corner_starts_lie_just_before_a_turn():
     env.reset(seed=0)
     lead = round(CORNER_LEAD_S / u.trajectory.ts)
     seg = np.asarray(u.trajectory.segment_index)
-    heading = np.array(u.task._seg_heading)
+    heading = np.array(u.task.view.seg_heading)
     pool = corner_points(u.task)
     assert len(pool) > 0
     for k in pool:

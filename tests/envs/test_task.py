@@ -20,7 +20,7 @@ def task():
 def _at_segment(task, name):
     """Put p_ref on the first trajectory point of the segment that starts at waypoint ``name``."""
     j = task.path.names.index(name)
-    task.idx = int(np.flatnonzero(np.asarray(task._seg) == j)[0])
+    task.idx = int(np.flatnonzero(np.asarray(task.view.seg) == j)[0])
 
 
 def test_coverage_is_credited_on_the_scan_line_and_its_straight_continuation(task):
@@ -49,7 +49,7 @@ def test_cross_track_against_the_sawtooth_geometry(task):
     assert task.cross_track((0.30, 0.025)) == pytest.approx(0.0, abs=1e-12)
     # past B1 (x = 0.6) the next segment B1 -> B1' (x 0.6-0.75) is nearest: 5 mm, not the
     # hypot(0.1, 0.005) = 0.1001 m to A1 -> B1's end point
-    assert task._segment_distance((0.70, 0.030), task._seg[task.idx]) == pytest.approx(
+    assert task._segment_distance((0.70, 0.030), task.view.seg[task.idx]) == pytest.approx(
         math.hypot(0.1, 0.005), abs=1e-12)
     assert task.cross_track((0.70, 0.030)) == pytest.approx(0.005, abs=1e-12)
     assert task.cross_track((0.70, 0.020)) == pytest.approx(-0.005, abs=1e-12)
@@ -67,6 +67,6 @@ def test_cross_track_against_the_sawtooth_geometry(task):
     assert task.cross_track((-0.40, 0.070)) == pytest.approx(0.005 / length, abs=1e-12)
     #   y = 0.080: (-0.0825 + 0.0725) / length = -6.66 mm to the return, but line 2's segment
     #   A2'' -> A2' (travel +x) is 5 mm away on its left: +5 mm, the neighbour's side
-    assert task._segment_distance((-0.40, 0.080), task._seg[task.idx]) == pytest.approx(
+    assert task._segment_distance((-0.40, 0.080), task.view.seg[task.idx]) == pytest.approx(
         -0.01 / length, abs=1e-12)
     assert task.cross_track((-0.40, 0.080)) == pytest.approx(0.005, abs=1e-12)

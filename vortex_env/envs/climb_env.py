@@ -20,7 +20,6 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     RESET_OPTIONS,
     as_config,
     as_float32_action,
-    body_state,
     check_start,
     checked_seed,
     draw_start,
@@ -292,7 +291,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._obs_list = O.observation_list(self._reading, self.task, self._lookahead, 0.0,
                                             self.f_ref, self.throttle,
                                             self._tether_reading(self.world.robot.yaw))
-        state = body_state(self.world.robot._cbody)
+        state = self.world.robot.state()
         rx, ry = self.task.reference()
         err = math.hypot(state[0] - rx, state[1] - ry)
         info = step_info(self.world, self.task, state, rx, ry, err,
@@ -346,7 +345,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         held = world.held_steps > 0  # this period is part of the spin-up: the robot is held
         world.step(act[0], act[1], self.throttle)
         self.steps += 1
-        x, y, yaw, vx, vy, w = state = body_state(world.robot._cbody)
+        x, y, yaw, vx, vy, w = state = world.robot.state()
         reason = numerical_fault(world, state, self._speed_limit)
         pos = (x, y)
         f_va = world.edf.force
@@ -368,7 +367,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         else:
             advanced, cov_gain = 0, 0.0
         idx = task.idx
-        rx, ry = task._px[idx], task._py[idx]  # p_ref
+        view = task.view
+        rx, ry = view.px[idx], view.py[idx]  # p_ref
         err = _hypot(x - rx, y - ry)  # tracking error
         twist = yaw - self.yaw0
         if reason is None and not held:
@@ -378,7 +378,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         ct = abs(task.cross_track(pos))
         edf_throttle = world.edf.throttle
         reward, terms = step_reward(  # = (weighted_sum(terms), terms)
-            err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
+            err, e_delta, ct, view.scan[idx], cov_gain, advanced / self._progress_den, act,
             self._prev_action, edf_throttle, self._power_exponent, reason, self.reward_cfg)
         self._prev_action = act  # float32 values (the action was rounded on entry)
         truncated = reason is None and self.steps >= self.max_steps + self._hold_steps
@@ -434,7 +434,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._configure(resolve_options(self.scenario, options, self._make_overrides), start)
 
     def _read(self):
-        x, y, yaw, _, _, w = body_state(self.world.robot._cbody)
+        x, y, yaw, _, _, w = self.world.robot.state()
         return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity,
                                  self.world.edf.throttle)
 

@@ -1,6 +1,6 @@
-"""The env's per-step bookkeeping besides observation and reward: the robot's true state, the
-numerical guard, the termination checks, the ``info`` dict (its keys: ``/work/shared/API.md``),
-and the parsing of reset options and config arguments.
+"""The env's per-step bookkeeping besides observation and reward: the numerical guard, the
+termination checks, the ``info`` dict (its keys: ``docs/API.md``), and the parsing of reset
+options and config arguments.
 
 Plain functions of the env's parts, called by :class:`~vortex_env.envs.climb_env.VortexClimbEnv`
 once per step; SI units throughout.
@@ -23,7 +23,6 @@ from vortex_env.envs.start import (  # noqa: F401  (check_start ...: climb_env i
     split_start_options,
 )
 from vortex_env.envs.task import KIND_NAMES, CoverageTask
-from vortex_env.physics.robot import cp
 from vortex_env.physics.world import World
 from vortex_env.scenarios import ScenarioConfig, resolve_scenario
 
@@ -41,17 +40,6 @@ _isfinite = math.isfinite
 _cos, _sin = math.cos, math.sin
 _empty = np.empty
 _hypot = math.hypot
-_get_position = cp.cpBodyGetPosition
-_get_velocity = cp.cpBodyGetVelocity
-_get_angle = cp.cpBodyGetAngle
-_get_angular_velocity = cp.cpBodyGetAngularVelocity
-
-
-def body_state(cbody) -> tuple[float, float, float, float, float, float]:
-    """The chassis' true ``(x, y, yaw, vx, vy, yaw_rate)``, read from Chipmunk (SI units)."""
-    p = _get_position(cbody)
-    v = _get_velocity(cbody)
-    return (p.x, p.y, _get_angle(cbody), v.x, v.y, _get_angular_velocity(cbody))
 
 
 def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
@@ -81,7 +69,7 @@ def speed_limit(max_wheel_speed: float, gravity: float,
 
 def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) -> str | None:
     """``"numerical"`` (with a warning) for a non-finite or absurd robot ``state`` (see
-    :func:`body_state`), else None; ``max_speed`` is :func:`speed_limit` [m/s]."""
+    ``Robot.state``), else None; ``max_speed`` is :func:`speed_limit` [m/s]."""
     x, y, yaw, vx, vy, w = state
     what = world.fault
     if what is not None:
@@ -128,12 +116,13 @@ def termination(world: World, task: CoverageTask, panel: tuple[float, float, flo
 def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: float, ry: float,
               err: float, heading_error: float, ct: float, f_va_measured: float, f_ref: float,
               twist: float, steps: int, terms: dict, reason: str | None) -> dict[str, Any]:
-    """The info dict of a step or reset (keys: ``/work/shared/API.md``); ``state`` is the
+    """The info dict of a step or reset (keys: ``docs/API.md``); ``state`` is the
     robot's true ``(x, y, yaw, vx, vy, yaw rate)``, ``(rx, ry)`` p_ref [m], ``err`` the
     tracking error [m], ``ct`` the cross-track error [m], ``twist`` the net yaw [rad]."""
     robot, edf, tether = world.robot, world.edf, world.tether
     x, y, yaw, vx, vy, _ = state
     idx = task.idx
+    view = task.view
     position = _empty(2)  # = np.array((x, y)), filled item by item: no sequence to inspect
     position[0], position[1] = x, y
     reference = _empty(2)
@@ -146,9 +135,9 @@ def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: fl
         "cross_track_error": ct,
         "tracking_error": err,
         "heading_error": heading_error,
-        "segment": KIND_NAMES[task._kind[idx]],
-        "scan": task._scan[idx],
-        "v_ref": task._v_ref[idx],
+        "segment": KIND_NAMES[view.kind[idx]],
+        "scan": view.scan[idx],
+        "v_ref": view.v_ref[idx],
         "adhesion_force": edf.force,
         "adhesion_force_measured": f_va_measured,
         "adhesion_ref": f_ref,

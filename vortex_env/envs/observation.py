@@ -142,12 +142,14 @@ def observation_list(r: Reading, task: CoverageTask, lookahead: tuple[int, ...],
     From the sensor reading ``r`` (a :class:`~vortex_env.physics.sensors.Reading`), the
     ``CoverageTask`` ``task`` at its current p_ref, the look-ahead offsets [control steps], the
     speed from differenced positions [m/s], F_ref [N], the throttle [0-1] and the tether's pull
-    in the surface frame [N]. ``task.reference(k)``, ``.segment_heading()``, ``.line_offset()``,
+    in the surface frame [N]; the task's arrays are read through ``task.view``.
+    ``task.reference(k)``, ``.segment_heading()``, ``.line_offset()``,
     :func:`to_body` and :func:`wrap` are inlined (the same operations).
     """
     x, y, yaw = r.x, r.y, r.yaw
     c, s = math.cos(yaw), math.sin(yaw)
-    px_, py_, idx, last = task._px, task._py, task.idx, task.n - 1
+    v = task.view
+    px_, py_, idx, last = v.px, v.py, task.idx, task.n - 1
     dx, dy = px_[idx] - x, py_[idx] - y
     bx, by = c * dx + s * dy, -s * dx + c * dy
     obs = [bx, by]
@@ -159,9 +161,9 @@ def observation_list(r: Reading, task: CoverageTask, lookahead: tuple[int, ...],
         obs += (c * dx + s * dy, -s * dx + c * dy)
     if len(obs) < HEADING_ERROR:  # fewer than N_LOOKAHEAD look-ahead steps configured
         obs += [0.0] * (HEADING_ERROR - len(obs))
-    j = task._seg[idx]
-    ux, uy = task._seg_u[j]
-    ax, ay = task._seg_a[j]
+    j = v.seg[idx]
+    ux, uy = v.seg_u[j]
+    ax, ay = v.seg_a[j]
     ca = r.cos_phi * r.cos_theta  # = cos(phi) cos(theta)
     # down-slope is -y in the surface frame; in the body frame (-sin yaw, -cos yaw) * sin(alpha)
     sa = 1.0 - ca * ca
@@ -169,14 +171,14 @@ def observation_list(r: Reading, task: CoverageTask, lookahead: tuple[int, ...],
     tx, ty = tether_pull
     obs += (
         math.atan2(by, bx) if (bx or by) else 0.0,  # HEADING_ERROR
-        (task._seg_heading[j] - yaw + math.pi) % _TWO_PI - math.pi,  # SEGMENT_HEADING
+        (v.seg_heading[j] - yaw + math.pi) % _TWO_PI - math.pi,  # SEGMENT_HEADING
         ux * (y - ay) - uy * (x - ax),  # CROSS_TRACK (offset from the segment's line)
         speed,  # SPEED
         r.yaw_rate,  # YAW_RATE
     )
-    obs += _SCAN_FLAGS[task._kind[idx]]  # IS_SCAN, IS_TRANSIT, IS_PAUSE
+    obs += _SCAN_FLAGS[v.kind[idx]]  # IS_SCAN, IS_TRANSIT, IS_PAUSE
     obs += (
-        task._v_ref[idx],  # V_REF
+        v.v_ref[idx],  # V_REF
         r.f_va, f_ref, throttle,  # FORCE, FORCE_REF, THROTTLE
         ca,  # COS_ALPHA
         -s * sa, -c * sa,  # DOWNSLOPE

@@ -106,8 +106,8 @@ def check_start(spec: StartSpec | None, task: CoverageTask) -> None:
 def facing(task: CoverageTask, k: int) -> float:
     """The heading [rad] a robot on trajectory point ``k`` has when it follows the path: along
     the point's segment, or against it on a segment driven backwards (``BACKWARD_KINDS``)."""
-    j = task._seg[k]
-    yaw = task._seg_heading[j]
+    j = task.view.seg[k]
+    yaw = task.view.seg_heading[j]
     if task.path.kinds[j] in BACKWARD_KINDS:
         yaw = (yaw + 2.0 * math.pi) % (2.0 * math.pi) - math.pi  # yaw + pi, wrapped
     return yaw
@@ -116,7 +116,7 @@ def facing(task: CoverageTask, k: int) -> float:
 def segment_starts(task: CoverageTask) -> np.ndarray:
     """The first trajectory point of each waypoint segment that has points (excluding the last
     point of the trajectory)."""
-    seg = np.asarray(task._seg)
+    seg = np.asarray(task.view.seg)
     starts = np.flatnonzero(np.diff(seg) != 0) + 1
     starts = np.concatenate([[0], starts])
     return starts[starts <= task.n - 2]
@@ -125,8 +125,8 @@ def segment_starts(task: CoverageTask) -> np.ndarray:
 def corner_points(task: CoverageTask, lead_s: float = CORNER_LEAD_S) -> np.ndarray:
     """Trajectory points in the ``lead_s`` [s] before each waypoint where the direction of
     travel turns by more than ``CORNER_TURN_DEG`` (zero-length segments skipped)."""
-    u = np.asarray(task._seg_u)
-    seg = np.asarray(task._seg)
+    u = np.asarray(task.view.seg_u)
+    seg = np.asarray(task.view.seg)
     lead = max(1, int(round(lead_s / float(task.trajectory.ts))))
     cos_max = math.cos(math.radians(CORNER_TURN_DEG))
     starts = segment_starts(task)
@@ -155,7 +155,7 @@ def draw_start(task: CoverageTask, spec: StartSpec, rng: np.random.Generator
     else:
         pool = segment_starts(task) if spec.kind == "segment" else corner_points(task)
         k = int(pool[int(rng.integers(len(pool)))])
-    x = task._px[k] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
-    y = task._py[k] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
+    x = task.view.px[k] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
+    y = task.view.py[k] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
     yaw = facing(task, k) + float(rng.uniform(-spec.yaw_jitter, spec.yaw_jitter))
     return k, (x, y, yaw)

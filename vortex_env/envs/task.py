@@ -2,14 +2,15 @@
 
 Pure numpy on the planner's output (no pymunk, no gymnasium). All per-step work is O(1) in the
 path's length: the current reference index says which segment and which scan line to look at.
-The per-step methods read plain-Python copies of the arrays (``_px``, ``_seg_u``, ...): indexing
-a numpy array for one scalar costs ~0.1-0.2 us, a list ~0.02 us; the values are the same doubles.
+The per-step code (the task's methods, the observation, the reward, the ``info`` dict) reads
+plain-Python copies of the arrays, :attr:`CoverageTask.view` (a :class:`TaskView`): indexing a
+numpy array for one scalar costs ~0.1-0.2 us, a list ~0.02 us; the values are the same doubles.
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -24,6 +25,26 @@ COLLINEAR_TOL = 1e-6
 #: segment-kind codes of trajectory points
 SCAN, TRANSIT, PAUSE = 0, 1, 2
 KIND_NAMES = ("scan", "transit", "pause")
+
+
+class TaskView(NamedTuple):
+    """The task's arrays as plain-Python lists, for the per-step code (the same values).
+
+    Indexed by trajectory point ``k`` (``px`` ... ``seg``) or by waypoint segment ``j``
+    (``seg_a`` ... ``latest_scan``); read-only by convention: the task owns them.
+    """
+
+    px: list[float]  # trajectory points, x [m]
+    py: list[float]  # trajectory points, y [m]
+    kind: list[int]  # segment kind of each point: SCAN, TRANSIT or PAUSE
+    scan: list[bool]  # whether each point is on a scan line
+    v_ref: list[float]  # reference speed at each point (0 in a pause) [m/s]
+    seg: list[int]  # the waypoint segment each point is on
+    seg_a: list[tuple[float, float]]  # segment start points [m]
+    seg_u: list[tuple[float, float]]  # segment unit directions (0, 0 for zero length) [-]
+    seg_heading: list[float]  # segment directions of travel [rad]
+    seg_len: list[float]  # segment lengths [m]
+    latest_scan: list[int]  # the scan segment the sensor records on from segment j, or -1
 
 
 class CoverageTask:
@@ -90,18 +111,16 @@ class CoverageTask:
                 cur = cur if straight else -1
             latest[j] = cur
         self._latest_scan = latest
-        # plain-Python mirrors of the arrays for the per-step methods (same values)
+        # plain-Python mirrors of the arrays for the per-step code (same values)
         xy = pts.reshape(-1, 2)
-        self._px, self._py = xy[:, 0].tolist(), xy[:, 1].tolist()  # trajectory points [m]
-        self._kind = kind.tolist()
-        self._scan = self.scan.tolist()
-        self._v_ref = self.v_ref.tolist()
-        self._seg = seg.tolist()
-        self._seg_a = [tuple(r) for r in self.seg_a.tolist()]
-        self._seg_u = [tuple(r) for r in self.seg_u.tolist()]
-        self._seg_heading = [math.atan2(uy, ux) for ux, uy in self._seg_u]  # [rad]
-        self._seg_len = self.seg_len.tolist()
-        self._latest_scan_l = latest.tolist()
+        seg_u = [tuple(r) for r in self.seg_u.tolist()]
+        #: the per-step view of the arrays above (lists; see the module docstring)
+        self.view = TaskView(
+            px=xy[:, 0].tolist(), py=xy[:, 1].tolist(), kind=kind.tolist(),
+            scan=self.scan.tolist(), v_ref=self.v_ref.tolist(), seg=seg.tolist(),
+            seg_a=[tuple(r) for r in self.seg_a.tolist()], seg_u=seg_u,
+            seg_heading=[math.atan2(uy, ux) for ux, uy in seg_u],  # [rad]
+            seg_len=self.seg_len.tolist(), latest_scan=latest.tolist())
         self.reset()
 
     # ------------------------------------------------------------------ lifecycle
@@ -154,7 +173,7 @@ class CoverageTask:
             self.idx = old + 1 if old < last else last  # = min(idx + 1, last) for int idx
         else:
             # a pause keeps its duration; elsewhere advance while the robot is close to p_ref
-            kind, reach = self._kind, self.cfg.reach_radius
+            kind, reach = self.view.kind, self.cfg.reach_radius
             if kind[self.idx] == PAUSE and self.idx < last:
                 if self._distance(position, self.idx) < reach:
                     self.idx += 1
@@ -170,12 +189,13 @@ class CoverageTask:
         return self.idx - old
 
     def _distance(self, position: tuple[float, float], i: int) -> float:
-        return math.hypot(position[0] - self._px[i], position[1] - self._py[i])
+        v = self.view
+        return math.hypot(position[0] - v.px[i], position[1] - v.py[i])
 
     def reference(self, offset: int = 0) -> tuple[float, float]:
         """The reference point ``offset`` points ahead of p_ref (clamped to the end) [m]."""
         k = min(self.idx + offset, self.n - 1)
-        return (self._px[k], self._py[k])
+        return (self.view.px[k], self.view.py[k])
 
     def tracking_error(self, position: tuple[float, float]) -> float:
         """Distance from the robot centre to p_ref [m]."""
@@ -188,8 +208,9 @@ class CoverageTask:
         that a robot lagging behind p_ref across a waypoint, still on the collinear segment
         before, is not counted as off the path. The sign is that of the nearest segment's side.
         """
-        j = self._seg[self.idx]
-        seg_u, seg_a, seg_len = self._seg_u, self._seg_a, self._seg_len
+        v = self.view
+        j = v.seg[self.idx]
+        seg_u, seg_a, seg_len = v.seg_u, v.seg_a, v.seg_len
         px, py = position
         best, best_signed = math.inf, 0.0
         for k in (j - 1, j, j + 1):
@@ -216,14 +237,15 @@ class CoverageTask:
 
     def _segment_distance(self, position: tuple[float, float], k: int) -> float:
         """Signed distance from ``position`` to segment ``k`` (clamped at its ends) [m]."""
-        ux, uy = self._seg_u[k]
-        ax, ay = self._seg_a[k]
+        v = self.view
+        ux, uy = v.seg_u[k]
+        ax, ay = v.seg_a[k]
         dx, dy = position[0] - ax, position[1] - ay
         if ux == 0.0 and uy == 0.0:
             return math.hypot(dx, dy)
         s = dx * ux + dy * uy
         cross = ux * dy - uy * dx
-        length = self._seg_len[k]
+        length = v.seg_len[k]
         if 0.0 <= s <= length:
             return cross
         ex, ey = (dx, dy) if s < 0.0 else (dx - ux * length, dy - uy * length)
@@ -231,14 +253,16 @@ class CoverageTask:
 
     def line_offset(self, position: tuple[float, float]) -> float:
         """Signed perpendicular distance to the current segment's line (left positive) [m]."""
-        j = self._seg[self.idx]
-        ux, uy = self._seg_u[j]
-        ax, ay = self._seg_a[j]
+        v = self.view
+        j = v.seg[self.idx]
+        ux, uy = v.seg_u[j]
+        ax, ay = v.seg_a[j]
         return ux * (position[1] - ay) - uy * (position[0] - ax)
 
     def segment_heading(self) -> float:
         """Direction of travel of the current reference segment [rad]."""
-        ux, uy = self._seg_u[self._seg[self.idx]]
+        v = self.view
+        ux, uy = v.seg_u[v.seg[self.idx]]
         return math.atan2(uy, ux)
 
     def update_coverage(self, position: tuple[float, float]) -> float:
@@ -250,14 +274,15 @@ class CoverageTask:
         it: a robot offset by d leaves a strip d wide of the line's zeta-wide band unswept,
         which is counted as covered (the errors that matter are millimetres against zeta of
         5-30 cm)."""
-        j = self._latest_scan_l[self._seg[self.idx]]
+        v = self.view
+        j = v.latest_scan[v.seg[self.idx]]
         if j < 0:
             return 0.0
-        ux, uy = self._seg_u[j]
-        ax, ay = self._seg_a[j]
+        ux, uy = v.seg_u[j]
+        ax, ay = v.seg_a[j]
         dx, dy = position[0] - ax, position[1] - ay
         s = dx * ux + dy * uy
-        if abs(ux * dy - uy * dx) > 0.5 * self.zeta or s < 0.0 or s > self._seg_len[j]:
+        if abs(ux * dy - uy * dx) > 0.5 * self.zeta or s < 0.0 or s > v.seg_len[j]:
             return 0.0
         k = self._cell_offset[j] + min(int(s / self.cfg.coverage_cell), self._n_cells[j] - 1)
         if self.covered[k]:
@@ -265,6 +290,11 @@ class CoverageTask:
         self.covered[k] = True
         self.n_covered += 1
         return 1.0 / self._total_cells
+
+    def scan_cells(self, j: int) -> tuple[int, int]:
+        """``(offset, count)``: where scan segment ``j``'s cells start in ``covered``, and how
+        many it has (a ``KeyError`` for a segment that is not a scan)."""
+        return self._cell_offset[j], self._n_cells[j]
 
     @property
     def coverage(self) -> float:

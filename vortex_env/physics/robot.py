@@ -61,9 +61,11 @@ below ``N = m g h / a`` (9.6 N on a wall), far under the 36 N that holds the rob
 Body frame: x forward, y to the left. Left wheels at ``y = +b``, right wheels at ``y = -b``.
 
 Speed: ``pre_step`` runs at every physics step, so it talks to Chipmunk through pymunk's cffi
-``lib`` (:data:`cp`) on the bodies' and joints' C handles: a pymunk property costs ~0.5-1 us (its
-``__setattr__`` mixin, the ``Vec2d`` it builds), the bare C call ~0.1 us. The values read and
-written are the same doubles, so the simulation is bit-for-bit the one of the property API.
+``lib`` on the bodies' and joints' C handles (:mod:`vortex_env.physics.chipmunk`: the same
+doubles as the property API, a fraction of its cost). The robot's true state, its attachment
+points and the forces on it are read and applied through its methods (``state``,
+``local_to_world``, ``velocity_at_world_point``, ``apply_force_at_world_point``): no other
+module touches its C handles.
 """
 
 from __future__ import annotations
@@ -71,9 +73,9 @@ from __future__ import annotations
 import math
 
 import pymunk
-from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=7,<8)
 
 from vortex_env.config import ContactConfig, RobotConfig, ServoConfig, SimConfig
+from vortex_env.physics.chipmunk import body_handle, constraint_handle, cp
 
 #: fraction of the static limit a wheel's last impulse must reach for it to break away [-]
 SATURATION = 0.999
@@ -85,12 +87,16 @@ WHEEL_SIGNS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
 _C_HANDLES = ("_cbody", "_ccontrols", "_cjoints")
 
 # the Chipmunk calls of the per-physics-step code, bound once
+_get_position = cp.cpBodyGetPosition
 _get_angle = cp.cpBodyGetAngle
 _get_velocity = cp.cpBodyGetVelocity
 _get_angular_velocity = cp.cpBodyGetAngularVelocity
 _set_velocity = cp.cpBodySetVelocity
 _set_max_force = cp.cpConstraintSetMaxForce
 _get_impulse = cp.cpConstraintGetImpulse
+_local_to_world = cp.cpBodyLocalToWorld
+_velocity_at_world_point = cp.cpBodyGetVelocityAtWorldPoint
+_apply_force_at_world_point = cp.cpBodyApplyForceAtWorldPoint
 _cos, _sin = math.cos, math.sin
 
 
@@ -177,9 +183,9 @@ class Robot:
 
     def _bind(self) -> None:
         """The C handles the per-physics-step code uses (see the module docstring)."""
-        self._cbody = self.body._body
-        self._ccontrols = tuple(c._body for c in self.controls)
-        self._cjoints = tuple(joint._constraint for joint in self.joints)
+        self._cbody = body_handle(self.body)
+        self._ccontrols = tuple(map(body_handle, self.controls))
+        self._cjoints = tuple(map(constraint_handle, self.joints))
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
@@ -414,22 +420,46 @@ class Robot:
                 _set_max_force(cjoints[i], f)
 
     # ------------------------------------------------------------------ readings
+    def state(self) -> tuple[float, float, float, float, float, float]:
+        """The chassis' true ``(x [m], y [m], yaw [rad], vx [m/s], vy [m/s], yaw rate
+        [rad/s])``, surface frame, yaw unwrapped (one read of each from Chipmunk)."""
+        cbody = self._cbody
+        p = _get_position(cbody)
+        v = _get_velocity(cbody)
+        return (p.x, p.y, _get_angle(cbody), v.x, v.y, _get_angular_velocity(cbody))
+
     @property
     def position(self) -> tuple[float, float]:
         """Robot centre in surface coordinates [m]."""
-        p = cp.cpBodyGetPosition(self._cbody)
+        p = _get_position(self._cbody)
         return (p.x, p.y)
 
     @property
     def yaw(self) -> float:
         """Heading in the surface plane [rad] (unwrapped: the accumulated net yaw)."""
-        return cp.cpBodyGetAngle(self._cbody)
+        return _get_angle(self._cbody)
 
     def forward_speed(self) -> float:
         """Signed speed along the heading [m/s]."""
-        v = cp.cpBodyGetVelocity(self._cbody)
-        a = cp.cpBodyGetAngle(self._cbody)
+        v = _get_velocity(self._cbody)
+        a = _get_angle(self._cbody)
         return v.x * math.cos(a) + v.y * math.sin(a)
+
+    def local_to_world(self, point: tuple[float, float]) -> tuple[float, float]:
+        """A point of the chassis, body frame [m], in surface coordinates [m]."""
+        p = _local_to_world(self._cbody, point)
+        return (p.x, p.y)
+
+    def velocity_at_world_point(self, point: tuple[float, float]) -> tuple[float, float]:
+        """The chassis' velocity [m/s] at ``point`` (surface coordinates [m])."""
+        v = _velocity_at_world_point(self._cbody, point)
+        return (v.x, v.y)
+
+    def apply_force_at_world_point(self, force: tuple[float, float],
+                                   point: tuple[float, float]) -> None:
+        """Add ``force`` [N] (surface frame) at ``point`` [m] to the chassis for the next
+        physics step."""
+        _apply_force_at_world_point(self._cbody, force, point)
 
     @property
     def n_lifted(self) -> int:

@@ -16,9 +16,9 @@ import math
 from typing import TYPE_CHECKING
 
 import pymunk
-from pymunk._chipmunk_cffi import lib as cp  # pymunk's own C bindings (pymunk>=7,<8)
 
 from vortex_env.config import TetherConfig
+from vortex_env.physics.chipmunk import body_handle, cp
 from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
 from vortex_env.physics.tether_lumped import TAUT_SLACK
 
@@ -294,8 +294,8 @@ class ChainTether(TetherBase):
         to_world = cp.cpBodyLocalToWorld  # what Body.local_to_world calls, without the Vec2d
         pts = [self.anchor]
         for a, b in zip(self.links[:-1], self.links[1:], strict=True):
-            pa = to_world(a._body, ahead)
-            pb = to_world(b._body, behind)
+            pa = to_world(body_handle(a), ahead)
+            pb = to_world(body_handle(b), behind)
             pts.append((0.5 * (pa.x + pb.x), 0.5 * (pa.y + pb.y)))
         pts.append(self.point)
         return pts

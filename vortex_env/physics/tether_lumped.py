@@ -1,8 +1,8 @@
 """The lumped tether model (SPEC §4): the cable's effect on the robot as one force per physics step.
 
 With the catenary helpers it needs. Pure ``math``, no numpy: the update runs at every physics step
-(it reads the robot body through pymunk's cffi ``lib``, like ``Robot.pre_step``, and the Newton
-loop of :func:`catenary_parameter` has :func:`_log_sinhc` and :func:`langevin` inlined).
+(it reads the robot's attachment point and its velocity through ``Robot``'s methods, and the
+Newton loop of :func:`catenary_parameter` has :func:`_log_sinhc` and :func:`langevin` inlined).
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ import math
 from typing import TYPE_CHECKING
 
 from vortex_env.config import TetherConfig
-from vortex_env.physics.robot import cp
 from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
 
 if TYPE_CHECKING:  # type hints only: avoids an import cycle with world.py
@@ -37,10 +36,6 @@ NEWTON_ITERATIONS = 60
 CATENARY_CACHE_DISTANCE = 1e-4
 
 _ZERO = (0.0, 0.0)
-
-# the Chipmunk calls of update(), bound once
-_local_to_world = cp.cpBodyLocalToWorld
-_velocity_at_world_point = cp.cpBodyGetVelocityAtWorldPoint
 
 #: fraction of the lying cable length whose Coulomb friction the moving robot feels [-]
 #: (power balance: the cable's points move on average at half the robot's speed, see LumpedTether)
@@ -222,10 +217,8 @@ class LumpedTether(TetherBase):
 
         ``dt`` (the physics step [s]) is unused: the force follows from the pose and velocity.
         """
-        cbody = world.robot._cbody
-        p = _local_to_world(cbody, self._attach)
-        px = p.x
-        py = p.y
+        robot = world.robot
+        px, py = robot.local_to_world(self._attach)
         self.point = (px, py)
         ax, ay = self.anchor
         dx = px - ax
@@ -249,8 +242,7 @@ class LumpedTether(TetherBase):
         ext = d - self.length
         drag = self._drag
         if drag > 0.0 or ext > 0.0:  # the attachment point's velocity is needed
-            v = _velocity_at_world_point(cbody, (px, py))
-            vx, vy = v.x, v.y
+            vx, vy = robot.velocity_at_world_point((px, py))
             # 2. drag of the lying cable, opposing the attachment point's velocity
             if drag > 0.0:
                 cfg = self.cfg

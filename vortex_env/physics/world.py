@@ -3,8 +3,8 @@ obstacles, stepped at the physics rate inside each control period (SPEC §1-4).
 
 No gymnasium here. All quantities in SI units, surface coordinates (x along the panel, y up-slope).
 
-Speed: the physics-step loop calls Chipmunk through pymunk's cffi ``lib`` (``cpSpaceStep``,
-``cpBodyApplyForceAtWorldPoint``) instead of the pymunk wrappers, whose bookkeeping (deferred
+Speed: the physics-step loop calls Chipmunk's ``cpSpaceStep`` through pymunk's cffi ``lib``
+(:mod:`vortex_env.physics.chipmunk`) instead of ``Space.step``, whose bookkeeping (deferred
 adds and removes, keeping removed shapes alive for one step, post-step callbacks, the new-body
 mass check, the lock for Python collision callbacks) is only needed while such work is pending:
 ``Space.step`` is used for the first step after a change, whenever any is queued, and always
@@ -30,12 +30,13 @@ from pymunk.autogeometry import convex_decomposition
 from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
 from vortex_env.physics.friction_field import FrictionField
-from vortex_env.physics.robot import Robot, cp
+from vortex_env.physics.chipmunk import cp, space_handle, space_needs_wrapper
+from vortex_env.physics.robot import Robot
 from vortex_env.physics.surface import Surface
-from vortex_env.physics.tether import NoTether
+from vortex_env.physics.tether import NoTether, TetherBase
 
-_get_position = cp.cpBodyGetPosition
 _set_gravity = cp.cpSpaceSetGravity
+_space_step = cp.cpSpaceStep
 
 #: yaw change after which the friction field is looked up again however little the robot moved:
 #: at the wheels' 0.13 m from the centre, 0.02 rad moves them 2.7 mm, under a grid cell [rad]
@@ -94,15 +95,6 @@ def obstacle_shapes(body: pymunk.Body, obstacles: Sequence[dict]) -> list[pymunk
     return shapes
 
 
-def _needs_wrapper(space: pymunk.Space) -> bool:
-    """True while ``space.step`` has pymunk-side work beyond ``cpSpaceStep`` (see the module
-    docstring): a new body to check, removed shapes to keep alive for a step, deferred adds or
-    removes, post-step callbacks, collision handlers (Python callbacks), threading."""
-    return bool(space._bodies_to_check or space._removed_shapes or space._add_later
-                or space._remove_later or space._post_step_callbacks or space._handlers
-                or space.threaded)
-
-
 class World:
     """Robot + EDF + tether + obstacles on a ``Surface``; ``step`` advances one control period.
 
@@ -114,7 +106,7 @@ class World:
     """
 
     def __init__(self, cfg: PhysicsConfig, surface: Surface, *, obstacles: Sequence[dict] = (),
-                 tether: object | None = None, rng: np.random.Generator | None = None,
+                 tether: TetherBase | None = None, rng: np.random.Generator | None = None,
                  panel: tuple[float, float, float, float] | None = None) -> None:
         self.cfg = cfg
         self.surface = surface
@@ -146,9 +138,9 @@ class World:
             self.space.add(*self.obstacle_shapes)
         if getattr(surface, "kappa", 0.0):  # a cylinder: its skirt loss and chassis warp
             self._curve(cfg, surface)
-        self.tether = tether if tether is not None else NoTether()
+        self.tether: TetherBase = tether if tether is not None else NoTether()
         self._substeps = cfg.sim.substeps
-        self._cspace = self.space._space
+        self._cspace = space_handle(self.space)
         # constants of step() (the configs and the surface are frozen)
         m = cfg.robot.mass
         gx, gy = surface.gravity_vector
@@ -170,7 +162,7 @@ class World:
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        self._cspace = self.space._space
+        self._cspace = space_handle(self.space)
 
     # ------------------------------------------------------------------ lifecycle
     def reset(self, position: tuple[float, float], yaw: float, throttle: float) -> None:
@@ -257,13 +249,12 @@ class World:
         dt = sim.physics_dt
         mgx, mgy = self._mg
         mg_normal = self._mg_normal
-        cbody = robot._cbody
         space, cspace = self.space, self._cspace
         edf_step, tether_update, pre_step = edf.step, tether.update, robot.pre_step
-        apply_force = cp.cpBodyApplyForceAtWorldPoint
-        space_step = cp.cpSpaceStep
+        apply_force = robot.apply_force_at_world_point
+        space_step = _space_step
         apply_pull = self._apply_pull
-        fast = not _needs_wrapper(space)
+        fast = not space_needs_wrapper(space)
         energy = None  # EDF energy per physics step: the throttle is the same in each [J]
         total_energy = self.throttle_energy  # [J]
         isfinite = math.isfinite
@@ -273,8 +264,8 @@ class World:
         m = self.cfg.robot.mass  # [kg]
         for _ in range(self._substeps):
             if gravity_at is not None:  # the inclination varies: gravity at the robot's centre
-                p = _get_position(cbody)  # (= _local_gravity, inlined)
-                gx, gy, gn = gravity_at(p.x, p.y)
+                x, y = robot.position  # (= _local_gravity, inlined)
+                gx, gy, gn = gravity_at(x, y)
                 _set_gravity(cspace, (gx, gy))
                 mgx = m * gx
                 mgy = m * gy
@@ -289,12 +280,12 @@ class World:
                 break
             pre_step(n, (mgx + px, mgy + py))
             if apply_pull and (px or py):
-                apply_force(cbody, (px, py), tether.point)
+                apply_force((px, py), tether.point)
             if fast:
                 space_step(cspace, dt)
             else:
                 space.step(dt)
-                fast = not _needs_wrapper(space)
+                fast = not space_needs_wrapper(space)
             if energy is None:
                 edf_cfg = self.cfg.edf
                 energy = edf.power(edf_cfg.power_max, edf_cfg.power_exponent) * dt

@@ -41,7 +41,7 @@ def cell_quads(task, view: View) -> np.ndarray:
     half = 0.5 * float(task.zeta)
     quads = np.zeros((len(task.covered), 4, 2))
     for j in task.scan_segs.tolist():
-        off, n = task._cell_offset[j], task._n_cells[j]
+        off, n = task.scan_cells(j)
         a, u, length = task.seg_a[j], task.seg_u[j], float(task.seg_len[j])
         nrm = np.array([-u[1], u[0]])
         s0 = np.arange(n) * cell
