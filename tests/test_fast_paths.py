@@ -17,6 +17,7 @@ EDF.step (throttle clamp, steady-state curve)      EDF.steady_force (inverse: st
 tether_lumped.catenary_parameter (Newton loop)     tether_lumped._log_sinhc, .langevin
 episode.heading_error                              observation.wrap
 episode.step_info ("speed")                        Robot.forward_speed
+reward.step_reward (the reward)                    reward.weighted_sum of its terms
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ from vortex_env.config import (
 from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.episode import heading_error, step_info
+from vortex_env.envs.step_state import StepState
 from vortex_env.envs.task import PAUSE, SCAN, TRANSIT, CoverageTask
 from vortex_env.physics import tether_lumped as TL
 from vortex_env.physics.adhesion import (
@@ -570,6 +572,35 @@ def test_step_info_speed_is_forward_speed():
             body.angle = angle
             body.velocity = (vx, vy)
             state = world.robot.state()
-            info = step_info(world, task, state, 0.2, 0.2, 0.0, 0.0, 0.0, 36.0, 40.0, 0.0, 0, {},
-                             None)
+            step = StepState(state, 0.2, 0.2, 0.0, 0.0, 0.0, 0.0, 0, 36.0, 40.0, 0.5)
+            info = step_info(world, task, step, {})
             assert info["speed"] == world.robot.forward_speed(), (angle, vx, vy)
+
+
+# --------------------------------------------------------------------------- step_reward
+def test_step_reward_is_the_weighted_sum_of_its_terms():
+    """``step_reward`` writes ``weighted_sum`` out (the weights unpacked in the order of
+    ``TERMS``): bit for bit, for random errors, gains, actions, throttles, reasons and
+    weights, with and without the weights passed in."""
+    from vortex_env.config import RewardConfig
+    from vortex_env.envs.reward import TERMS, reward_weights, step_reward, weighted_sum
+    from vortex_env.envs.step_state import StepState
+
+    rng = np.random.default_rng(1111)
+    reasons = (None, "completed", "lost_path", "numerical", "detached")
+    for i in range(2000):
+        cfg = RewardConfig(**{k: float(rng.uniform(0, 100)) for k in TERMS})
+        n = 3 if i % 3 == 0 else 2
+        action = [float(v) for v in rng.uniform(-1, 1, n)]
+        prev = [float(v) for v in rng.uniform(-1, 1, n)]
+        errors = rng.exponential(0.05, 3).tolist()
+        if i % 50 == 0:
+            errors = [math.nan] * 3
+        step = StepState((0.0,) * 6, 0.0, 0.0, errors[0], errors[1] * 30, errors[2], 0.0, i,
+                         0.0, 0.0, float(rng.uniform(0, 1)), bool(i % 2),
+                         float(rng.uniform(0, 0.01)), float(rng.uniform(0, 0.01)), action, prev,
+                         reasons[i % len(reasons)])
+        reward, terms = step_reward(step, cfg, 2.25)
+        assert same(reward, weighted_sum(terms, cfg)), i
+        again, _ = step_reward(step, cfg, 2.25, reward_weights(cfg))
+        assert same(again, reward), i

@@ -339,8 +339,8 @@ def test_domain_randomisation_reaches_the_physics():
         assert 70.0 * 0.9 <= f_max <= 70.0 * 1.1
         assert 0.6 * 0.85 <= rnd["mu_static"] <= 0.6 * 1.15
         assert rnd["mu_kinetic"] == pytest.approx(rnd["mu_static"] * 0.5 / 0.6)  # one factor
-        assert u.cfg.robot.mass == mass and u.cfg.edf.f_max == f_max
-        assert u.cfg.robot.mu_static == rnd["mu_static"]
+        assert u.episode_physics.robot.mass == mass and u.episode_physics.edf.f_max == f_max
+        assert u.episode_physics.robot.mu_static == rnd["mu_static"]
         # the dynamic pymunk bodies (chassis + 4 wheels) weigh the sampled mass
         bodies = sum(b.mass for b in u.world.space.bodies if b.body_type == 0)
         assert bodies == pytest.approx(mass, rel=1e-9)
@@ -357,7 +357,7 @@ def test_domain_randomisation_reaches_the_physics():
     plain = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", tether="none")
     _, info = plain.reset(seed=0)
     assert "randomized" not in info
-    assert plain.unwrapped.cfg == PhysicsConfig().ideal()
+    assert plain.unwrapped.episode_physics == PhysicsConfig().ideal()
     bodies = sum(b.mass for b in plain.unwrapped.world.space.bodies if b.body_type == 0)
     assert bodies == pytest.approx(2.21, rel=1e-9)
     assert info["throttle"] == pytest.approx((f_ref0 / 70.0) ** (2 / 3), rel=1e-9)
@@ -410,3 +410,10 @@ def test_reward_sums_are_left_to_right_on_every_python():
 
     # Python 3.12's sum() of floats is compensated: it gives 1.0000000000000002 here
     assert plain_sum([1.0, 1e-16, 1e-16]) == 1.0
+
+
+def test_the_observation_space_has_the_observation_tables_size():
+    from vortex_env.envs import observation as O
+
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    assert env.observation_space.shape == (O.SIZE,)

@@ -34,7 +34,8 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
 from vortex_env.envs.layout import plan_layout, warn_if_turns_slide
 from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
-from vortex_env.envs.reward import step_reward
+from vortex_env.envs.reward import reward_weights, step_reward
+from vortex_env.envs.step_state import EpisodeConstants, StepState
 from vortex_env.envs.surfaces import LocalTiltSensors, make_surface
 from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
 from vortex_env.physics.sensors import Sensors
@@ -90,9 +91,23 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     ## Rewards
 
-    The weighted sum of the named terms of :mod:`vortex_env.envs.reward` (tracking, heading,
-    cross_track, coverage, progress, effort, smoothness, energy, terminal, completion) with the
-    weights of ``RewardConfig``; ``info["rewards"]`` holds the unweighted terms of the step.
+    The weighted sum of the named terms below (:data:`vortex_env.envs.reward.TERMS`, in this
+    order) with the weights of ``RewardConfig`` (its field of each term's name; the defaults
+    in the last column); ``info["rewards"]`` holds the unweighted terms of the step.
+
+    | term | per step | range | weight |
+    |------|----------|-------|--------|
+    | tracking | ``1 - min(tracking_error / tracking_scale, 1)`` | [0, 1] | 1 |
+    | heading | ``-min(abs(e_delta) / (pi/2), 1)`` on scan segments, else 0 | [-1, 0] | 0.3 |
+    | cross_track | ``-min(cross_track_error / cross_track_scale, 1)`` on scan | [-1, 0] | 0.5 |
+    | coverage | coverage gained this step (sums to the final coverage) | [0, 1] | 20 |
+    | progress | fraction of the trajectory p_ref advanced this step | [0, 1] | 5 |
+    | effort | ``-mean(action^2)`` | [-1, 0] | 0.01 |
+    | smoothness | ``-mean((action - previous action)^2)`` | [-4, 0] | 0.05 |
+    | energy | ``-(EDF power / max power)`` | [-1, 0] | 0.02 |
+    | terminal | -1 on detached, off_surface, lost_path, tether_*, numerical | {-1, 0} | 50 |
+    | completion | +1 when the path is completed | {0, 1} | 20 |
+
     ``info["cross_track_error"]`` (and the ``cross_track`` term, and the metrics) is the distance
     to the reference polyline near p_ref: its current segment and the one on either side, so that
     a robot lagging p_ref round a waypoint, still on the segment before, is not counted off the
@@ -240,7 +255,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             x0 += float(rng.uniform(-r.start_position, r.start_position))
             y0 += float(rng.uniform(-r.start_position, r.start_position))
             yaw0 += float(rng.uniform(-r.start_yaw, r.start_yaw))
-        self.cfg = cfg
+        #: the episode's physics: ``physics_cfg`` as sampled by the randomisation (or itself)
+        self.episode_physics = cfg
         surface = make_surface(sc, cfg.sim.gravity)  # the flat panel, or a cylinder
         tether = make_tether(sc.tether, cfg.tether, anchor=self.tether_anchor,
                              length=self.tether_length)
@@ -270,20 +286,18 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self.steps = 0
         self._end_reason = None
         self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
-        # per-episode constants of the step
-        self._agent_throttle = sc.adhesion == "agent"
-        self._alpha = sc.alpha
-        self._gravity = cfg.sim.gravity
-        self._control_dt = cfg.sim.control_dt
-        self._f_ref_model = (nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
-                             sc.k_comp)  # [kg], [-], [m/s^2], [-]
-        self._speed_limit = speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity,
-                                        self.panel)  # [m/s]
-        self._hold_steps = self.world.held_steps  # the spin-up's steps, beyond max_steps [-]
-        # the EDF's electrical power ~ throttle**(curve exponent * power exponent) (EDF.power)
-        self._power_exponent = cfg.edf.exponent * cfg.edf.power_exponent  # [-]
-        self._has_tether = self.world.tether.name != "none"
-        self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
+        self.episode_constants = EpisodeConstants(
+            agent_throttle=sc.adhesion == "agent", alpha=sc.alpha, gravity=cfg.sim.gravity,
+            control_dt=cfg.sim.control_dt,
+            f_ref_model=(nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
+                         sc.k_comp),
+            speed_limit=speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity, self.panel),
+            hold_steps=self.world.held_steps,
+            # the EDF's electrical power ~ throttle**(curve exponent * power exponent)
+            power_exponent=cfg.edf.exponent * cfg.edf.power_exponent,
+            has_tether=self.world.tether.name != "none",
+            progress_den=max(1, self.task.n - 1), reward_weights=reward_weights(self.reward_cfg),
+            panel=self.panel, tether_cfg=cfg.tether, task_cfg=self.task_cfg)
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
         self._speed_meas = 0.0
@@ -294,10 +308,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         state = self.world.robot.state()
         rx, ry = self.task.reference()
         err = math.hypot(state[0] - rx, state[1] - ry)
-        info = step_info(self.world, self.task, state, rx, ry, err,
+        step = StepState(state, rx, ry, err,
                          heading_error(state[0], state[1], state[2], rx, ry, err),
-                         abs(self.task.cross_track((state[0], state[1]))), self._reading.f_va,
-                         self.f_ref, state[2] - yaw0, 0, dict.fromkeys(REWARD_TERMS, 0.0), None)
+                         abs(self.task.cross_track((state[0], state[1]))), state[2] - yaw0, 0,
+                         self._reading.f_va, self.f_ref, self.world.edf.throttle)
+        info = step_info(self.world, self.task, step, dict.fromkeys(REWARD_TERMS, 0.0))
         if sc.randomize:
             info["randomized"] = randomized
         if start is not None:
@@ -338,7 +353,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             raise RuntimeError("step() after the episode ended (terminated or truncated); "
                                "call reset() first")
         task = self.task
-        if self._agent_throttle:
+        ep = self.episode_constants
+        if ep.agent_throttle:
             self.throttle = 0.5 * (act[2] + 1.0)
         else:
             self.throttle = self.adhesion(self._reading.f_va, self.f_ref)
@@ -346,7 +362,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         world.step(act[0], act[1], self.throttle)
         self.steps += 1
         x, y, yaw, vx, vy, w = state = world.robot.state()
-        reason = numerical_fault(world, state, self._speed_limit)
+        reason = numerical_fault(world, state, ep.speed_limit)
         pos = (x, y)
         f_va = world.edf.force
         if reason is None:
@@ -355,11 +371,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             else:
                 advanced = task.advance(pos)
                 cov_gain = task.update_coverage(pos)
-            self._reading = r = self.sensors.read(x, y, yaw, w, self._alpha, f_va,
-                                                  self._gravity, world.edf.throttle)
+            self._reading = r = self.sensors.read(x, y, yaw, w, ep.alpha, f_va, ep.gravity,
+                                                  world.edf.throttle)
             px, py = self._prev_xy
             self._speed_meas = ((r.x - px) * _cos(r.yaw)
-                                + (r.y - py) * _sin(r.yaw)) / self._control_dt
+                                + (r.y - py) * _sin(r.yaw)) / ep.control_dt
             self._prev_xy = (r.x, r.y)
             self.f_ref = f_ref = self._measured_f_ref()
             self._obs_list = O.observation_list(r, task, self._lookahead, self._speed_meas,
@@ -370,22 +386,19 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         view = task.view
         rx, ry = view.px[idx], view.py[idx]  # p_ref
         err = _hypot(x - rx, y - ry)  # tracking error
-        twist = yaw - self.yaw0
+        step = StepState(state, rx, ry, err, heading_error(x, y, yaw, rx, ry, err),
+                         abs(task.cross_track(pos)), yaw - self.yaw0, self.steps,
+                         self._reading.f_va, self.f_ref, world.edf.throttle, view.scan[idx],
+                         cov_gain, advanced / ep.progress_den, act, self._prev_action, reason)
         if reason is None and not held:
-            reason = termination(world, task, self.panel, self.cfg.tether, self.task_cfg, x, y,
-                                 twist, err)
-        e_delta = heading_error(x, y, yaw, rx, ry, err)
-        ct = abs(task.cross_track(pos))
-        edf_throttle = world.edf.throttle
-        reward, terms = step_reward(  # = (weighted_sum(terms), terms)
-            err, e_delta, ct, view.scan[idx], cov_gain, advanced / self._progress_den, act,
-            self._prev_action, edf_throttle, self._power_exponent, reason, self.reward_cfg)
+            step.reason = reason = termination(world, task, step, ep)
+        reward, terms = step_reward(step, self.reward_cfg, ep.power_exponent,
+                                    ep.reward_weights)  # = (weighted_sum(terms), terms)
         self._prev_action = act  # float32 values (the action was rounded on entry)
-        truncated = reason is None and self.steps >= self.max_steps + self._hold_steps
+        truncated = reason is None and self.steps >= self.max_steps + ep.hold_steps
         if reason is not None or truncated:
             self._end_reason = reason or "truncated"
-        info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
-                         self.f_ref, twist, self.steps, terms, reason)
+        info = step_info(world, task, step, terms)
         if self.render_history is not None:
             self.render_history.record(self)
         if self.render_mode == "human":
@@ -435,18 +448,19 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _read(self):
         x, y, yaw, _, _, w = self.world.robot.state()
-        return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity,
+        ep = self.episode_constants
+        return self.sensors.read(x, y, yaw, w, ep.alpha, self.world.edf.force, ep.gravity,
                                  self.world.edf.throttle)
 
     def _tether_reading(self, yaw: float) -> tuple[float, float]:
         """The tether load cell's reading of the pull on a robot at true ``yaw`` [rad],
         surface frame [N] (zero: no tether)."""
         px, py = self.world.tether.pull
-        return self.sensors.tether_reading(px, py, yaw, self._has_tether)
+        return self.sensors.tether_reading(px, py, yaw, self.episode_constants.has_tether)
 
     def _measured_f_ref(self) -> float:
         """F_ref from the IMU angles with the nominal mass and friction (the robot's own model)."""
-        mass, mu, g, k_comp = self._f_ref_model
+        mass, mu, g, k_comp = self.episode_constants.f_ref_model
         r = self._reading
         return reference_force(critical_force_imu(mass, mu, r.phi, r.theta, g), k_comp)
 

@@ -15,13 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from vortex_env.config import TaskConfig, TetherConfig, from_dict, unknown_key_error
+from vortex_env.config import from_dict, unknown_key_error
 from vortex_env.envs.start import (  # noqa: F401  (check_start ...: climb_env imports them here)
     START_OPTIONS,
     check_start,
     draw_start,
     split_start_options,
 )
+from vortex_env.envs.step_state import EpisodeConstants, StepState
 from vortex_env.envs.task import KIND_NAMES, CoverageTask
 from vortex_env.physics.world import World
 from vortex_env.scenarios import ScenarioConfig, resolve_scenario
@@ -92,20 +93,23 @@ def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) ->
     return "numerical"
 
 
-def termination(world: World, task: CoverageTask, panel: tuple[float, float, float, float],
-                tether_cfg: TetherConfig, task_cfg: TaskConfig, x: float, y: float,
-                twist: float, err: float) -> str | None:
-    """The termination reason of a robot at ``(x, y)`` [m] in ``panel`` ``(x0, y0, x1, y1)``
-    [m], with net yaw ``twist`` [rad] since the reset and tracking error ``err`` [m], or None."""
-    x0, y0, x1, y1 = panel
+def termination(world: World, task: CoverageTask, step: StepState,
+                ep: EpisodeConstants) -> str | None:
+    """The termination reason of the robot of ``step`` (its position, net yaw and tracking
+    error) in the panel and under the limits of ``ep``, or None."""
+    x, y = step.state[0], step.state[1]
+    x0, y0, x1, y1 = ep.panel
     if world.robot.normal_force <= 0.0:
         return "detached"
     if not (x0 <= x <= x1 and y0 <= y <= y1):
         return "off_surface"
+    tether_cfg = ep.tether_cfg
     if world.tether.extension > tether_cfg.overstretch:
         return "tether_overstretch"
-    if abs(twist) > tether_cfg.twist_limit and world.tether.name != "none":  # no cable to twist
+    if abs(step.twist) > tether_cfg.twist_limit and world.tether.name != "none":  # no cable
         return "tether_twist"
+    err = step.tracking_error
+    task_cfg = ep.task_cfg
     if err > task_cfg.lost_distance:
         return "lost_path"
     if task.idx >= task.n - 1 and err < task_cfg.finish_radius:
@@ -113,46 +117,44 @@ def termination(world: World, task: CoverageTask, panel: tuple[float, float, flo
     return None
 
 
-def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: float, ry: float,
-              err: float, heading_error: float, ct: float, f_va_measured: float, f_ref: float,
-              twist: float, steps: int, terms: dict, reason: str | None) -> dict[str, Any]:
-    """The info dict of a step or reset (keys: ``docs/API.md``); ``state`` is the
-    robot's true ``(x, y, yaw, vx, vy, yaw rate)``, ``(rx, ry)`` p_ref [m], ``err`` the
-    tracking error [m], ``ct`` the cross-track error [m], ``twist`` the net yaw [rad]."""
+def step_info(world: World, task: CoverageTask, step: StepState,
+              terms: dict[str, float]) -> dict[str, Any]:
+    """The info dict of a step or reset (keys: ``docs/API.md``) from ``step`` and the reward's
+    unweighted ``terms``."""
     robot, edf, tether = world.robot, world.edf, world.tether
-    x, y, yaw, vx, vy, _ = state
+    x, y, yaw, vx, vy, _ = step.state
     idx = task.idx
     view = task.view
     position = _empty(2)  # = np.array((x, y)), filled item by item: no sequence to inspect
     position[0], position[1] = x, y
     reference = _empty(2)
-    reference[0], reference[1] = rx, ry
+    reference[0], reference[1] = step.ref_x, step.ref_y
     return {
         "position": position,
         "yaw": yaw,
         "speed": vx * _cos(yaw) + vy * _sin(yaw),  # robot.forward_speed()
         "reference": reference,
-        "cross_track_error": ct,
-        "tracking_error": err,
-        "heading_error": heading_error,
+        "cross_track_error": step.cross_track_error,
+        "tracking_error": step.tracking_error,
+        "heading_error": step.heading_error,
         "segment": KIND_NAMES[view.kind[idx]],
         "scan": view.scan[idx],
         "v_ref": view.v_ref[idx],
         "adhesion_force": edf.force,
-        "adhesion_force_measured": f_va_measured,
-        "adhesion_ref": f_ref,
+        "adhesion_force_measured": step.f_va_measured,
+        "adhesion_ref": step.f_ref,
         "throttle": edf.throttle,
         "normal_force": robot.normal_force,
         "wheels_lifted": robot.n_lifted,
         "wheels_sliding": robot.wheel_sliding.count(True),  # wheels in sliding friction
         "coverage": task.coverage,
         "tether_force": tether.magnitude,
-        "tether_twist": twist,
+        "tether_twist": step.twist,
         "energy": world.throttle_energy,
         "time": world.time,
-        "step": steps,
+        "step": step.steps,
         "rewards": terms,
-        "termination_reason": reason,
+        "termination_reason": step.reason,
     }
 
 

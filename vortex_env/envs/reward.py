@@ -8,30 +8,23 @@ a policy that falls 5-25 cm behind (the fast corner of ``wall-pulse``) earns les
 than by ending at ``lost_path`` (-``terminal``) once enough such steps lie ahead; a larger
 ``tracking_scale`` (e.g. 0.3 m, the ``lost_distance``) keeps going on worth it there.
 
-============  ==========================================================  ================
-term          per step                                                    range
-============  ==========================================================  ================
-tracking      ``1 - min(tracking_error / tracking_scale, 1)``             [0, 1]
-heading       ``-|e_delta| / (pi/2)`` on scan segments, else 0            [-1, 0]
-cross_track   ``-min(cross_track_error / cross_track_scale, 1)`` on scan   [-1, 0]
-coverage      coverage gained this step (sums to the final coverage)      [0, 1]
-progress      fraction of the trajectory p_ref advanced this step         [0, 1]
-effort        ``-mean(action^2)``                                         [-1, 0]
-smoothness    ``-mean((action - previous action)^2)``                     [-4, 0]
-energy        ``-(EDF power / max power)``                                [-1, 0]
-terminal      -1 on detached, off_surface, lost_path, tether_*, numerical  {-1, 0}
-completion    +1 when the path is completed                               {0, 1}
-============  ==========================================================  ================
+The terms, their formulas, ranges and default weights are the table of the env's docstring
+(:class:`~vortex_env.envs.climb_env.VortexClimbEnv`, "Rewards"). :data:`TERMS` is their one list:
+it orders ``info["rewards"]`` and the weighted sum, and each name is a weight of ``RewardConfig``
+(``tests/envs/test_reward_terms.py`` checks the three agree).
 """
 
 from __future__ import annotations
 
 import math
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from vortex_env.config import RewardConfig
 
+if TYPE_CHECKING:  # type hints only
+    from vortex_env.envs.step_state import StepState
+
+#: the reward's named terms, in the order of ``info["rewards"]`` and of the weighted sum
 TERMS = ("tracking", "heading", "cross_track", "coverage", "progress", "effort", "smoothness",
          "energy", "terminal", "completion")
 
@@ -40,42 +33,36 @@ FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tethe
             "numerical")
 
 
-def step_reward(tracking_error: float, heading_error: float, cross_track_error: float,
-                scan: bool, coverage_gain: float,
-                progress_gain: float, action: np.ndarray | list[float],
-                prev_action: np.ndarray | list[float], throttle: float, exponent: float,
-                termination_reason: str | None, cfg: RewardConfig
-                ) -> tuple[float, dict[str, float]]:
-    """``(weighted_sum(terms, cfg), terms)``: the named terms of one step (unweighted) and the
-    reward, in one go (the env's per-step call: no lookup of the weights by name).
+def reward_weights(cfg: RewardConfig) -> tuple[float, ...]:
+    """The weights of ``cfg`` in the order of :data:`TERMS`."""
+    return tuple(getattr(cfg, name) for name in TERMS)
 
-    Args:
-        tracking_error: distance from the robot to p_ref [m] (NaN: the worst tracking term).
-        heading_error: heading error e_delta towards p_ref [rad].
-        cross_track_error: distance from the robot to the scan line, >= 0 [m].
-        scan: whether p_ref is on a scan segment (the heading and cross-track terms apply).
-        coverage_gain: fraction of the area covered this step [-].
-        progress_gain: fraction of the trajectory p_ref advanced this step [-].
-        action: this step's normalised action, entries in [-1, 1] [-].
-        prev_action: the previous step's normalised action [-].
-        throttle: the EDF throttle applied, in [0, 1] [-].
-        exponent: the exponent of the EDF's electrical power in the throttle (the curve's
-            exponent times ``edf.power_exponent``: ``EDF.power``); the energy term is
-            ``-throttle**exponent``, the power over its maximum [-].
-        termination_reason: why the episode ended this step, or ``None``.
-        cfg: the reward's weights and scales.
+
+def step_reward(step: StepState, cfg: RewardConfig, power_exponent: float,
+                weights: tuple[float, ...] | None = None) -> tuple[float, dict[str, float]]:
+    """``(weighted_sum(terms, cfg), terms)``: the named terms of one step (unweighted, in the
+    order of :data:`TERMS`) and the reward.
+
+    From ``step`` (a :class:`~vortex_env.envs.step_state.StepState`): the tracking error [m],
+    the heading error [rad], the cross-track error [m] (NaN errors give the worst terms),
+    whether p_ref is on a scan (the heading and cross-track terms apply only there), the
+    coverage and progress gained [-], the action and the previous one [-], the throttle [0-1]
+    and the termination reason. ``power_exponent``: the EDF's electrical power goes as
+    ``throttle**power_exponent`` (the curve's exponent times ``edf.power_exponent``:
+    ``EDF.power``), so the energy term, the power over its maximum, is
+    ``-throttle**power_exponent``. ``weights``: :func:`reward_weights` of ``cfg``, when the
+    caller has them (the env, once per episode).
     """
-    a = action.tolist() if isinstance(action, np.ndarray) else action
-    pa = prev_action.tolist() if isinstance(prev_action, np.ndarray) else prev_action
+    a, pa = step.action, step.prev_action
     n = len(a)
     # min(x, 1.0) written out below: the same result, NaN included, without the builtin
     # "not e <= 1": min(e, 1) that also maps a NaN (a numerical end) to the worst value
-    e = tracking_error / cfg.tracking_scale
+    e = step.tracking_error / cfg.tracking_scale
     tracking = 1.0 - (e if e <= 1.0 else 1.0)
-    if scan:
-        h = abs(heading_error) / (0.5 * math.pi)
+    if step.scan:
+        h = abs(step.heading_error) / (0.5 * math.pi)
         heading = -(h if h <= 1.0 else 1.0)
-        e = cross_track_error / cfg.cross_track_scale
+        e = step.cross_track_error / cfg.cross_track_scale
         cross = -(e if e <= 1.0 else 1.0)
     else:
         heading = cross = 0.0
@@ -87,27 +74,41 @@ def step_reward(tracking_error: float, heading_error: float, cross_track_error: 
     else:
         effort = -plain_sum([x * x for x in a]) / n
         smoothness = -plain_sum([(x - y) ** 2 for x, y in zip(a, pa)]) / n
-    energy = -(throttle**exponent)
-    if termination_reason is None:
+    energy = -(step.throttle**power_exponent)
+    reason = step.reason
+    if reason is None:
         terminal = completion = 0.0
     else:
-        terminal = -1.0 if termination_reason in FAILURES else 0.0
-        completion = 1.0 if termination_reason == "completed" else 0.0
+        terminal = -1.0 if reason in FAILURES else 0.0
+        completion = 1.0 if reason == "completed" else 0.0
+    coverage, progress = step.coverage_gain, step.progress_gain
+    # = dict(zip(TERMS, values)) and weighted_sum(terms, cfg), written out (a third of the
+    # cost; tests/envs/test_reward_terms.py checks the keys, tests/test_fast_paths.py the sum)
     terms = {"tracking": tracking, "heading": heading, "cross_track": cross,
-             "coverage": coverage_gain,
-             "progress": progress_gain, "effort": effort, "smoothness": smoothness,
-             "energy": energy, "terminal": terminal, "completion": completion}
-    # = weighted_sum(terms, cfg): the same products, added left to right in the same order
-    reward = (cfg.tracking * tracking + cfg.heading * heading + cfg.cross_track * cross
-              + cfg.coverage * coverage_gain + cfg.progress * progress_gain
-              + cfg.effort * effort + cfg.smoothness * smoothness + cfg.energy * energy
-              + cfg.terminal * terminal + cfg.completion * completion)
+             "coverage": coverage, "progress": progress, "effort": effort,
+             "smoothness": smoothness, "energy": energy, "terminal": terminal,
+             "completion": completion}
+    w0, w1, w2, w3, w4, w5, w6, w7, w8, w9 = (weights if weights is not None
+                                              else reward_weights(cfg))  # in TERMS' order
+    reward = (w0 * tracking + w1 * heading + w2 * cross + w3 * coverage + w4 * progress
+              + w5 * effort + w6 * smoothness + w7 * energy + w8 * terminal + w9 * completion)
     return reward, terms
 
 
 def weighted_sum(terms: dict[str, float], cfg: RewardConfig) -> float:
-    """The reward: the sum of each term times its weight."""
-    return plain_sum([getattr(cfg, k) * v for k, v in terms.items()])
+    """The reward: the sum of each term times its weight, in the order of :data:`TERMS`."""
+    return dot(reward_weights(cfg), [terms[name] for name in TERMS])
+
+
+def dot(weights: tuple[float, ...], values: tuple[float, ...] | list[float]) -> float:
+    """``sum(w * v)`` added left to right from the first product (as the plain expression
+    ``w0 * v0 + w1 * v1 + ...`` does; not from 0.0, which would turn a -0.0 into 0.0)."""
+    pairs = zip(weights, values)
+    w, v = next(pairs)
+    total = w * v
+    for w, v in pairs:
+        total += w * v
+    return total
 
 
 def plain_sum(values: list[float]) -> float:

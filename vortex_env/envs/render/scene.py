@@ -46,7 +46,7 @@ def build_background(pg, fonts, view, env):
     for shape in parse_obstacles(path.obstacles):
         pg.draw.polygon(bg, C["obstacle"], view.pxa(shape.outline()).tolist())
     _draw_scale_bar(pg, fonts, bg, view, panel, x1 - x0)
-    _draw_slope(pg, fonts, bg, panel, inclination_deg(env), env.cfg.sim.gravity)
+    _draw_slope(pg, fonts, bg, panel, inclination_deg(env), env.episode_physics.sim.gravity)
     draw_header(fonts, bg, env)
     draw_legend(pg, fonts, bg)
     return bg
