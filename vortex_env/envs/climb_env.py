@@ -11,7 +11,6 @@ import numpy as np
 from gymnasium import spaces
 
 from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig
-from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable from here too)
     ABSURD_SPEED_FACTOR,
@@ -19,27 +18,22 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     PENETRATION_LIMIT,
     RESET_OPTIONS,
     as_config,
-    as_float32_action,
     check_start,
     checked_seed,
-    draw_start,
+    clipped_action,
     heading_error,
     numerical_fault,
     resolve_options,
-    speed_limit,
     split_start_options,
     step_info,
     termination,
 )
+from vortex_env.envs.episode_setup import new_episode
 from vortex_env.envs.layout import plan_layout, warn_if_turns_slide
-from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
-from vortex_env.envs.reward import reward_weights, step_reward
-from vortex_env.envs.step_state import EpisodeConstants, StepState
-from vortex_env.envs.surfaces import LocalTiltSensors, make_surface
-from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
-from vortex_env.physics.sensors import Sensors
-from vortex_env.physics.tether import make_tether
+from vortex_env.envs.reward import step_reward
+from vortex_env.envs.step_state import StepState
+from vortex_env.physics.adhesion import critical_force_imu, reference_force
 from vortex_env.physics.world import World
 from vortex_env.scenarios import (
     DEFAULT_SCENARIO,
@@ -52,8 +46,6 @@ from vortex_env.scenarios import (
 ENV_KEYWORDS = ("scenario", "path_kind", "render_mode", "physics", "task", "reward",
                 "randomization")
 
-_isfinite = math.isfinite
-_FLOAT32 = np.dtype(np.float32)
 _cos, _sin, _hypot = math.cos, math.sin, math.hypot
 
 
@@ -167,12 +159,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     ## Version History
 
-    * v0: in development; no release is tagged yet, so the ids stay ``-v0`` (``API.md``).
-      Every change of behaviour since the first models were trained is in ``CHANGELOG.md``, by
-      date (2026-12-14: 28 observation entries and the ``cross_track`` reward term; models
-      trained before that do not load. 2026-12-15: physics, coverage and input fixes that
-      shift episodes slightly. 2026-12-21: the calibrated world is the default; the earlier
-      world is ``fidelity="ideal"``).
+    * v0: in development; no release is tagged yet, so the ids stay ``-v0`` (``docs/API.md``).
+      Every change of behaviour is listed in ``CHANGELOG.md``: a model or a result from before
+      an entry may not load, or may differ.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -243,61 +232,18 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         check_start(start, self.task)
         super().reset(seed=seed)
         sc = self.scenario
-        rng = self.np_random
-        cfg, randomized = self.physics_cfg, {}
-        x0, y0, yaw0 = self.start_pose
-        k0 = 0  # p_ref's first index
-        if start is not None:  # reference-state initialisation: part-way along the path
-            k0, (x0, y0, yaw0) = draw_start(self.task, start, rng)
-        if sc.randomize:
-            cfg, randomized = sample_physics(cfg, self.randomization_cfg, rng)
-            r = self.randomization_cfg
-            x0 += float(rng.uniform(-r.start_position, r.start_position))
-            y0 += float(rng.uniform(-r.start_position, r.start_position))
-            yaw0 += float(rng.uniform(-r.start_yaw, r.start_yaw))
+        new = new_episode(self, start, self.np_random)
         #: the episode's physics: ``physics_cfg`` as sampled by the randomisation (or itself)
-        self.episode_physics = cfg
-        surface = make_surface(sc, cfg.sim.gravity)  # the flat panel, or a cylinder
-        tether = make_tether(sc.tether, cfg.tether, anchor=self.tether_anchor,
-                             length=self.tether_length)
-        # a fresh world each episode: no solver warm-start or contact state leaks between episodes
-        self.world = World(cfg, surface, obstacles=sc.obstacles, tether=tether, rng=rng,
-                           panel=self.panel)
-        nominal = self.physics_cfg
-        self._f_ref0 = reference_force(
-            critical_force(nominal.robot.mass, nominal.robot.mu_static,
-                           surface.inclination_at(x0, y0),
-                           nominal.sim.gravity), sc.k_comp)
-        spinup = cfg.edf.spinup_hold
-        # at rest, to be spun up while the robot is held; else spun up before the episode
-        throttle0 = 0.0 if spinup > 0.0 else self.world.edf.throttle_for(self._f_ref0)
-        self.world.reset((x0, y0), yaw0, throttle0)
-        if spinup > 0.0:
-            self.world.hold(spinup)
-        self.sensors = Sensors(cfg.sensors, cfg.robot, rng, enabled=sc.noise,
-                               control_dt=cfg.sim.control_dt)
-        self.adhesion = AdhesionController(nominal.adhesion_control, nominal.edf,
-                                           cfg.sim.control_dt)
-        self.adhesion.reset(self._f_ref0, throttle0)
-        self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
-        self.throttle = throttle0
-        self.task.reset(k0)
-        self.yaw0 = yaw0
+        self.episode_physics = new.physics
+        self.world, self.sensors, self.adhesion = new.world, new.sensors, new.adhesion
+        self.episode_constants = new.constants
+        self._f_ref0 = new.f_ref0  # F_ref at the start pose [N]
+        self.throttle = new.throttle0
+        self.task.reset(new.start_index)
+        self.yaw0 = yaw0 = new.yaw0
         self.steps = 0
         self._end_reason = None
         self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
-        self.episode_constants = EpisodeConstants(
-            agent_throttle=sc.adhesion == "agent", alpha=sc.alpha, gravity=cfg.sim.gravity,
-            control_dt=cfg.sim.control_dt,
-            f_ref_model=(nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
-                         sc.k_comp),
-            speed_limit=speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity, self.panel),
-            hold_steps=self.world.held_steps,
-            # the EDF's electrical power ~ throttle**(curve exponent * power exponent)
-            power_exponent=cfg.edf.exponent * cfg.edf.power_exponent,
-            has_tether=self.world.tether.name != "none",
-            progress_den=max(1, self.task.n - 1), reward_weights=reward_weights(self.reward_cfg),
-            panel=self.panel, tether_cfg=cfg.tether, task_cfg=self.task_cfg)
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
         self._speed_meas = 0.0
@@ -314,9 +260,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
                          self._reading.f_va, self.f_ref, self.world.edf.throttle)
         info = step_info(self.world, self.task, step, dict.fromkeys(REWARD_TERMS, 0.0))
         if sc.randomize:
-            info["randomized"] = randomized
+            info["randomized"] = new.randomized
         if start is not None:
-            info["start_index"] = k0
+            info["start_index"] = new.start_index
         if self.render_history is not None:
             self.render_history.clear()
             self.render_history.record(self)
@@ -327,25 +273,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (``physics.sim.substeps`` physics steps): ``(observation, reward,
         terminated, truncated, info)``."""
-        # Speed (the benchmarks issue): the per-step work is plain Python on floats, the robot's
-        # state is read from Chipmunk once, and numpy is used only where an array is handed out;
-        # no min/max builtins or comprehensions on scalars (a call each), constants per episode.
-        # every action is rounded to the action space's float32 (a float64 or longdouble action
-        # of the same values then gives the same episode as its float32 copy)
-        if type(action) is np.ndarray and action.dtype is _FLOAT32:
-            a = action
-        else:
-            a = as_float32_action(action)
-        if a.shape != self._action_shape:
-            raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
-        act = a.tolist()
-        # a finite sum means finite terms; otherwise each is looked at (a sum can overflow)
-        if not (_isfinite(sum(act)) or all(map(_isfinite, act))):
-            raise ValueError(f"action {act} has a non-finite value")
-        for x in act:
-            if not -1.0 <= x <= 1.0:
-                act = [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
-                break
+        # Speed: the per-step work is plain Python on floats, the robot's state is read from
+        # Chipmunk once (Robot.state), and numpy is used only where an array is handed out; no
+        # min/max builtins or comprehensions on scalars (a call each), constants per episode.
+        act = clipped_action(action, self._action_shape)  # float32 values, as floats
         world = self.world
         if world is None:
             raise RuntimeError("call reset() before step()")

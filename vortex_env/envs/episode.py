@@ -37,6 +37,7 @@ FALL_SPEED_FACTOR = 2.0
 PENETRATION_LIMIT = 0.01
 
 _TWO_PI = 2.0 * math.pi
+_FLOAT32 = np.dtype(np.float32)
 _isfinite = math.isfinite
 _cos, _sin = math.cos, math.sin
 _empty = np.empty
@@ -200,6 +201,26 @@ def checked_seed(seed: Any) -> int | None:
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"seed={seed!r} must be an int >= 0 (or None)")
     return seed
+
+
+def clipped_action(action: Any, shape: tuple[int, ...]) -> list[float]:
+    """A step's ``action`` rounded to float32 (a float64 or longdouble action of the same values
+    then gives the same episode as its float32 copy) and clipped to [-1, 1], as floats; a wrong
+    ``shape``, non-numbers or a non-finite value is a ``ValueError``."""
+    if type(action) is np.ndarray and action.dtype is _FLOAT32:
+        a = action
+    else:
+        a = as_float32_action(action)
+    if a.shape != shape:
+        raise ValueError(f"action has shape {a.shape}; expected {shape}")
+    act = a.tolist()
+    # a finite sum means finite terms; otherwise each is looked at (a sum can overflow)
+    if not (_isfinite(sum(act)) or all(map(_isfinite, act))):
+        raise ValueError(f"action {act} has a non-finite value")
+    for x in act:
+        if not -1.0 <= x <= 1.0:
+            return [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
+    return act
 
 
 def as_float32_action(action: Any) -> np.ndarray:

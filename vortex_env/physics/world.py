@@ -29,8 +29,8 @@ from pymunk.autogeometry import convex_decomposition
 
 from vortex_env.config import PhysicsConfig
 from vortex_env.physics.adhesion import EDF
-from vortex_env.physics.friction_field import FrictionField
 from vortex_env.physics.chipmunk import cp, space_handle, space_needs_wrapper
+from vortex_env.physics.friction_field import FrictionField
 from vortex_env.physics.robot import Robot
 from vortex_env.physics.surface import Surface
 from vortex_env.physics.tether import NoTether, TetherBase
