@@ -1,19 +1,6 @@
-"""The skid-steer robot in pymunk (SPEC §3): chassis, four Coulomb wheels, servos, lift and detach.
-
-Design (top-down friction the way pymunk's ``examples/tank.py`` does it, per wheel):
-
-* one dynamic chassis body with a box shape for collisions with obstacles, and one small dynamic
-  body per wheel (``wheel_mass``, part of the total mass) pinned rigidly to the chassis at the
-  wheel's contact point ``(+-a, +-b)``; chassis mass and inertia are reduced so that the assembly
-  has the robot's total mass and yaw inertia;
-* one kinematic *control body* per wheel, whose velocity is that wheel's commanded ground
-  velocity, ``v_i * heading`` (its servo's speed times the unit heading vector), plus its
-  lateral creep (below);
-* one friction ``PivotJoint`` per wheel between the wheel body and its control body, both
-  anchored at the bodies' origins, with ``max_bias = 0`` (velocity only) and ``max_force`` = the
-  wheel's Coulomb limit ``mu N_i``. The control body never rotates and its anchor is its origin,
-  so its position does not matter: the joint drives the wheel's velocity towards the commanded
-  one.
+"""The skid-steer robot in pymunk (SPEC §3): its servos, wheel loads and Coulomb friction, lift
+and detach, on the bodies and joints of :class:`~vortex_env.physics.robot_bodies.RobotBodies`
+(how the assembly is built, and why a body per wheel, is told there).
 
 Servos (``ServoConfig``): each wheel's servo follows its side's command, quantised to the speed
 resolution, zeroed in the dead band and multiplied by the wheel's gain (``wheel_gains``: radius
@@ -27,12 +14,6 @@ Creep (``ContactConfig.cornering_stiffness``): a rolling wheel under a side load
 at the slip angle ``beta = F_y / (C N)`` (F_y the external in-plane force's body-y part, N the
 total normal force: each wheel's share of both is its load's share), so its control body also
 moves at ``beta |v_i|`` along the body's y axis. A wheel at rest does not creep.
-
-Why a body per wheel: a friction pivot anchored at an off-centre point of the chassis has a
-non-isotropic effective mass (the lever arm couples rotation), and pymunk clamps the accumulated
-impulse along that mass-weighted direction, not along the slip: four such joints on one body slide
-down a wall ~19 % too fast. The pivot at a wheel body's centre is isotropic, so the clamp is true
-Coulomb friction.
 
 The solver then gives: sticking with zero command while ``mu_s N`` exceeds the in-plane load,
 sliding at ``g sin(alpha) - mu_k N / m`` otherwise, and the skid-steer turning slip. A wheel whose
@@ -58,14 +39,8 @@ the ceiling sawtooth's start-stop peaks of ~2 m/s^2 move ~14 % of a wheel's load
 below ``N = m g h / a`` (9.6 N on a wall), far under the 36 N that holds the robot at all.
 ``N <= 0`` means the robot is off the surface (``detached``).
 
-Body frame: x forward, y to the left. Left wheels at ``y = +b``, right wheels at ``y = -b``.
-
 Speed: ``pre_step`` runs at every physics step, so it talks to Chipmunk through pymunk's cffi
-``lib`` on the bodies' and joints' C handles (:mod:`vortex_env.physics.chipmunk`: the same
-doubles as the property API, a fraction of its cost). The robot's true state, its attachment
-points and the forces on it are read and applied through its methods (``state``,
-``local_to_world``, ``velocity_at_world_point``, ``apply_force_at_world_point``): no other
-module touches its C handles.
+``lib`` on the bodies' and joints' C handles (:mod:`vortex_env.physics.chipmunk`).
 """
 
 from __future__ import annotations
@@ -75,28 +50,21 @@ import math
 import pymunk
 
 from vortex_env.config import ContactConfig, RobotConfig, ServoConfig, SimConfig
-from vortex_env.physics.chipmunk import body_handle, constraint_handle, cp
+from vortex_env.physics.chipmunk import cp
+from vortex_env.physics.robot_bodies import WHEEL_SIGNS, RobotBodies
+
+__all__ = ["SATURATION", "WHEEL_SIGNS", "Robot"]
 
 #: fraction of the static limit a wheel's last impulse must reach for it to break away [-]
 SATURATION = 0.999
 
-#: wheel contact points in the body frame, as (sign_x, sign_y): FL, FR, RL, RR
-WHEEL_SIGNS = ((1, 1), (1, -1), (-1, 1), (-1, -1))
-
-#: the attributes holding cffi pointers, rebuilt after unpickling
-_C_HANDLES = ("_cbody", "_ccontrols", "_cjoints")
-
 # the Chipmunk calls of the per-physics-step code, bound once
-_get_position = cp.cpBodyGetPosition
 _get_angle = cp.cpBodyGetAngle
 _get_velocity = cp.cpBodyGetVelocity
 _get_angular_velocity = cp.cpBodyGetAngularVelocity
 _set_velocity = cp.cpBodySetVelocity
 _set_max_force = cp.cpConstraintSetMaxForce
 _get_impulse = cp.cpConstraintGetImpulse
-_local_to_world = cp.cpBodyLocalToWorld
-_velocity_at_world_point = cp.cpBodyGetVelocityAtWorldPoint
-_apply_force_at_world_point = cp.cpBodyApplyForceAtWorldPoint
 _cos, _sin = math.cos, math.sin
 
 
@@ -109,8 +77,9 @@ def _limit(target: float, lim: float) -> float:
     return -lim if target < -lim else target
 
 
-class Robot:
-    """The robot's bodies and joints in ``space``, and its servo and wheel-load state."""
+class Robot(RobotBodies):
+    """The robot in ``space``: its bodies and joints (:class:`RobotBodies`), servo and wheel-load
+    state."""
 
     def __init__(self, space: pymunk.Space, cfg: RobotConfig, sim: SimConfig,
                  position: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0, *,
@@ -121,32 +90,8 @@ class Robot:
         self.contact = contact = contact if contact is not None else ContactConfig.off()
         self.dt = sim.physics_dt  # physics step [s]
         self._servo_alpha = 1.0 - math.exp(-self.dt / cfg.servo_tau) if cfg.servo_tau > 0 else 1.0
+        super().__init__(space, cfg)
         a, b = cfg.wheel_a, cfg.wheel_b
-        mw = cfg.wheel_mass
-        self.body = pymunk.Body(cfg.mass - 4 * mw, cfg.inertia - 4 * mw * (a * a + b * b))
-        half_l, half_w = cfg.length / 2, cfg.width / 2
-        self.shape = pymunk.Poly(
-            self.body, [(half_l, half_w), (-half_l, half_w), (-half_l, -half_w), (half_l, -half_w)]
-        )
-        self.shape.friction = 0.0  # wheel friction is the joints' job; collisions are smooth
-        self.shape.elasticity = 0.0
-        # one kinematic control body per wheel: its velocity is that wheel's ground velocity
-        self.controls = [pymunk.Body(body_type=pymunk.Body.KINEMATIC) for _ in WHEEL_SIGNS]
-        self.wheel_offsets = tuple((sx * a, sy * b) for sx, sy in WHEEL_SIGNS)  # [m] body frame
-        self.wheels: list[pymunk.Body] = []
-        self.joints: list[pymunk.PivotJoint] = []  # friction joints, FL FR RL RR
-        pins = []
-        for (sx, sy), control in zip(WHEEL_SIGNS, self.controls):
-            # a disc, free to spin on its pivot, so its own inertia is not part of the yaw inertia
-            wheel = pymunk.Body(mw, mw * cfg.wheel_radius**2 / 2)
-            pins.append(pymunk.PivotJoint(self.body, wheel, (sx * a, sy * b), (0.0, 0.0)))
-            joint = pymunk.PivotJoint(wheel, control, (0.0, 0.0), (0.0, 0.0))
-            joint.max_bias = 0.0
-            joint.max_force = 0.0
-            self.wheels.append(wheel)
-            self.joints.append(joint)
-        space.add(self.body, self.shape, *self.controls, *self.wheels, *pins, *self.joints)
-        self._bind()
         self._max_force = [0.0, 0.0, 0.0, 0.0]  # the friction joints' max_force, as last set [N]
         # constants of pre_step (the config is frozen)
         self._a, self._b = a, b  # [m]
@@ -181,38 +126,10 @@ class Robot:
         self.load_model = None
         self.reset(position, yaw)
 
-    def _bind(self) -> None:
-        """The C handles the per-physics-step code uses (see the module docstring)."""
-        self._cbody = body_handle(self.body)
-        self._ccontrols = tuple(map(body_handle, self.controls))
-        self._cjoints = tuple(map(constraint_handle, self.joints))
-
-    def __getstate__(self) -> dict:
-        state = self.__dict__.copy()
-        for key in _C_HANDLES:  # cffi pointers do not pickle; pymunk's objects do
-            state.pop(key, None)
-        return state
-
-    def __setstate__(self, state: dict) -> None:
-        self.__dict__.update(state)
-        self._bind()
-
     # ------------------------------------------------------------------ state
     def reset(self, position: tuple[float, float], yaw: float) -> None:
         """Place the robot at rest, servos stopped."""
-        self.body.position = position
-        self.body.angle = yaw
-        self.body.velocity = (0.0, 0.0)
-        self.body.angular_velocity = 0.0
-        c, s = math.cos(yaw), math.sin(yaw)
-        for wheel, (ox, oy) in zip(self.wheels, self.wheel_offsets):
-            wheel.position = (position[0] + c * ox - s * oy, position[1] + s * ox + c * oy)
-            wheel.angle = yaw
-            wheel.velocity = (0.0, 0.0)
-            wheel.angular_velocity = 0.0
-        for c in self.controls:
-            c.position = position
-            c.velocity = (0.0, 0.0)
+        self.place(position, yaw)
         self.cmd_left = self.cmd_right = 0.0  # commanded wheel ground speeds [m/s]
         self.targets = [0.0, 0.0, 0.0, 0.0]  # each servo's target speed [m/s] FL FR RL RR
         self.v_wheels = [0.0, 0.0, 0.0, 0.0]  # servo (actual) wheel ground speeds [m/s]
@@ -420,47 +337,6 @@ class Robot:
                 _set_max_force(cjoints[i], f)
 
     # ------------------------------------------------------------------ readings
-    def state(self) -> tuple[float, float, float, float, float, float]:
-        """The chassis' true ``(x [m], y [m], yaw [rad], vx [m/s], vy [m/s], yaw rate
-        [rad/s])``, surface frame, yaw unwrapped (one read of each from Chipmunk)."""
-        cbody = self._cbody
-        p = _get_position(cbody)
-        v = _get_velocity(cbody)
-        return (p.x, p.y, _get_angle(cbody), v.x, v.y, _get_angular_velocity(cbody))
-
-    @property
-    def position(self) -> tuple[float, float]:
-        """Robot centre in surface coordinates [m]."""
-        p = _get_position(self._cbody)
-        return (p.x, p.y)
-
-    @property
-    def yaw(self) -> float:
-        """Heading in the surface plane [rad] (unwrapped: the accumulated net yaw)."""
-        return _get_angle(self._cbody)
-
-    def forward_speed(self) -> float:
-        """Signed speed along the heading [m/s]."""
-        v = _get_velocity(self._cbody)
-        a = _get_angle(self._cbody)
-        return v.x * math.cos(a) + v.y * math.sin(a)
-
-    def local_to_world(self, point: tuple[float, float]) -> tuple[float, float]:
-        """A point of the chassis, body frame [m], in surface coordinates [m]."""
-        p = _local_to_world(self._cbody, point)
-        return (p.x, p.y)
-
-    def velocity_at_world_point(self, point: tuple[float, float]) -> tuple[float, float]:
-        """The chassis' velocity [m/s] at ``point`` (surface coordinates [m])."""
-        v = _velocity_at_world_point(self._cbody, point)
-        return (v.x, v.y)
-
-    def apply_force_at_world_point(self, force: tuple[float, float],
-                                   point: tuple[float, float]) -> None:
-        """Add ``force`` [N] (surface frame) at ``point`` [m] to the chassis for the next
-        physics step."""
-        _apply_force_at_world_point(self._cbody, force, point)
-
     @property
     def n_lifted(self) -> int:
         """How many wheels have lifted (``N_i <= 0``)."""
