@@ -1,8 +1,8 @@
-"""Scenario presets: the paper's two experiments and the wall cases (SPEC §7, the envs issue).
+"""Scenario presets: the paper's two experiments and the wall cases (docs/SPEC.md §7).
 
 A :class:`ScenarioConfig` says which surface, which coverage path and which task settings an
 episode uses. ``SCENARIOS`` maps preset names to configs; every ``gymnasium.make`` keyword of
-``API.md`` overrides a field of the chosen preset.
+``docs/API.md`` overrides a field of the chosen preset.
 """
 
 from __future__ import annotations
@@ -178,8 +178,8 @@ SCENARIOS: dict[str, ScenarioConfig] = {
     "paper-pulse-floor": ScenarioConfig(inclination_deg=0.0, **_PULSE_PAPER),
     # vertical wall, horizontal scan lines: no turns, backward returns (the paper's argument)
     "wall-sawtooth": ScenarioConfig(inclination_deg=90.0, **_SAWTOOTH_PAPER),
-    # vertical wall, pulse path: in-place 90 deg turns slide a skid-steer robot (SPEC §6). Kept as
-    # is: a challenge for learned policies. Area reduced to 1.0 x 0.6 m (2 lines) to keep it short.
+    # vertical wall, pulse path: in-place 90 deg turns slide a skid-steer robot (SPEC §6): a
+    # challenge for learned policies. Area reduced to 1.0 x 0.6 m (2 lines) to keep it short.
     "wall-pulse": ScenarioConfig(
         inclination_deg=90.0, **{**_PULSE_PAPER, "area_length": 1.0, "area_width": 0.6}
     ),

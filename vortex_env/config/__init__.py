@@ -39,7 +39,7 @@ __all__ = [
 ]
 
 
-#: the first model's values of the parameters the calibration changed (``PhysicsConfig.ideal``):
+#: the ideal world's values of the parameters the calibration identified (``PhysicsConfig.ideal``):
 #: motion capture 0.5 mm / 2 mrad, fan time constant 0.1 s, adhesion PI with feed-forward
 IDEAL_VALUES: dict[str, dict[str, Any]] = {
     "sensors": {"position_sigma": 0.0005, "yaw_sigma": 0.002},
@@ -76,16 +76,16 @@ class PhysicsConfig:
         return from_dict(cls, data)
 
     def ideal(self) -> PhysicsConfig:
-        """The world before the fidelity model (``fidelity="ideal"``): this config with every
-        non-ideality off and the calibrated parameters at their first values.
+        """The ideal world (``fidelity="ideal"``): this config with every non-ideality off and
+        the calibrated parameters at their ideal values.
 
         Off: the motion capture's latency, the EDF's vibration (IMU, gyro, load cells) and thrust
         ripple, the tether load cell's noise and bias (the observation then has the true pull),
         the spin-up hold, the servos' quantisation, dead band, gain mismatch and torque limit,
-        lateral creep, the friction field and inertial load transfer. Back to the first model's
+        lateral creep, the friction field and inertial load transfer. Set to the ideal
         values (:data:`IDEAL_VALUES`): the motion capture's white noise, the fan's time constant
-        and the adhesion PI's feed-forward. Every other field is kept as configured. Results and
-        models from before 2026-12-21 were made in this world.
+        and the adhesion PI's feed-forward. Every other field is kept as configured.
+        ``CHANGELOG.md`` says which results and models were made in this world.
         """
         sensors = replace(self.sensors, mocap_latency=0.0, imu_vibration=0.0,
                           gyro_vibration=0.0, load_cell_vibration=0.0, tether_sigma=0.0,

@@ -2,8 +2,8 @@
 env needs of it besides the world: the IMU that reads the local tilt, and the check that the
 unrolled panel fits round the cylinder.
 
-A flat scenario gets the very ``Surface`` and ``Sensors`` it always had (its episodes are
-unchanged, bit for bit).
+A flat scenario gets the plain ``Surface`` and ``Sensors`` (no wrapper: the tilt of a flat panel
+is the same everywhere, so its steps do no extra work).
 """
 
 from __future__ import annotations
