@@ -43,7 +43,7 @@ def test_spaces_and_info_keys(env_id):
     assert set(info["rewards"]) >= {"tracking", "heading", "coverage", "terminal"}
 
 
-def test_info_values_at_reset_and_after_ten_steps():
+def test_info_values_at_reset():
     """paper-sawtooth-ceiling: area 0.6 x 0.1 m at (0, 0), zeta 0.05 m, so line 1 is y = 0.025;
     A1'' = A1 - (P_offset + S_offset) = (0 - 0.15 - 0.30, 0.025) = (-0.45, 0.025), the next
     waypoint A1' = (-0.15, 0.025) is straight ahead along +x: yaw 0 (SPEC §5, §7)."""
@@ -61,12 +61,18 @@ def test_info_values_at_reset_and_after_ten_steps():
     assert info["heading_error"] == 0.0
     assert info["speed"] == 0.0 and info["coverage"] == 0.0
     assert info["termination_reason"] is None
+
+
+def test_info_values_after_ten_steps_of_the_pause():
+    """The "time" reference: one trajectory point per control step; points 1-50 are the 1 s
+    pause at A1'' (T_p / T_s = 1 / 0.02 = 50 repeats)."""
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
+    u = env.unwrapped
+    env.reset(seed=0)
     rng = np.random.default_rng(0)
     for _ in range(10):
         _, _, term, trunc, info = env.step(rng.uniform(-0.3, 0.3, 2).astype(np.float32))
         assert not (term or trunc)
-    # "time" reference: one trajectory point per control step; points 1-50 are the 1 s pause
-    # at A1'' (T_p / T_s = 1 / 0.02 = 50 repeats)
     np.testing.assert_array_equal(info["reference"], u.trajectory.points[10])
     np.testing.assert_allclose(info["reference"], (-0.45, 0.025), atol=1e-12)
     assert info["segment"] == "pause" and info["scan"] is False
@@ -76,17 +82,23 @@ def test_info_values_at_reset_and_after_ten_steps():
     assert info["time"] == pytest.approx(10 * 0.02) and info["step"] == 10
 
 
-def test_info_tether_none_and_agent_throttle():
+def test_info_tether_force_is_zero_without_a_tether():
     env = gym.make("vortex_env:VortexSawtooth-v0", tether="none")
     _, info = env.reset(seed=0)
     assert info["tether_force"] == 0.0
     for _ in range(5):
         _, _, _, _, info = env.step(np.array([0.3, 0.1], dtype=np.float32))
         assert info["tether_force"] == 0.0  # no cable
+
+
+def test_info_tether_force_at_rest_on_the_ceiling_is_the_hanging_cable():
     # lumped, at rest on the ceiling: no in-plane gravity (sin 180 deg = 0) and no drag; the
     # pull is the ceiling_sag = 0.3 m of 0.06 kg/m cable hanging off: 0.3 * 0.06 * 9.81 N
     with_cable = gym.make("vortex_env:VortexSawtooth-v0")
     assert with_cable.reset(seed=0)[1]["tether_force"] == pytest.approx(0.17658, abs=1e-9)
+
+
+def test_the_agents_throttle_action_maps_linearly_to_the_throttle():
     # the third action maps [-1, 1] linearly to throttle [0, 1]: T = (a + 1) / 2
     env = gym.make("vortex_env:VortexSawtooth-v0", adhesion="agent")
     env.reset(seed=0)
@@ -119,16 +131,28 @@ def test_registration_defaults_to_the_paper_scenarios():
             "wall-pulse"} <= set(vortex_env.SCENARIOS)
 
 
-def test_unknown_kwarg_and_option_are_named():
+def test_a_misspelt_kwarg_is_named_with_a_suggestion():
     with pytest.raises(ValueError, match="inclinaton_deg.*inclination_deg"):
         gym.make("vortex_env:VortexSawtooth-v0", inclinaton_deg=90)
+
+
+def test_an_unknown_kwarg_lists_the_envs_own_keywords_too():
     with pytest.raises(ValueError, match="'bogus'. Valid: .*'randomization'.*'render_mode'"):
-        gym.make("vortex_env:VortexSawtooth-v0", bogus=1)  # the env's own keywords listed too
+        gym.make("vortex_env:VortexSawtooth-v0", bogus=1)
+
+
+def test_an_unknown_scenario_is_named():
     with pytest.raises(ValueError, match="scenario"):
         gym.make("vortex_env:VortexSawtooth-v0", scenario="moon")
+
+
+def test_an_unknown_reset_option_is_named():
     env = gym.make("vortex_env:VortexSawtooth-v0")
     with pytest.raises(ValueError, match="colour"):
         env.reset(options={"colour": 1})
+
+
+def test_an_out_of_range_field_is_named():
     with pytest.raises(ValueError, match="inclination_deg"):
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=200)
 
@@ -246,26 +270,36 @@ def test_same_seed_same_episode_different_seed_differs():
     assert not all(np.array_equal(x, y) for x, y in zip(a, c))
 
 
-def test_pickle_round_trip_and_vector_envs():
+@pytest.mark.parametrize("dumps, loads", [(pickle.dumps, pickle.loads),
+                                           (cloudpickle.dumps, cloudpickle.loads)],
+                         ids=["pickle", "cloudpickle"])
+def test_a_pickled_env_resets_to_the_same_episode(dumps, loads):
     env = gym.make("vortex_env:VortexPulse-v0")
     env.reset(seed=1)
-    for dumps, loads in ((pickle.dumps, pickle.loads), (cloudpickle.dumps, cloudpickle.loads)):
-        clone = loads(dumps(env))
-        o1, _ = env.reset(seed=5)
-        o2, _ = clone.reset(seed=5)
-        assert np.array_equal(o1, o2)
+    clone = loads(dumps(env))
+    o1, _ = env.reset(seed=5)
+    o2, _ = clone.reset(seed=5)
+    assert np.array_equal(o1, o2)
+
+
+def test_a_pickled_env_renders_the_same_frame():
     env = gym.make("vortex_env:VortexPulse-v0", render_mode="rgb_array")
     env.reset(seed=1)
     frame = env.render()
     clone = pickle.loads(pickle.dumps(env))  # the renderer (pygame surfaces) is not copied
     clone.reset(seed=1)
     assert np.array_equal(clone.render(), frame)
-    for mode in ("sync", "async"):
-        venv = gym.make_vec("vortex_env:VortexSawtooth-v0", num_envs=2, vectorization_mode=mode)
+
+
+@pytest.mark.parametrize("mode", ["sync", "async"])
+def test_vector_envs_step(mode):
+    venv = gym.make_vec("vortex_env:VortexSawtooth-v0", num_envs=2, vectorization_mode=mode)
+    try:
         obs, _ = venv.reset(seed=0)
         assert obs.shape == (2, SIZE)
         obs, rew, term, trunc, _ = venv.step(np.zeros((2, 2), dtype=np.float32))
         assert obs.shape == (2, SIZE) and rew.shape == (2,)
+    finally:
         venv.close()
 
 
@@ -295,13 +329,18 @@ def test_random_actions_stay_in_the_observation_space():
             _check_unclipped_observation(env)
 
 
-def test_a_rejected_seed_changes_nothing_and_numpy_seeds_work():
+@pytest.mark.parametrize("bad", [-5, "a", 1.5])
+def test_a_rejected_seed_changes_nothing(bad):
+    env = gym.make("vortex_env:VortexSawtooth-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="seed=.* must be an int >= 0"):
+        env.reset(seed=bad, options={"scenario": "paper-pulse-floor"})
+    assert env.unwrapped.scenario.path == "sawtooth"  # the options were not applied
+
+
+def test_a_numpy_integer_seed_is_the_int_seed():
     env = gym.make("vortex_env:VortexSawtooth-v0")
     first = env.reset(seed=0)[0]
-    for bad in (-5, "a", 1.5):
-        with pytest.raises(ValueError, match="seed=.* must be an int >= 0"):
-            env.reset(seed=bad, options={"scenario": "paper-pulse-floor"})
-    assert env.unwrapped.scenario.path == "sawtooth"  # the options were not applied
     assert np.array_equal(env.reset(seed=np.int64(0))[0], first)
 
 
@@ -317,7 +356,7 @@ def test_degenerate_settings_are_range_errors():
 
 def test_randomized_mass_keeps_the_robot_valid():
     env = gym.make("vortex_env:VortexSawtooth-v0", randomize=True, randomization={"mass": 0.9})
-    for seed in range(60):  # a light draw used to break edf_mass < mass in some resets
+    for seed in range(60):  # a light draw must keep edf_mass < mass
         _, info = env.reset(seed=seed)
         assert 0.1 * 2.21 <= info["randomized"]["mass"] <= 1.9 * 2.21
 

@@ -80,18 +80,37 @@ def test_vibration_scales_with_throttle_and_has_its_correlation_time():
     assert abs(still.read(0.0, 0.0, 0.0, 0.0, math.pi, 30.0, G, 0.0).phi) == pytest.approx(math.pi)
 
 
-def test_tether_load_cell_bias_noise_and_absent_cable():
+def _tether_sensors(**kw) -> Sensors:
     cfg = replace(QUIET, tether_sigma=0.05, tether_bias=0.2)
-    s = Sensors(cfg, RobotConfig(), np.random.default_rng(9), control_dt=0.02)
-    bx, by = s.tether_bias
+    return Sensors(cfg, RobotConfig(), np.random.default_rng(9), control_dt=0.02, **kw)
+
+
+def test_tether_load_cell_bias_is_drawn_within_its_bound():
+    bx, by = _tether_sensors().tether_bias
     assert abs(bx) <= 0.2 and abs(by) <= 0.2 and (bx, by) != (0.0, 0.0)
-    assert s.tether_reading(3.0, -1.0, 0.7, present=False) == (0.0, 0.0)
+
+
+def test_tether_load_cell_reads_zero_without_a_cable():
+    assert _tether_sensors().tether_reading(3.0, -1.0, 0.7, present=False) == (0.0, 0.0)
+
+
+def test_tether_load_cell_mean_is_the_body_frame_pull_plus_bias():
+    s = _tether_sensors()
+    bx, by = s.tether_bias
     # yaw pi/2: body x is world y, body y is world -x
     reads = np.array([s.tether_reading(3.0, -1.0, math.pi / 2) for _ in range(8000)])
-    mean = reads.mean(axis=0)
-    assert mean == pytest.approx((3.0 - by, -1.0 + bx), abs=4 * 0.05 / math.sqrt(8000))
+    assert reads.mean(axis=0) == pytest.approx((3.0 - by, -1.0 + bx),
+                                               abs=4 * 0.05 / math.sqrt(8000))
+
+
+def test_tether_load_cell_noise_has_its_standard_deviation():
+    s = _tether_sensors()
+    reads = np.array([s.tether_reading(3.0, -1.0, math.pi / 2) for _ in range(8000)])
     assert reads.std(axis=0) == pytest.approx((0.05, 0.05), rel=0.08)
-    off = Sensors(cfg, RobotConfig(), np.random.default_rng(9), enabled=False)
+
+
+def test_tether_load_cell_without_noise_reads_the_true_pull():
+    off = _tether_sensors(enabled=False)
     assert off.tether_reading(3.0, -1.0, 0.7) == (3.0, -1.0)
 
 
