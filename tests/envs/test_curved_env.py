@@ -60,12 +60,21 @@ def _rollout(env, seed, steps):
 
 
 @pytest.mark.parametrize("name", CURVED)
-def test_same_seed_same_episode_spaces_and_pickling(name):
+def test_the_curved_presets_have_the_flat_spaces(name):
     env = make_env(name)
     assert env.observation_space.shape == (SIZE,) and env.action_space.shape == (2,)
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_same_seed_same_episode_and_another_seed_another(name):
     a, b, c = (_rollout(make_env(name), s, 300) for s in (3, 3, 4))
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
     assert not all(np.array_equal(x, y) for x, y in zip(a, c))
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_a_pickled_curved_env_continues_the_same(name):
+    env = make_env(name)
     env.reset(seed=1)
     clone = pickle.loads(pickle.dumps(env))
     assert _rollout(env, 5, 100)[-1].tolist() == _rollout(clone, 5, 100)[-1].tolist()
@@ -97,19 +106,24 @@ def test_the_imu_and_f_ref_read_the_local_tilt():
     assert info["normal_force"] == pytest.approx(47.0121, abs=1e-3)
 
 
-def test_surface_cylinder_keywords_and_their_errors():
+def test_a_vertical_cylinder_is_a_wall_everywhere():
     env = gym.make("vortex_env:VortexSawtooth-v0", surface="cylinder", radius=3.0,
                    cylinder_axis="vertical", tether="none")
     _, info = env.reset(seed=0)
     # a vertical axis: a wall everywhere, F_ref = 1.66 m g / mu_s = 59.982 N (IMU noise aside)
     assert info["adhesion_ref"] == pytest.approx(59.98, abs=0.3)
-    for kwargs, name in (({"radius": 0.1}, "radius"), ({"cylinder_axis": "slanted"},
-                                                       "cylinder_axis"),
-                         ({"cylinder_side": "top"}, "cylinder_side"),
-                         ({"area_angle_deg": 200.0}, "area_angle_deg"),
-                         ({"surface": "sphere"}, "surface")):
-        with pytest.raises(ValueError, match=name):
-            gym.make("vortex_env:VortexSawtooth-v0", **{"surface": "cylinder", **kwargs})
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"radius": 0.1}, "radius"), ({"cylinder_axis": "slanted"}, "cylinder_axis"),
+    ({"cylinder_side": "top"}, "cylinder_side"), ({"area_angle_deg": 200.0}, "area_angle_deg"),
+    ({"surface": "sphere"}, "surface")])
+def test_a_bad_cylinder_keyword_is_named(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        gym.make("vortex_env:VortexSawtooth-v0", **{"surface": "cylinder", **kwargs})
+
+
+def test_a_panel_that_does_not_fit_round_the_cylinder_names_the_least_radius():
     # the unrolled panel (the pulse's lines at y = 0.15 .. 0.75 m plus 0.6 m margins: 1.8 m
     # round) does not fit round a 0.25 m pipe (1.571 m): named, with the least radius,
     # 1.8 / (2 pi) = 0.2865 m
@@ -118,32 +132,48 @@ def test_surface_cylinder_keywords_and_their_errors():
     gym.make("vortex_env:VortexPulse-v0", surface="cylinder", radius=0.29)  # fits
 
 
-def test_an_inclination_given_on_a_cylinder_is_an_error_naming_both():
-    """A cylinder's local inclination follows from area_angle_deg and the position, so an
-    inclination_deg beside surface="cylinder" would be ignored: it is a ValueError instead,
-    at make, on a preset, in a ScenarioConfig and in reset options; a flat preset's own
-    inclination (the default env's ceiling, wall-sawtooth's 90 deg) is not one given."""
-    pattern = r"inclination_deg=90(\.0)? .*surface='cylinder'.*area_angle_deg"
-    with pytest.raises(ValueError, match=pattern):
-        gym.make("vortex_env:VortexSawtooth-v0", surface="cylinder", inclination_deg=90.0)
-    with pytest.raises(ValueError, match=pattern):
-        make_env("pipe-sawtooth", inclination_deg=90)
-    with pytest.raises(ValueError, match=pattern):
-        ScenarioConfig(surface="cylinder", inclination_deg=90.0)
+#: the error of an inclination_deg given beside surface="cylinder": a cylinder's local
+#: inclination follows from area_angle_deg and the position, so it would be ignored
+CYLINDER_INCLINATION = r"inclination_deg=90(\.0)? .*surface='cylinder'.*area_angle_deg"
+
+
+@pytest.mark.parametrize("make", [
+    lambda: gym.make("vortex_env:VortexSawtooth-v0", surface="cylinder", inclination_deg=90.0),
+    lambda: make_env("pipe-sawtooth", inclination_deg=90),
+    lambda: ScenarioConfig(surface="cylinder", inclination_deg=90.0),
+], ids=["make", "preset", "ScenarioConfig"])
+def test_an_inclination_given_on_a_cylinder_is_an_error_naming_both(make):
+    with pytest.raises(ValueError, match=CYLINDER_INCLINATION):
+        make()
+
+
+def test_an_inclination_given_on_a_cylinder_in_reset_options_is_an_error():
+    env = make_env("wall-sawtooth", surface="cylinder")
+    with pytest.raises(ValueError, match=CYLINDER_INCLINATION):
+        env.reset(seed=0, options={"inclination_deg": 90.0})
+
+
+def test_a_flat_presets_own_inclination_is_not_one_given():
     env = make_env("wall-sawtooth", surface="cylinder")  # the preset's 90 deg is not given
     assert env.unwrapped.scenario.inclination_deg is None
     assert env.unwrapped.scenario.alpha == pytest.approx(math.pi / 2)  # area_angle_deg 90
-    with pytest.raises(ValueError, match=pattern):
-        env.reset(seed=0, options={"inclination_deg": 90.0})
+
+
+def test_reset_options_may_switch_a_cylinder_to_an_inclined_flat_panel():
+    env = make_env("wall-sawtooth", surface="cylinder")
     env.reset(seed=0, options={"surface": "flat", "inclination_deg": 45.0})
     assert env.unwrapped.scenario.alpha == pytest.approx(math.pi / 4)
-    # flat: as before, the ceiling unless given
+
+
+def test_flat_is_the_ceiling_unless_an_inclination_is_given():
     assert ScenarioConfig().inclination_deg == 180.0
     assert make_env("pipe-sawtooth", surface="flat").unwrapped.scenario.inclination_deg == 180.0
-    # the warning of a slope where turns slide names a cylinder's local inclination, the least
-    # favourable on the path: 145 deg from the pipe's top is 35 deg at the area's centre, and
-    # its lower line is at 32.6 deg, inside the band where sliding friction at F_ref cannot
-    # hold the robot with K = 0.66 (26.6 to 40.7 deg)
+
+
+def test_the_turns_slide_warning_names_a_cylinders_least_favourable_inclination():
+    """145 deg from the pipe's top is 35 deg at the area's centre, and its lower line is at
+    32.6 deg, inside the band where sliding friction at F_ref cannot hold the robot with
+    K = 0.66 (26.6 to 40.7 deg)."""
     with pytest.warns(UserWarning, match=r"the local inclination 32.6\d deg .* k_comp=0.66"):
         make_env("pipe-sawtooth", area_angle_deg=145.0, k_comp=0.66)
 

@@ -24,9 +24,15 @@ def test_critical_force_ceiling_is_weight_whatever_mu():
         assert critical_force(M, mu, math.pi) == pytest.approx(M * G, abs=1e-9)  # 21.68 N
 
 
-def test_critical_force_wall_and_floor():
+def test_critical_force_on_a_wall_is_weight_over_mu():
     assert critical_force(M, MU, math.pi / 2) == pytest.approx(M * G / MU, rel=1e-12)  # 36.13 N
+
+
+def test_critical_force_on_the_floor_is_zero():
     assert critical_force(M, MU, 0.0) == 0.0
+
+
+def test_critical_force_is_clamped_to_zero_where_friction_holds_alone():
     # 30 deg: (m g / mu) sin 30 - m g cos 30 = 18.07 - 18.78 < 0 -> clamped to 0 (Eq. 2)
     assert critical_force(M, MU, math.radians(30)) == 0.0
 
