@@ -29,23 +29,30 @@ def fuselage(side="outside", area_angle_deg=90.0, axis="horizontal"):
                            area_angle=math.radians(area_angle_deg), center=(0.0, 0.0))
 
 
-def test_gravity_round_a_fuselage_and_inside_a_pipe():
+@pytest.mark.parametrize("y, alpha, g", [
+    (0.0, 90, (0.0, -G, 0.0)),  # side: a wall
+    (QUARTER, 0, (0.0, 0.0, G)),  # up to the crown: a floor
+    (-QUARTER, 180, (0.0, 0.0, -G)),  # down to the belly
+    (QUARTER / 2, 45, (0.0, -6.93672, 6.93672)),  # 45 deg above the side: g sin 45 along -y
+], ids=["side", "crown", "belly", "45deg"])
+def test_gravity_round_a_fuselage(y, alpha, g):
     s = fuselage()  # area centre (y = 0) on the side
-    for y, alpha, (gx, gy, gn) in ((0.0, 90, (0.0, -G, 0.0)),  # side: a wall
-                                   (QUARTER, 0, (0.0, 0.0, G)),  # up to the crown: a floor
-                                   (-QUARTER, 180, (0.0, 0.0, -G)),  # down to the belly
-                                   # 45 deg above the side: g sin 45 = 6.93672 along -y
-                                   (QUARTER / 2, 45, (0.0, -6.93672, 6.93672))):
-        assert s.inclination_at(0.3, y) == pytest.approx(math.radians(alpha), abs=1e-12)
-        assert s.gravity_at(0.3, y) == pytest.approx((gx, gy, gn), abs=1e-5)
-    # past the crown the slope reverses: gravity along +y
-    assert s.gravity_at(0.0, 1.5 * QUARTER)[1] == pytest.approx(G * math.sin(math.pi / 4))
-    # inside, upwards leads to the pipe's top (a ceiling), downwards to its bottom (a floor)
+    assert s.inclination_at(0.3, y) == pytest.approx(math.radians(alpha), abs=1e-12)
+    assert s.gravity_at(0.3, y) == pytest.approx(g, abs=1e-5)
+
+
+def test_past_the_crown_the_slope_reverses():
+    assert fuselage().gravity_at(0.0, 1.5 * QUARTER)[1] == pytest.approx(G * math.sin(math.pi / 4))
+
+
+def test_inside_a_pipe_upwards_leads_to_a_ceiling_and_downwards_to_a_floor():
     p = fuselage(side="inside")
     assert p.inclination_at(0.0, QUARTER) == pytest.approx(math.pi)
     assert p.inclination_at(0.0, -QUARTER) == pytest.approx(0.0, abs=1e-12)
-    # a vertical axis (a tank) is a wall everywhere
-    t = fuselage(axis="vertical", area_angle_deg=10.0)
+
+
+def test_a_vertical_axis_is_a_wall_everywhere():
+    t = fuselage(axis="vertical", area_angle_deg=10.0)  # a tank
     assert t.gravity_at(5.0, -3.0) == (0.0, -G, 0.0) and not t.varies
 
 

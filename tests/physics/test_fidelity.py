@@ -66,16 +66,28 @@ def test_default_noise_levels_measured_from_readings():
     assert np.std(f_s) == pytest.approx(want, rel=0.08)
 
 
-def test_vibration_scales_with_throttle_and_has_its_correlation_time():
-    """IMU vibration 0.02 rad at full throttle, read at throttle 0.5: std 0.01 rad; its
-    lag-one autocorrelation is exp(-T_s / tau) = exp(-0.02 / 0.02) = 0.368."""
+def _vibration_errors() -> np.ndarray:
+    """Roll errors [rad] of 20000 IMU reads at throttle 0.5 with 0.02 rad of vibration at full
+    throttle and a 0.02 s correlation time (true roll pi)."""
     cfg = replace(QUIET, imu_vibration=0.02, vibration_tau=0.02)
     s = Sensors(cfg, RobotConfig(), np.random.default_rng(2), control_dt=0.02)
     phi = np.array([s.read(0.0, 0.0, 0.0, 0.0, math.pi, 30.0, G, 0.5).phi for _ in range(20000)])
-    err = np.remainder(phi - math.pi + math.pi, 2 * math.pi) - math.pi  # true roll is pi
-    assert np.std(err) == pytest.approx(0.01, rel=0.08)
-    rho = np.corrcoef(err[:-1], err[1:])[0, 1]
-    assert rho == pytest.approx(math.exp(-1.0), abs=0.03)
+    return np.remainder(phi - math.pi + math.pi, 2 * math.pi) - math.pi
+
+
+def test_vibration_scales_with_throttle():
+    """0.02 rad at full throttle, read at throttle 0.5: std 0.01 rad."""
+    assert np.std(_vibration_errors()) == pytest.approx(0.01, rel=0.08)
+
+
+def test_vibration_has_its_correlation_time():
+    """Lag-one autocorrelation exp(-T_s / tau) = exp(-0.02 / 0.02) = 0.368."""
+    err = _vibration_errors()
+    assert np.corrcoef(err[:-1], err[1:])[0, 1] == pytest.approx(math.exp(-1.0), abs=0.03)
+
+
+def test_no_vibration_at_zero_throttle():
+    cfg = replace(QUIET, imu_vibration=0.02, vibration_tau=0.02)
     still = Sensors(cfg, RobotConfig(), np.random.default_rng(2), control_dt=0.02)
     assert abs(still.read(0.0, 0.0, 0.0, 0.0, math.pi, 30.0, G, 0.0).phi) == pytest.approx(math.pi)
 
@@ -185,18 +197,30 @@ def test_creep_crabs_a_robot_driving_across_a_wall_down_slope():
     assert abs(drops[math.inf]) < 2e-4
 
 
-def test_friction_field_has_unit_variance_and_is_seeded():
-    f = FrictionField(0.03, 0.2, (0.0, 0.0, 3.0, 2.0), np.random.default_rng(11))
-    rng = np.random.default_rng(0)
-    pts = rng.uniform((0, 0), (30.0, 20.0), (20000, 2))
-    assert np.std(f.unit_field(pts[:, 0], pts[:, 1])) == pytest.approx(1.0, rel=0.1)
-    # the grid holds 1 + variation f at its points (cell 0.02 m from the corner (0, 0)); a
-    # point near one reads that point's value, beyond the panel too
-    for x, y in ((0.0, 0.0), (1.24, 0.5), (2.98, 1.96), (-7.0, 31.0)):
-        assert f.at(x, y) == pytest.approx(1.0 + 0.03 * float(f.unit_field(x, y)), abs=1e-12)
-    assert f.at(1.2449, 0.5049) == f.at(1.24, 0.5)  # the nearest grid point
-    g = FrictionField(0.03, 0.2, (0.0, 0.0, 3.0, 2.0), np.random.default_rng(11))
-    assert g.at(1.1, 0.7) == f.at(1.1, 0.7)
+def _friction_field(seed: int = 11) -> FrictionField:
+    return FrictionField(0.03, 0.2, (0.0, 0.0, 3.0, 2.0), np.random.default_rng(seed))
+
+
+def test_friction_field_has_unit_variance():
+    pts = np.random.default_rng(0).uniform((0, 0), (30.0, 20.0), (20000, 2))
+    assert np.std(_friction_field().unit_field(pts[:, 0], pts[:, 1])) == pytest.approx(1.0,
+                                                                                       rel=0.1)
+
+
+@pytest.mark.parametrize("x, y", [(0.0, 0.0), (1.24, 0.5), (2.98, 1.96), (-7.0, 31.0)])
+def test_friction_field_holds_one_plus_variation_times_the_field_at_its_grid_points(x, y):
+    # cell 0.02 m from the corner (0, 0); beyond the panel too
+    f = _friction_field()
+    assert f.at(x, y) == pytest.approx(1.0 + 0.03 * float(f.unit_field(x, y)), abs=1e-12)
+
+
+def test_friction_field_reads_the_nearest_grid_point():
+    f = _friction_field()
+    assert f.at(1.2449, 0.5049) == f.at(1.24, 0.5)
+
+
+def test_friction_field_is_seeded():
+    assert _friction_field().at(1.1, 0.7) == _friction_field().at(1.1, 0.7)
 
 
 # --------------------------------------------------------------------------- EDF
