@@ -23,6 +23,7 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     clipped_action,
     heading_error,
     numerical_fault,
+    reset_step,
     resolve_options,
     split_start_options,
     step_info,
@@ -251,13 +252,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._obs_list = O.observation_list(self._reading, self.task, self._lookahead, 0.0,
                                             self.f_ref, self.throttle,
                                             self._tether_reading(self.world.robot.yaw))
-        state = self.world.robot.state()
-        rx, ry = self.task.reference()
-        err = math.hypot(state[0] - rx, state[1] - ry)
-        step = StepState(state, rx, ry, err,
-                         heading_error(state[0], state[1], state[2], rx, ry, err),
-                         abs(self.task.cross_track((state[0], state[1]))), state[2] - yaw0, 0,
-                         self._reading.f_va, self.f_ref, self.world.edf.throttle)
+        step = reset_step(self.world, self.task, yaw0, self._reading.f_va, self.f_ref)
         info = step_info(self.world, self.task, step, dict.fromkeys(REWARD_TERMS, 0.0))
         if sc.randomize:
             info["randomized"] = new.randomized

@@ -118,6 +118,19 @@ def termination(world: World, task: CoverageTask, step: StepState,
     return None
 
 
+def reset_step(world: World, task: CoverageTask, yaw0: float, f_va_measured: float,
+               f_ref: float) -> StepState:
+    """The :class:`StepState` of a reset: the robot where it starts (``yaw0`` [rad]), p_ref at
+    the task's first point, no action yet; the measured F_VA and F_ref [N]."""
+    state = world.robot.state()
+    x, y, yaw = state[0], state[1], state[2]
+    rx, ry = task.reference()
+    err = math.hypot(x - rx, y - ry)
+    return StepState(state, rx, ry, err, heading_error(x, y, yaw, rx, ry, err),
+                     abs(task.cross_track((x, y))), yaw - yaw0, 0, f_va_measured, f_ref,
+                     world.edf.throttle)
+
+
 def step_info(world: World, task: CoverageTask, step: StepState,
               terms: dict[str, float]) -> dict[str, Any]:
     """The info dict of a step or reset (keys: ``docs/API.md``) from ``step`` and the reward's
