@@ -11,7 +11,6 @@ import numpy as np
 from gymnasium import spaces
 
 from vortex_env.config import PhysicsConfig, RewardConfig, TaskConfig
-from vortex_env.control.adhesion import AdhesionController
 from vortex_env.envs import observation as O
 from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable from here too)
     ABSURD_SPEED_FACTOR,
@@ -19,27 +18,23 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     PENETRATION_LIMIT,
     RESET_OPTIONS,
     as_config,
-    as_float32_action,
-    body_state,
     check_start,
     checked_seed,
-    draw_start,
+    clipped_action,
     heading_error,
     numerical_fault,
+    reset_step,
     resolve_options,
-    speed_limit,
     split_start_options,
     step_info,
     termination,
 )
+from vortex_env.envs.episode_setup import new_episode
 from vortex_env.envs.layout import plan_layout, warn_if_turns_slide
-from vortex_env.envs.randomize import sample_physics
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
-from vortex_env.envs.surfaces import LocalTiltSensors, make_surface
-from vortex_env.physics.adhesion import critical_force, critical_force_imu, reference_force
-from vortex_env.physics.sensors import Sensors
-from vortex_env.physics.tether import make_tether
+from vortex_env.envs.step_state import StepState
+from vortex_env.physics.adhesion import critical_force_imu, reference_force
 from vortex_env.physics.world import World
 from vortex_env.scenarios import (
     DEFAULT_SCENARIO,
@@ -52,8 +47,6 @@ from vortex_env.scenarios import (
 ENV_KEYWORDS = ("scenario", "path_kind", "render_mode", "physics", "task", "reward",
                 "randomization")
 
-_isfinite = math.isfinite
-_FLOAT32 = np.dtype(np.float32)
 _cos, _sin, _hypot = math.cos, math.sin, math.hypot
 
 
@@ -91,9 +84,23 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     ## Rewards
 
-    The weighted sum of the named terms of :mod:`vortex_env.envs.reward` (tracking, heading,
-    cross_track, coverage, progress, effort, smoothness, energy, terminal, completion) with the
-    weights of ``RewardConfig``; ``info["rewards"]`` holds the unweighted terms of the step.
+    The weighted sum of the named terms below (:data:`vortex_env.envs.reward.TERMS`, in this
+    order) with the weights of ``RewardConfig`` (its field of each term's name; the defaults
+    in the last column); ``info["rewards"]`` holds the unweighted terms of the step.
+
+    | term | per step | range | weight |
+    |------|----------|-------|--------|
+    | tracking | ``1 - min(tracking_error / tracking_scale, 1)`` | [0, 1] | 1 |
+    | heading | ``-min(abs(e_delta) / (pi/2), 1)`` on scan segments, else 0 | [-1, 0] | 0.3 |
+    | cross_track | ``-min(cross_track_error / cross_track_scale, 1)`` on scan | [-1, 0] | 0.5 |
+    | coverage | coverage gained this step (sums to the final coverage) | [0, 1] | 20 |
+    | progress | fraction of the trajectory p_ref advanced this step | [0, 1] | 5 |
+    | effort | ``-mean(action^2)`` | [-1, 0] | 0.01 |
+    | smoothness | ``-mean((action - previous action)^2)`` | [-4, 0] | 0.05 |
+    | energy | ``-(EDF power / max power)`` | [-1, 0] | 0.02 |
+    | terminal | -1 on detached, off_surface, lost_path, tether_*, numerical | {-1, 0} | 50 |
+    | completion | +1 when the path is completed | {0, 1} | 20 |
+
     ``info["cross_track_error"]`` (and the ``cross_track`` term, and the metrics) is the distance
     to the reference polyline near p_ref: its current segment and the one on either side, so that
     a robot lagging p_ref round a waypoint, still on the segment before, is not counted off the
@@ -153,12 +160,9 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
 
     ## Version History
 
-    * v0: in development; no release is tagged yet, so the ids stay ``-v0`` (``API.md``).
-      Every change of behaviour since the first models were trained is in ``CHANGELOG.md``, by
-      date (2026-12-14: 28 observation entries and the ``cross_track`` reward term; models
-      trained before that do not load. 2026-12-15: physics, coverage and input fixes that
-      shift episodes slightly. 2026-12-21: the calibrated world is the default; the earlier
-      world is ``fidelity="ideal"``).
+    * v0: in development; no release is tagged yet, so the ids stay ``-v0`` (``docs/API.md``).
+      Every change of behaviour is listed in ``CHANGELOG.md``: a model or a result from before
+      an entry may not load, or may differ.
     """
 
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 50}
@@ -229,62 +233,18 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         check_start(start, self.task)
         super().reset(seed=seed)
         sc = self.scenario
-        rng = self.np_random
-        cfg, randomized = self.physics_cfg, {}
-        x0, y0, yaw0 = self.start_pose
-        k0 = 0  # p_ref's first index
-        if start is not None:  # reference-state initialisation: part-way along the path
-            k0, (x0, y0, yaw0) = draw_start(self.task, start, rng)
-        if sc.randomize:
-            cfg, randomized = sample_physics(cfg, self.randomization_cfg, rng)
-            r = self.randomization_cfg
-            x0 += float(rng.uniform(-r.start_position, r.start_position))
-            y0 += float(rng.uniform(-r.start_position, r.start_position))
-            yaw0 += float(rng.uniform(-r.start_yaw, r.start_yaw))
-        self.cfg = cfg
-        surface = make_surface(sc, cfg.sim.gravity)  # the flat panel, or a cylinder
-        tether = make_tether(sc.tether, cfg.tether, anchor=self.tether_anchor,
-                             length=self.tether_length)
-        # a fresh world each episode: no solver warm-start or contact state leaks between episodes
-        self.world = World(cfg, surface, obstacles=sc.obstacles, tether=tether, rng=rng,
-                           panel=self.panel)
-        nominal = self.physics_cfg
-        self._f_ref0 = reference_force(
-            critical_force(nominal.robot.mass, nominal.robot.mu_static,
-                           surface.inclination_at(x0, y0),
-                           nominal.sim.gravity), sc.k_comp)
-        spinup = cfg.edf.spinup_hold
-        # at rest, to be spun up while the robot is held; else spun up before the episode
-        throttle0 = 0.0 if spinup > 0.0 else self.world.edf.throttle_for(self._f_ref0)
-        self.world.reset((x0, y0), yaw0, throttle0)
-        if spinup > 0.0:
-            self.world.hold(spinup)
-        self.sensors = Sensors(cfg.sensors, cfg.robot, rng, enabled=sc.noise,
-                               control_dt=cfg.sim.control_dt)
-        self.adhesion = AdhesionController(nominal.adhesion_control, nominal.edf,
-                                           cfg.sim.control_dt)
-        self.adhesion.reset(self._f_ref0, throttle0)
-        self.sensors = LocalTiltSensors.wrap(self.sensors, surface)  # a cylinder's local tilt
-        self.throttle = throttle0
-        self.task.reset(k0)
-        self.yaw0 = yaw0
+        new = new_episode(self, start, self.np_random)
+        #: the episode's physics: ``physics_cfg`` as sampled by the randomisation (or itself)
+        self.episode_physics = new.physics
+        self.world, self.sensors, self.adhesion = new.world, new.sensors, new.adhesion
+        self.episode_constants = new.constants
+        self._f_ref0 = new.f_ref0  # F_ref at the start pose [N]
+        self.throttle = new.throttle0
+        self.task.reset(new.start_index)
+        self.yaw0 = yaw0 = new.yaw0
         self.steps = 0
         self._end_reason = None
         self._prev_action = [0.0] * self.action_space.shape[0]  # float32 values, as floats
-        # per-episode constants of the step
-        self._agent_throttle = sc.adhesion == "agent"
-        self._alpha = sc.alpha
-        self._gravity = cfg.sim.gravity
-        self._control_dt = cfg.sim.control_dt
-        self._f_ref_model = (nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
-                             sc.k_comp)  # [kg], [-], [m/s^2], [-]
-        self._speed_limit = speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity,
-                                        self.panel)  # [m/s]
-        self._hold_steps = self.world.held_steps  # the spin-up's steps, beyond max_steps [-]
-        # the EDF's electrical power ~ throttle**(curve exponent * power exponent) (EDF.power)
-        self._power_exponent = cfg.edf.exponent * cfg.edf.power_exponent  # [-]
-        self._has_tether = self.world.tether.name != "none"
-        self._progress_den = max(1, self.task.n - 1)  # points from the first to the last
         self._reading = self._read()
         self._prev_xy = (self._reading.x, self._reading.y)
         self._speed_meas = 0.0
@@ -292,17 +252,12 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._obs_list = O.observation_list(self._reading, self.task, self._lookahead, 0.0,
                                             self.f_ref, self.throttle,
                                             self._tether_reading(self.world.robot.yaw))
-        state = body_state(self.world.robot._cbody)
-        rx, ry = self.task.reference()
-        err = math.hypot(state[0] - rx, state[1] - ry)
-        info = step_info(self.world, self.task, state, rx, ry, err,
-                         heading_error(state[0], state[1], state[2], rx, ry, err),
-                         abs(self.task.cross_track((state[0], state[1]))), self._reading.f_va,
-                         self.f_ref, state[2] - yaw0, 0, dict.fromkeys(REWARD_TERMS, 0.0), None)
+        step = reset_step(self.world, self.task, yaw0, self._reading.f_va, self.f_ref)
+        info = step_info(self.world, self.task, step, dict.fromkeys(REWARD_TERMS, 0.0))
         if sc.randomize:
-            info["randomized"] = randomized
+            info["randomized"] = new.randomized
         if start is not None:
-            info["start_index"] = k0
+            info["start_index"] = new.start_index
         if self.render_history is not None:
             self.render_history.clear()
             self.render_history.record(self)
@@ -313,25 +268,10 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (``physics.sim.substeps`` physics steps): ``(observation, reward,
         terminated, truncated, info)``."""
-        # Speed (the benchmarks issue): the per-step work is plain Python on floats, the robot's
-        # state is read from Chipmunk once, and numpy is used only where an array is handed out;
-        # no min/max builtins or comprehensions on scalars (a call each), constants per episode.
-        # every action is rounded to the action space's float32 (a float64 or longdouble action
-        # of the same values then gives the same episode as its float32 copy)
-        if type(action) is np.ndarray and action.dtype is _FLOAT32:
-            a = action
-        else:
-            a = as_float32_action(action)
-        if a.shape != self._action_shape:
-            raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape}")
-        act = a.tolist()
-        # a finite sum means finite terms; otherwise each is looked at (a sum can overflow)
-        if not (_isfinite(sum(act)) or all(map(_isfinite, act))):
-            raise ValueError(f"action {act} has a non-finite value")
-        for x in act:
-            if not -1.0 <= x <= 1.0:
-                act = [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
-                break
+        # Speed: the per-step work is plain Python on floats, the robot's state is read from
+        # Chipmunk once (Robot.state), and numpy is used only where an array is handed out; no
+        # min/max builtins or comprehensions on scalars (a call each), constants per episode.
+        act = clipped_action(action, self._action_shape)  # float32 values, as floats
         world = self.world
         if world is None:
             raise RuntimeError("call reset() before step()")
@@ -339,15 +279,16 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             raise RuntimeError("step() after the episode ended (terminated or truncated); "
                                "call reset() first")
         task = self.task
-        if self._agent_throttle:
+        ep = self.episode_constants
+        if ep.agent_throttle:
             self.throttle = 0.5 * (act[2] + 1.0)
         else:
             self.throttle = self.adhesion(self._reading.f_va, self.f_ref)
         held = world.held_steps > 0  # this period is part of the spin-up: the robot is held
         world.step(act[0], act[1], self.throttle)
         self.steps += 1
-        x, y, yaw, vx, vy, w = state = body_state(world.robot._cbody)
-        reason = numerical_fault(world, state, self._speed_limit)
+        x, y, yaw, vx, vy, w = state = world.robot.state()
+        reason = numerical_fault(world, state, ep.speed_limit)
         pos = (x, y)
         f_va = world.edf.force
         if reason is None:
@@ -356,11 +297,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
             else:
                 advanced = task.advance(pos)
                 cov_gain = task.update_coverage(pos)
-            self._reading = r = self.sensors.read(x, y, yaw, w, self._alpha, f_va,
-                                                  self._gravity, world.edf.throttle)
+            self._reading = r = self.sensors.read(x, y, yaw, w, ep.alpha, f_va, ep.gravity,
+                                                  world.edf.throttle)
             px, py = self._prev_xy
             self._speed_meas = ((r.x - px) * _cos(r.yaw)
-                                + (r.y - py) * _sin(r.yaw)) / self._control_dt
+                                + (r.y - py) * _sin(r.yaw)) / ep.control_dt
             self._prev_xy = (r.x, r.y)
             self.f_ref = f_ref = self._measured_f_ref()
             self._obs_list = O.observation_list(r, task, self._lookahead, self._speed_meas,
@@ -368,24 +309,22 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         else:
             advanced, cov_gain = 0, 0.0
         idx = task.idx
-        rx, ry = task._px[idx], task._py[idx]  # p_ref
+        view = task.view
+        rx, ry = view.px[idx], view.py[idx]  # p_ref
         err = _hypot(x - rx, y - ry)  # tracking error
-        twist = yaw - self.yaw0
+        step = StepState(state, rx, ry, err, heading_error(x, y, yaw, rx, ry, err),
+                         abs(task.cross_track(pos)), yaw - self.yaw0, self.steps,
+                         self._reading.f_va, self.f_ref, world.edf.throttle, view.scan[idx],
+                         cov_gain, advanced / ep.progress_den, act, self._prev_action, reason)
         if reason is None and not held:
-            reason = termination(world, task, self.panel, self.cfg.tether, self.task_cfg, x, y,
-                                 twist, err)
-        e_delta = heading_error(x, y, yaw, rx, ry, err)
-        ct = abs(task.cross_track(pos))
-        edf_throttle = world.edf.throttle
-        reward, terms = step_reward(  # = (weighted_sum(terms), terms)
-            err, e_delta, ct, task._scan[idx], cov_gain, advanced / self._progress_den, act,
-            self._prev_action, edf_throttle, self._power_exponent, reason, self.reward_cfg)
+            step.reason = reason = termination(world, task, step, ep)
+        reward, terms = step_reward(step, self.reward_cfg, ep.power_exponent,
+                                    ep.reward_weights)  # = (weighted_sum(terms), terms)
         self._prev_action = act  # float32 values (the action was rounded on entry)
-        truncated = reason is None and self.steps >= self.max_steps + self._hold_steps
+        truncated = reason is None and self.steps >= self.max_steps + ep.hold_steps
         if reason is not None or truncated:
             self._end_reason = reason or "truncated"
-        info = step_info(world, task, state, rx, ry, err, e_delta, ct, self._reading.f_va,
-                         self.f_ref, twist, self.steps, terms, reason)
+        info = step_info(world, task, step, terms)
         if self.render_history is not None:
             self.render_history.record(self)
         if self.render_mode == "human":
@@ -434,19 +373,20 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         self._configure(resolve_options(self.scenario, options, self._make_overrides), start)
 
     def _read(self):
-        x, y, yaw, _, _, w = body_state(self.world.robot._cbody)
-        return self.sensors.read(x, y, yaw, w, self._alpha, self.world.edf.force, self._gravity,
+        x, y, yaw, _, _, w = self.world.robot.state()
+        ep = self.episode_constants
+        return self.sensors.read(x, y, yaw, w, ep.alpha, self.world.edf.force, ep.gravity,
                                  self.world.edf.throttle)
 
     def _tether_reading(self, yaw: float) -> tuple[float, float]:
         """The tether load cell's reading of the pull on a robot at true ``yaw`` [rad],
         surface frame [N] (zero: no tether)."""
         px, py = self.world.tether.pull
-        return self.sensors.tether_reading(px, py, yaw, self._has_tether)
+        return self.sensors.tether_reading(px, py, yaw, self.episode_constants.has_tether)
 
     def _measured_f_ref(self) -> float:
         """F_ref from the IMU angles with the nominal mass and friction (the robot's own model)."""
-        mass, mu, g, k_comp = self._f_ref_model
+        mass, mu, g, k_comp = self.episode_constants.f_ref_model
         r = self._reading
         return reference_force(critical_force_imu(mass, mu, r.phi, r.theta, g), k_comp)
 

@@ -1,6 +1,6 @@
-"""The env's per-step bookkeeping besides observation and reward: the robot's true state, the
-numerical guard, the termination checks, the ``info`` dict (its keys: ``/work/shared/API.md``),
-and the parsing of reset options and config arguments.
+"""The env's per-step bookkeeping besides observation and reward: the numerical guard, the
+termination checks, the ``info`` dict (its keys: ``docs/API.md``), and the parsing of reset
+options and config arguments.
 
 Plain functions of the env's parts, called by :class:`~vortex_env.envs.climb_env.VortexClimbEnv`
 once per step; SI units throughout.
@@ -15,15 +15,15 @@ from typing import Any
 
 import numpy as np
 
-from vortex_env.config import TaskConfig, TetherConfig, from_dict, unknown_key_error
+from vortex_env.config import from_dict, unknown_key_error
 from vortex_env.envs.start import (  # noqa: F401  (check_start ...: climb_env imports them here)
     START_OPTIONS,
     check_start,
     draw_start,
     split_start_options,
 )
+from vortex_env.envs.step_state import EpisodeConstants, StepState
 from vortex_env.envs.task import KIND_NAMES, CoverageTask
-from vortex_env.physics.robot import cp
 from vortex_env.physics.world import World
 from vortex_env.scenarios import ScenarioConfig, resolve_scenario
 
@@ -37,21 +37,11 @@ FALL_SPEED_FACTOR = 2.0
 PENETRATION_LIMIT = 0.01
 
 _TWO_PI = 2.0 * math.pi
+_FLOAT32 = np.dtype(np.float32)
 _isfinite = math.isfinite
 _cos, _sin = math.cos, math.sin
 _empty = np.empty
 _hypot = math.hypot
-_get_position = cp.cpBodyGetPosition
-_get_velocity = cp.cpBodyGetVelocity
-_get_angle = cp.cpBodyGetAngle
-_get_angular_velocity = cp.cpBodyGetAngularVelocity
-
-
-def body_state(cbody) -> tuple[float, float, float, float, float, float]:
-    """The chassis' true ``(x, y, yaw, vx, vy, yaw_rate)``, read from Chipmunk (SI units)."""
-    p = _get_position(cbody)
-    v = _get_velocity(cbody)
-    return (p.x, p.y, _get_angle(cbody), v.x, v.y, _get_angular_velocity(cbody))
 
 
 def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
@@ -81,7 +71,7 @@ def speed_limit(max_wheel_speed: float, gravity: float,
 
 def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) -> str | None:
     """``"numerical"`` (with a warning) for a non-finite or absurd robot ``state`` (see
-    :func:`body_state`), else None; ``max_speed`` is :func:`speed_limit` [m/s]."""
+    ``Robot.state``), else None; ``max_speed`` is :func:`speed_limit` [m/s]."""
     x, y, yaw, vx, vy, w = state
     what = world.fault
     if what is not None:
@@ -104,20 +94,23 @@ def numerical_fault(world: World, state: tuple[float, ...], max_speed: float) ->
     return "numerical"
 
 
-def termination(world: World, task: CoverageTask, panel: tuple[float, float, float, float],
-                tether_cfg: TetherConfig, task_cfg: TaskConfig, x: float, y: float,
-                twist: float, err: float) -> str | None:
-    """The termination reason of a robot at ``(x, y)`` [m] in ``panel`` ``(x0, y0, x1, y1)``
-    [m], with net yaw ``twist`` [rad] since the reset and tracking error ``err`` [m], or None."""
-    x0, y0, x1, y1 = panel
+def termination(world: World, task: CoverageTask, step: StepState,
+                ep: EpisodeConstants) -> str | None:
+    """The termination reason of the robot of ``step`` (its position, net yaw and tracking
+    error) in the panel and under the limits of ``ep``, or None."""
+    x, y = step.state[0], step.state[1]
+    x0, y0, x1, y1 = ep.panel
     if world.robot.normal_force <= 0.0:
         return "detached"
     if not (x0 <= x <= x1 and y0 <= y <= y1):
         return "off_surface"
+    tether_cfg = ep.tether_cfg
     if world.tether.extension > tether_cfg.overstretch:
         return "tether_overstretch"
-    if abs(twist) > tether_cfg.twist_limit and world.tether.name != "none":  # no cable to twist
+    if abs(step.twist) > tether_cfg.twist_limit and world.tether.name != "none":  # no cable
         return "tether_twist"
+    err = step.tracking_error
+    task_cfg = ep.task_cfg
     if err > task_cfg.lost_distance:
         return "lost_path"
     if task.idx >= task.n - 1 and err < task_cfg.finish_radius:
@@ -125,45 +118,57 @@ def termination(world: World, task: CoverageTask, panel: tuple[float, float, flo
     return None
 
 
-def step_info(world: World, task: CoverageTask, state: tuple[float, ...], rx: float, ry: float,
-              err: float, heading_error: float, ct: float, f_va_measured: float, f_ref: float,
-              twist: float, steps: int, terms: dict, reason: str | None) -> dict[str, Any]:
-    """The info dict of a step or reset (keys: ``/work/shared/API.md``); ``state`` is the
-    robot's true ``(x, y, yaw, vx, vy, yaw rate)``, ``(rx, ry)`` p_ref [m], ``err`` the
-    tracking error [m], ``ct`` the cross-track error [m], ``twist`` the net yaw [rad]."""
+def reset_step(world: World, task: CoverageTask, yaw0: float, f_va_measured: float,
+               f_ref: float) -> StepState:
+    """The :class:`StepState` of a reset: the robot where it starts (``yaw0`` [rad]), p_ref at
+    the task's first point, no action yet; the measured F_VA and F_ref [N]."""
+    state = world.robot.state()
+    x, y, yaw = state[0], state[1], state[2]
+    rx, ry = task.reference()
+    err = math.hypot(x - rx, y - ry)
+    return StepState(state, rx, ry, err, heading_error(x, y, yaw, rx, ry, err),
+                     abs(task.cross_track((x, y))), yaw - yaw0, 0, f_va_measured, f_ref,
+                     world.edf.throttle)
+
+
+def step_info(world: World, task: CoverageTask, step: StepState,
+              terms: dict[str, float]) -> dict[str, Any]:
+    """The info dict of a step or reset (keys: ``docs/API.md``) from ``step`` and the reward's
+    unweighted ``terms``."""
     robot, edf, tether = world.robot, world.edf, world.tether
-    x, y, yaw, vx, vy, _ = state
+    x, y, yaw, vx, vy, _ = step.state
     idx = task.idx
+    view = task.view
     position = _empty(2)  # = np.array((x, y)), filled item by item: no sequence to inspect
     position[0], position[1] = x, y
     reference = _empty(2)
-    reference[0], reference[1] = rx, ry
+    reference[0], reference[1] = step.ref_x, step.ref_y
     return {
         "position": position,
         "yaw": yaw,
         "speed": vx * _cos(yaw) + vy * _sin(yaw),  # robot.forward_speed()
         "reference": reference,
-        "cross_track_error": ct,
-        "tracking_error": err,
-        "heading_error": heading_error,
-        "segment": KIND_NAMES[task._kind[idx]],
-        "scan": task._scan[idx],
-        "v_ref": task._v_ref[idx],
+        "cross_track_error": step.cross_track_error,
+        "tracking_error": step.tracking_error,
+        "heading_error": step.heading_error,
+        "segment": KIND_NAMES[view.kind[idx]],
+        "scan": view.scan[idx],
+        "v_ref": view.v_ref[idx],
         "adhesion_force": edf.force,
-        "adhesion_force_measured": f_va_measured,
-        "adhesion_ref": f_ref,
+        "adhesion_force_measured": step.f_va_measured,
+        "adhesion_ref": step.f_ref,
         "throttle": edf.throttle,
         "normal_force": robot.normal_force,
         "wheels_lifted": robot.n_lifted,
         "wheels_sliding": robot.wheel_sliding.count(True),  # wheels in sliding friction
         "coverage": task.coverage,
         "tether_force": tether.magnitude,
-        "tether_twist": twist,
+        "tether_twist": step.twist,
         "energy": world.throttle_energy,
         "time": world.time,
-        "step": steps,
+        "step": step.steps,
         "rewards": terms,
-        "termination_reason": reason,
+        "termination_reason": step.reason,
     }
 
 
@@ -209,6 +214,26 @@ def checked_seed(seed: Any) -> int | None:
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"seed={seed!r} must be an int >= 0 (or None)")
     return seed
+
+
+def clipped_action(action: Any, shape: tuple[int, ...]) -> list[float]:
+    """A step's ``action`` rounded to float32 (a float64 or longdouble action of the same values
+    then gives the same episode as its float32 copy) and clipped to [-1, 1], as floats; a wrong
+    ``shape``, non-numbers or a non-finite value is a ``ValueError``."""
+    if type(action) is np.ndarray and action.dtype is _FLOAT32:
+        a = action
+    else:
+        a = as_float32_action(action)
+    if a.shape != shape:
+        raise ValueError(f"action has shape {a.shape}; expected {shape}")
+    act = a.tolist()
+    # a finite sum means finite terms; otherwise each is looked at (a sum can overflow)
+    if not (_isfinite(sum(act)) or all(map(_isfinite, act))):
+        raise ValueError(f"action {act} has a non-finite value")
+    for x in act:
+        if not -1.0 <= x <= 1.0:
+            return [-1.0 if x < -1.0 else (1.0 if x > 1.0 else x) for x in act]  # np.clip
+    return act
 
 
 def as_float32_action(action: Any) -> np.ndarray:
