@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from vortex_env.config import check_choice, check_range, from_dict, load_file, unknown_key_error
-from vortex_env.physics.tether import TETHER_KINDS  # the tether models (one list of them)
+from vortex_env.physics.tether_base import TETHER_KINDS  # the tether models (one list of them)
 
 PATH_KINDS = ("sawtooth", "pulse")
 #: "calibrated": the fidelity model identified on the paper's Fig. 7 (docs/REPRODUCTION.md);

@@ -19,7 +19,7 @@ import pymunk
 
 from vortex_env.config import TetherConfig
 from vortex_env.physics.chipmunk import body_handle, cp
-from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
+from vortex_env.physics.tether_base import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
 from vortex_env.physics.tether_lumped import TAUT_SLACK
 
 if TYPE_CHECKING:  # type hints only: avoids an import cycle with world.py

@@ -11,7 +11,7 @@ import math
 from typing import TYPE_CHECKING
 
 from vortex_env.config import TetherConfig
-from vortex_env.physics.tether import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
+from vortex_env.physics.tether_base import G_NORMAL_EPS, TetherBase, ceiling_normal_pull
 
 if TYPE_CHECKING:  # type hints only: avoids an import cycle with world.py
     from vortex_env.physics.world import World

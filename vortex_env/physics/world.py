@@ -33,7 +33,7 @@ from vortex_env.physics.chipmunk import cp, space_handle, space_needs_wrapper
 from vortex_env.physics.friction_field import FrictionField
 from vortex_env.physics.robot import Robot
 from vortex_env.physics.surface import Surface
-from vortex_env.physics.tether import NoTether, TetherBase
+from vortex_env.physics.tether_base import NoTether, TetherBase
 
 _set_gravity = cp.cpSpaceSetGravity
 _space_step = cp.cpSpaceStep
