@@ -20,7 +20,7 @@ import numpy as np
 
 from baselines import ControllerConfig, PIDPolicy
 from baselines.tuned import TUNED
-from train.argtypes import DefaultsHelpFormatter, at_least
+from train.argtypes import at_least, module_alias
 from train.evaluate import evaluate
 from train.policies import paper_loop_config
 from vortex_env.config import replace
@@ -102,14 +102,9 @@ def ablation(a: AblationArgs) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m train.ablation ARGS``: the same command as ``python -m train ablation ARGS``
-    (the same options and function); ``argv`` defaults to ``sys.argv[1:]``."""
-    p = argparse.ArgumentParser(prog="python -m train.ablation",
-                                description=__doc__.splitlines()[0],
-                                formatter_class=DefaultsHelpFormatter)
-    add_arguments(p)
-    ablation(args_from(p.parse_args(argv)))
-    return 0
+    """``python -m train.ablation ARGS``: the same command as ``python -m train ablation ARGS``."""
+    return module_alias("train.ablation", __doc__.splitlines()[0], add_arguments,
+                        lambda ns: ablation(args_from(ns)), argv)
 
 
 if __name__ == "__main__":

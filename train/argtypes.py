@@ -1,10 +1,12 @@
 """argparse helpers shared by the command lines: integer types whose errors name the flag and
-the allowed range, a scenario preset type with a did-you-mean hint, and a help formatter that
-shows the defaults."""
+the allowed range, a scenario preset type with a did-you-mean hint, a help formatter that
+shows the defaults, and the ``python -m train.<module>`` aliases of subcommands."""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
+from typing import Any
 
 
 def at_least(name: str, lo: int, hi: int | None = None):
@@ -49,3 +51,15 @@ class DefaultsHelpFormatter(argparse.HelpFormatter):
         if empty or "default" in text or not action.option_strings:
             return text
         return f"{text} (default: %(default)s)"
+
+
+def module_alias(prog: str, description: str, add_arguments: Callable[[argparse.ArgumentParser],
+                 None], run: Callable[[argparse.Namespace], Any],
+                 argv: list[str] | None = None) -> int:
+    """Run a subcommand as ``python -m <prog>``: the same options (``add_arguments``) and the same
+    function (``run``, given the parsed namespace); ``argv`` defaults to ``sys.argv[1:]``."""
+    p = argparse.ArgumentParser(prog=f"python -m {prog}", description=description,
+                                formatter_class=DefaultsHelpFormatter)
+    add_arguments(p)
+    run(p.parse_args(argv))
+    return 0

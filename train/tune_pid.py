@@ -29,7 +29,7 @@ import numpy as np
 
 from baselines import ControllerConfig, LoopGains, PIDPolicy
 from baselines.tuned import TUNED
-from train.argtypes import DefaultsHelpFormatter, at_least
+from train.argtypes import at_least, module_alias
 from train.evaluate import make_env, rollout
 from vortex_env.config import replace
 
@@ -161,14 +161,9 @@ def tune_pid(args: TunePidArgs) -> dict[str, LoopGains]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m train.tune_pid ARGS``: the same command as ``python -m train tune-pid ARGS``
-    (the same options and function); ``argv`` defaults to ``sys.argv[1:]``."""
-    p = argparse.ArgumentParser(prog="python -m train.tune_pid",
-                                description=__doc__.splitlines()[0],
-                                formatter_class=DefaultsHelpFormatter)
-    add_arguments(p)
-    tune_pid(args_from(p.parse_args(argv)))
-    return 0
+    """``python -m train.tune_pid ARGS``: the same command as ``python -m train tune-pid ARGS``."""
+    return module_alias("train.tune_pid", __doc__.splitlines()[0], add_arguments,
+                        lambda ns: tune_pid(args_from(ns)), argv)
 
 
 if __name__ == "__main__":
