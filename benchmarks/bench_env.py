@@ -1,4 +1,4 @@
-"""Speed benchmarks of the vortex_env simulator (the benchmarks issue).
+"""Speed benchmarks of the vortex_env simulator (BENCHMARKS.md has the method and the targets).
 
     python benchmarks/bench_env.py [--json FILE] [--reps N] [--quick]
 
@@ -282,7 +282,7 @@ def main(argv: list[str] | None = None) -> dict:
         "chain": Stepper(gym.make(SAWTOOTH, tether="chain"), n(1500)),
         "pulse": Stepper(gym.make(PULSE), n(3000)),
         "long": Stepper(gym.make(SAWTOOTH, area_length=LONG_PATH), n(3000)),
-        # the curved issue: a cylinder against the same path on a flat panel inclined as the
+        # curved surfaces: a cylinder against the same path on a flat panel inclined as the
         # area's centre (110 deg)
         "cylinder": Stepper(gym.make(SAWTOOTH, scenario="fuselage-sawtooth"), n(3000)),
         "cylinder_flat": Stepper(gym.make(SAWTOOTH, scenario="fuselage-sawtooth", surface="flat",

@@ -1,4 +1,4 @@
-"""Print the measured value of each physical check of the foundation issue beside its target.
+"""Print the measured value of each physical check (docs/SPEC.md §2-3) beside its target.
 
     python benchmarks/physics_checks.py
 """

@@ -1,4 +1,4 @@
-"""Regenerate the README's pictures in docs/img/:  python docs/make_images.py
+"""Regenerate the pictures in docs/img/ (README, DESIGN.md):  python docs/make_images.py
 
 * frame_sawtooth_ceiling.png, frame_pulse_floor.png: rendered frames (``render_mode="rgb_array"``)
   mid-episode, on the second scan line, with the PID policy (``baselines.PIDPolicy``), seed 0;

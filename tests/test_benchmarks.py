@@ -1,4 +1,4 @@
-"""`benchmarks/bench_env.py --json` writes the keys the benchmarks issue and API.md name, and
+"""`benchmarks/bench_env.py --json` writes the keys BENCHMARKS.md names, and
 its ratios agree with its own figures (no speed is judged here: BENCHMARKS.md)."""
 
 import json
@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-#: the keys named by the benchmarks issue; ``ppo_fps`` is left out by --quick (no PPO)
+#: the keys BENCHMARKS.md names; ``ppo_fps`` is left out by --quick (no PPO)
 KEYS = ("cartpole_steps_per_s", "steps_per_s", "ratio_vs_cartpole", "steps_per_s_chain",
         "steps_per_s_pulse", "step_cost_ratio_long_path", "reset_ms", "reset_ms_long_path",
         "async2_speedup")

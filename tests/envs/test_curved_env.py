@@ -21,7 +21,7 @@ from vortex_env.scenarios import ScenarioConfig
 
 CURVED = ("fuselage-sawtooth", "fuselage-pulse", "pipe-sawtooth")
 COS_ALPHA = 20  # observation entry: cos(alpha) from the IMU
-#: the ideal robot, where the env has fidelity levels (the fidelity issue's ScenarioConfig field):
+#: the ideal robot (ScenarioConfig's fidelity field, docs/API.md):
 #: the tests below that use it check the curved-surface model itself, by hand values of the
 #: ideal robot (no spin-up hold at the start, no servo mismatch)
 IDEAL = {"fidelity": "ideal"} if "fidelity" in ScenarioConfig.__dataclass_fields__ else {}

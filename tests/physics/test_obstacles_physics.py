@@ -31,7 +31,7 @@ def test_a_convex_polygon_stays_one_piece():
 
 
 def test_a_circle_obstacle_stops_the_robot_at_its_front_face():
-    """API.md: obstacles are "solid in the physics". Driving at full speed into a circle of
+    """docs/API.md: obstacles are "solid in the physics". Driving at full speed into a circle of
     radius 0.05 m at (0.4, 0), the robot's box (length L = 0.25 m, SPEC §1) stops when its front
     face x + L/2 touches the circle's nearest point x = 0.4 - 0.05: centre x = 0.35 - 0.125
     = 0.225 m. Free, the same 5 s at 0.18 m/s would take it ~0.9 m."""
