@@ -12,7 +12,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("vortex_env", "baselines", "train")
-#: the wheel's size bound [bytes] (3.3 MB measured on 2026-12-21, most of it the models)
+#: the wheel's size bound [bytes] (the wheel is 3.3 MB, most of it the models)
 MAX_WHEEL_BYTES = 5_000_000
 _NOT_SOURCE = shutil.ignore_patterns(".venv", ".git", "runs", "build", "dist", "*.egg-info",
                                      "__pycache__", ".pytest_cache", ".hypothesis", ".ruff_cache")

@@ -36,8 +36,8 @@ def test_wall_holds_at_1p2_critical(yaw):
 @pytest.mark.parametrize("inclination", [45.0, 60.0, 90.0, 120.0, 135.0])
 def test_the_hold_threshold_from_rest_is_the_critical_force(inclination):
     # Eq. 1: from rest the robot holds just above F_c and slides just below it, on any incline
-    # and heading (the first step after a reset converges the resting friction; at the
-    # default 10 solver iterations it used to break into sliding at up to 1.4 F_c)
+    # and heading (the first step after a reset converges the resting friction: with pymunk's
+    # default 10 solver iterations that step breaks into sliding at up to 1.4 F_c)
     fc = critical_force(R.mass, R.mu_static, math.radians(inclination))
     for yaw in (0.0, 1.0):
         for k, holds in ((1.02, True), (0.97, False)):
