@@ -23,18 +23,48 @@ def _at_segment(task, name):
     task.idx = int(np.flatnonzero(np.asarray(task.view.seg) == j)[0])
 
 
-def test_coverage_is_credited_on_the_scan_line_and_its_straight_continuation(task):
+def test_each_scan_line_has_one_cell_per_coverage_cell_length(task):
     cell = TaskConfig().coverage_cell
     assert task._total_cells == 2 * int(np.ceil(0.6 / cell))  # two 0.6 m lines
-    one = 1.0 / task._total_cells
+
+
+def test_coverage_is_credited_within_half_a_swath_of_the_scan_line(task):
     _at_segment(task, "A1")  # scan A1 (0, 0.025) -> B1 (0.6, 0.025)
+    one = 1.0 / task._total_cells
     assert task.update_coverage((0.30, 0.03)) == pytest.approx(one)  # 5 mm off: inside zeta/2
-    assert task.update_coverage((0.30, 0.03)) == 0.0  # that cell is taken
+
+
+def test_coverage_is_not_credited_outside_the_swath(task):
+    _at_segment(task, "A1")
     assert task.update_coverage((0.20, 0.051)) == 0.0  # 26 mm off: outside the swath
+
+
+def test_a_covered_cell_is_not_credited_again(task):
+    _at_segment(task, "A1")
+    task.update_coverage((0.30, 0.03))
+    assert task.update_coverage((0.30, 0.03)) == 0.0  # that cell is taken
+
+
+def test_coverage_is_credited_on_the_scan_lines_straight_continuation(task):
     _at_segment(task, "B1'")  # run-out, on the line's extension: a robot lagging p_ref
+    one = 1.0 / task._total_cells
     assert task.update_coverage((0.55, 0.025)) == pytest.approx(one)
+
+
+def test_coverage_is_not_credited_on_the_return(task):
     _at_segment(task, "B1''")  # the return to A2'' crosses back within zeta/2 of line 1
     assert task.update_coverage((0.45, 0.025)) == 0.0  # the sensor records on scan lines only
+
+
+def test_n_covered_counts_the_credited_cells(task):
+    _at_segment(task, "A1")
+    task.update_coverage((0.30, 0.03))  # credited
+    task.update_coverage((0.30, 0.03))  # taken
+    task.update_coverage((0.20, 0.051))  # outside the swath
+    _at_segment(task, "B1'")
+    task.update_coverage((0.55, 0.025))  # credited
+    _at_segment(task, "B1''")
+    task.update_coverage((0.45, 0.025))  # the return
     assert task.n_covered == 2
 
 
