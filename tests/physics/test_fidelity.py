@@ -34,13 +34,21 @@ QUIET = SensorConfig(position_sigma=0.0, yaw_sigma=0.0, gyro_sigma=0.0, imu_sigm
 
 
 # --------------------------------------------------------------------------- sensors
+def _latency_readings() -> list[float]:
+    """The x readings of the poses x_k = k mm, k = 0..5, with 30 ms of latency at T_s = 20 ms."""
+    s = Sensors(replace(QUIET, mocap_latency=0.03), RobotConfig(), np.random.default_rng(0),
+                control_dt=0.02)
+    return [s.read(0.001 * k, 0.0, 0.0, 0.0, math.pi, 30.0, G).x for k in range(6)]
+
+
+def test_mocap_latency_reads_the_first_pose_until_the_delay_line_fills():
+    assert _latency_readings()[0] == 0.0
+
+
 def test_mocap_latency_is_a_delay_of_one_and_a_half_periods():
     """30 ms at T_s = 20 ms: the reading is the mean of the poses 1 and 2 periods ago; the
     position x_k = k mm then reads (k - 1.5) mm (once the buffer holds 3 poses)."""
-    s = Sensors(replace(QUIET, mocap_latency=0.03), RobotConfig(), np.random.default_rng(0),
-                control_dt=0.02)
-    got = [s.read(0.001 * k, 0.0, 0.0, 0.0, math.pi, 30.0, G).x for k in range(6)]
-    assert got[0] == 0.0  # the first pose, until the delay line has filled
+    got = _latency_readings()
     for k in range(2, 6):
         assert got[k] == pytest.approx(0.001 * (k - 1.5), abs=1e-15)
 
@@ -133,15 +141,28 @@ def _world(physics: PhysicsConfig, alpha: float = 0.0, rng=None) -> World:
     return w
 
 
-def test_servo_quantum_and_dead_band():
-    """Quantum 0.72 mm/s: 0.123 of 0.18 m/s = 22.14 mm/s is 30.75 units, sent as 31 units =
-    22.32 mm/s. Dead band 2 mm/s: 0.01 of 0.18 = 1.8 mm/s = 2.5 units, rounded to 2 units =
-    1.44 mm/s, inside the band: 0."""
+def _servo_targets() -> list[float]:
+    """The servo targets FL FR RL RR for the command (0.123, 0.01) with a 0.72 mm/s quantum
+    and a 2 mm/s dead band (no gain mismatch, no torque limit)."""
     servo = ServoConfig(speed_quantum=0.00072, dead_band=0.002, gain_mismatch=0.0,
                         stall_torque=math.inf)
     w = _world(PhysicsConfig(servo=servo))
     w.robot.command(0.123, 0.01)
-    assert w.robot.targets == pytest.approx([0.02232, 0.0, 0.02232, 0.0], abs=1e-12)
+    return w.robot.targets
+
+
+def test_servo_sends_the_speed_rounded_to_its_quantum():
+    """Quantum 0.72 mm/s: 0.123 of 0.18 m/s = 22.14 mm/s is 30.75 units, sent as 31 units =
+    22.32 mm/s."""
+    t = _servo_targets()
+    assert [t[0], t[2]] == pytest.approx([0.02232, 0.02232], abs=1e-12)
+
+
+def test_servo_sends_zero_for_a_rounded_speed_inside_its_dead_band():
+    """Dead band 2 mm/s: 0.01 of 0.18 = 1.8 mm/s = 2.5 units, rounded to 2 units = 1.44 mm/s,
+    inside the band: 0."""
+    t = _servo_targets()
+    assert [t[1], t[3]] == pytest.approx([0.0, 0.0], abs=1e-12)
 
 
 def test_wheel_gains_multiply_each_wheels_target():
@@ -295,29 +316,45 @@ def test_sliding_margin_hand_values():
         0.5 * 1.66 * mg / 0.6 - mg, abs=1e-9)
 
 
-def test_a_slope_where_turns_slide_warns_and_a_wall_does_not():
-    import warnings
-
+def test_a_slope_where_turns_slide_warns():
     import gymnasium as gym
 
     with pytest.warns(UserWarning, match="inclination_deg=30 with k_comp=0.66"):
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=30.0).close()
+
+
+def test_a_slope_with_a_thin_sliding_margin_warns():
+    import gymnasium as gym
+
     # 45 deg: a margin of 0.82 N, under two standard deviations of the 3 % friction field,
     # 2 * 0.03 * mu_k N = 0.06 * 0.5 * (16.93 + 15.33) = 0.97 N: a thin-margin warning
     with pytest.warns(UserWarning, match=r"holds only 0.82 N .* \(0.97 N"):
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=45.0).close()
+
+
+def test_a_pipe_whose_lowest_line_has_a_thin_margin_warns():
+    import gymnasium as gym
+
     # a pipe's lowest line (42.6 deg) at K = 0.66, though its area's centre (45 deg) is fine
     with pytest.warns(UserWarning,
                       match=r"local inclination 42.6\d deg on the path .* only 0.36 N"):
         gym.make("vortex_env:VortexSawtooth-v0", scenario="pipe-sawtooth", k_comp=0.66).close()
+
+
+@pytest.mark.parametrize("kw", [{"inclination_deg": 90.0},
+                                {"scenario": "pipe-sawtooth"}])  # K = 1
+def test_a_wall_or_a_pipe_at_the_default_compensation_does_not_warn(kw):
+    import warnings
+
+    import gymnasium as gym
+
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=90.0).close()
-        gym.make("vortex_env:VortexSawtooth-v0", scenario="pipe-sawtooth").close()  # K = 1
+        gym.make("vortex_env:VortexSawtooth-v0", **kw).close()
 
 
 # --------------------------------------------------------------------------- fidelity switch
-def test_ideal_switches_every_non_ideality_off_and_keeps_the_rest():
+def test_ideal_switches_every_non_ideality_off():
     cal = PhysicsConfig()
     ideal = cal.ideal()
     assert ideal.sensors.mocap_latency == 0.0 and not ideal.sensors.vibrates
@@ -325,27 +362,43 @@ def test_ideal_switches_every_non_ideality_off_and_keeps_the_rest():
     assert (ideal.edf.ripple, ideal.edf.spinup_hold) == (0.0, 0.0)
     assert ideal.servo == ServoConfig.off() and ideal.contact == ContactConfig.off()
     assert not ideal.robot.inertial_load_transfer
-    # the first model's values of what the calibration changed
-    assert (ideal.sensors.position_sigma, ideal.sensors.yaw_sigma) == (0.0005, 0.002)
-    assert ideal.edf.tau == 0.1 and ideal.adhesion_control.feedforward
-    # the rest kept: the fan's curve, the masses, friction, the load cells' white noise
-    assert (ideal.edf.f_max, ideal.robot.mass, ideal.robot.mu_static) == (70.0, 2.21, 0.6)
-    assert ideal.sensors.load_cell_sigma == cal.sensors.load_cell_sigma
     assert cal.edf.spinup_hold > 0 and cal.sensors.mocap_latency > 0
 
 
-def test_fidelity_keyword_reaches_the_env_and_is_validated():
+def test_ideal_restores_the_first_models_values_of_what_the_calibration_changed():
+    ideal = PhysicsConfig().ideal()
+    assert (ideal.sensors.position_sigma, ideal.sensors.yaw_sigma) == (0.0005, 0.002)
+    assert ideal.edf.tau == 0.1 and ideal.adhesion_control.feedforward
+
+
+def test_ideal_keeps_the_rest_of_the_calibrated_model():
+    cal = PhysicsConfig()
+    ideal = cal.ideal()
+    # the fan's curve, the masses, friction, the load cells' white noise
+    assert (ideal.edf.f_max, ideal.robot.mass, ideal.robot.mu_static) == (70.0, 2.21, 0.6)
+    assert ideal.sensors.load_cell_sigma == cal.sensors.load_cell_sigma
+
+
+def test_fidelity_ideal_reaches_the_env():
     import gymnasium as gym
 
     env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal")
     env.reset(seed=0)
     assert not env.unwrapped.world.held and env.unwrapped.physics_cfg.sensors.mocap_latency == 0
     env.close()
+
+
+def test_the_calibrated_env_starts_with_the_spin_up_hold():
+    import gymnasium as gym
+
     env = gym.make("vortex_env:VortexSawtooth-v0")
     env.reset(seed=0)
-    assert env.unwrapped.world.held  # the calibrated world starts with the spin-up
+    assert env.unwrapped.world.held
     env.close()
+
+
+def test_an_unknown_fidelity_is_an_error_naming_it():
+    import gymnasium as gym
+
     with pytest.raises(ValueError, match="fidelity='real'"):
         gym.make("vortex_env:VortexSawtooth-v0", fidelity="real")
-
-
