@@ -26,22 +26,40 @@ def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def test_start_index_puts_p_ref_and_the_robot_on_that_point_facing_along_the_scan():
+def _start_on_the_first_scan_line():
+    """``(env, k, obs, info)`` after a reset at trajectory point ``k``, 40 points into the
+    first scan line (A1 -> B1: +x), with no jitter."""
     env = _sawtooth()
-    u = env.unwrapped
     env.reset(seed=0)
-    traj = u.trajectory
-    k = int(np.flatnonzero(traj.scan)[40])  # a point on the first scan line (A1 -> B1: +x)
+    k = int(np.flatnonzero(env.unwrapped.trajectory.scan)[40])
     obs, info = env.reset(seed=0, options={"start_index": k, **EXACT})
+    return env, k, obs, info
+
+
+def test_start_index_puts_p_ref_on_that_point():
+    env, k, _, info = _start_on_the_first_scan_line()
+    u = env.unwrapped
     assert u.task.idx == k and info["start_index"] == k
-    np.testing.assert_array_equal(info["reference"], traj.points[k])
-    np.testing.assert_allclose(info["position"], traj.points[k], atol=1e-9)
-    assert info["yaw"] == pytest.approx(0.0, abs=1e-9)  # the scan lines run along +x
+    np.testing.assert_array_equal(info["reference"], u.trajectory.points[k])
+
+
+def test_start_index_puts_the_robot_on_that_point():
+    env, k, _, info = _start_on_the_first_scan_line()
+    np.testing.assert_allclose(info["position"], env.unwrapped.trajectory.points[k], atol=1e-9)
     assert info["tracking_error"] == pytest.approx(0.0, abs=1e-9)
-    # the observation's progress entry reads the new index too: not the start's 0
+
+
+def test_a_start_on_a_scan_line_faces_along_it():
+    _, _, _, info = _start_on_the_first_scan_line()
+    assert info["yaw"] == pytest.approx(0.0, abs=1e-9)  # the scan lines run along +x
+
+
+def test_the_observations_progress_entry_reads_the_start_index():
     from vortex_env.envs import observation as O
 
-    assert obs[O.PROGRESS] == pytest.approx(k / (len(traj) - 1), abs=1e-6)
+    env, k, obs, _ = _start_on_the_first_scan_line()
+    # not the start's 0
+    assert obs[O.PROGRESS] == pytest.approx(k / (len(env.unwrapped.trajectory) - 1), abs=1e-6)
 
 
 def test_a_start_on_the_sawtooth_return_faces_against_it_to_drive_backwards():
@@ -84,24 +102,29 @@ def test_drawn_starts_respect_the_jitter_ranges():
         assert abs(_wrap(info["yaw"] - facing(u.task, k))) <= 0.1 + 1e-12
 
 
-def test_same_seed_same_start_and_episode():
-    def run(seed, opt):
-        env = _sawtooth()
-        _, info = env.reset(seed=seed, options=opt)
-        k = info["start_index"]
-        trail = [info["position"].copy()]
-        for _ in range(30):
-            _, _, _, _, info = env.step(np.array([0.3, 0.25], dtype=np.float32))
-            trail.append(info["position"].copy())
-        return k, np.array(trail)
+def _run(seed, opt):
+    """The start index and the 31 positions of a reset with ``opt`` and 30 fixed steps."""
+    env = _sawtooth()
+    _, info = env.reset(seed=seed, options=opt)
+    k = info["start_index"]
+    trail = [info["position"].copy()]
+    for _ in range(30):
+        _, _, _, _, info = env.step(np.array([0.3, 0.25], dtype=np.float32))
+        trail.append(info["position"].copy())
+    return k, np.array(trail)
 
-    for opt in ({"start": "random"}, {"start": "corner"}, {"start": "segment"}):
-        k1, t1 = run(4, opt)
-        k2, t2 = run(4, opt)
-        assert k1 == k2
-        np.testing.assert_array_equal(t1, t2)
-    starts = {run(s, {"start": "random"})[0] for s in range(5)}
-    assert len(starts) > 1  # the seed does draw the point
+
+@pytest.mark.parametrize("start", ["random", "corner", "segment"])
+def test_same_seed_same_start_and_episode(start):
+    k1, t1 = _run(4, {"start": start})
+    k2, t2 = _run(4, {"start": start})
+    assert k1 == k2
+    np.testing.assert_array_equal(t1, t2)
+
+
+def test_the_seed_draws_the_random_start_point():
+    starts = {_run(s, {"start": "random"})[0] for s in range(5)}
+    assert len(starts) > 1
 
 
 def test_start_options_apply_to_one_reset_only():
@@ -113,18 +136,29 @@ def test_start_options_apply_to_one_reset_only():
     np.testing.assert_allclose(info["position"], env.unwrapped.trajectory.points[0])
 
 
-def test_coverage_before_the_start_counts_and_the_pid_completes_to_full_coverage():
-    """A start at the last scan line's first point: the lines before it are covered (the paper
-    sawtooth has 2 equal lines: half the cells), and the PID from there completes at 1.0."""
+def _start_on_the_last_scan_line():
+    """``(env, obs, info)`` after a reset at the last scan line's first point of the paper
+    sawtooth shortened to 0.2 m lines."""
     env = _sawtooth(scenario="paper-sawtooth-ceiling", area_length=0.2)
     u = env.unwrapped
     env.reset(seed=0)
-    n_lines = round(u.scenario.area_width / u.scenario.zeta)
-    assert n_lines == 2
     j = [i for i, kind in enumerate(u.path.kinds) if kind == "scan"][-1]
     k = int(np.flatnonzero(np.asarray(u.trajectory.segment_index) == j)[0])
     obs, info = env.reset(seed=0, options={"start_index": k})
+    return env, obs, info
+
+
+def test_coverage_of_the_lines_before_the_start_counts():
+    """The paper sawtooth has 2 equal lines: a start on the last covers half the cells."""
+    env, _, info = _start_on_the_last_scan_line()
+    u = env.unwrapped
+    n_lines = round(u.scenario.area_width / u.scenario.zeta)
+    assert n_lines == 2
     assert info["coverage"] == pytest.approx(0.5, abs=1e-9)
+
+
+def test_the_pid_from_the_last_line_completes_to_full_coverage():
+    env, obs, _ = _start_on_the_last_scan_line()
     pid = PIDPolicy(env)
     pid.reset()
     while True:
@@ -173,14 +207,20 @@ def test_bad_start_options_are_errors_naming_the_key(options, match):
         env.reset(seed=0, options=options)
 
 
-def test_a_start_index_past_the_end_names_the_range_and_changes_nothing():
+def test_a_start_index_past_the_end_is_an_error_naming_the_range():
+    env = _sawtooth()
+    env.reset(seed=0)
+    n = len(env.unwrapped.trajectory)
+    with pytest.raises(ValueError, match=rf"start_index={n - 1} is out of range; allowed "
+                                         rf"\[0, {n - 2}\]"):
+        env.reset(seed=0, options={"start_index": n - 1})
+
+
+def test_a_start_index_past_the_new_scenarios_end_leaves_the_scenario_unswitched():
     env = _sawtooth()
     u = env.unwrapped
     env.reset(seed=0)
     n = len(u.trajectory)
-    with pytest.raises(ValueError, match=rf"start_index={n - 1} is out of range; allowed "
-                                         rf"\[0, {n - 2}\]"):
-        env.reset(seed=0, options={"start_index": n - 1})
     # checked against the new scenario's trajectory, before anything is switched
     before = u.scenario
     with pytest.raises(ValueError, match="start_index=.* is out of range"):
