@@ -23,13 +23,17 @@ def _make(env_id: str = "vortex_env:VortexSawtooth-v0", **kwargs):
     return env
 
 
-def test_rgb_array_frame_is_uint8_600x600x3_and_follows_the_robot():
+def test_rgb_array_frame_is_a_writeable_contiguous_uint8_600x600x3_array():
+    frame = _make().render()
+    assert isinstance(frame, np.ndarray)
+    assert frame.shape == (R.SIZE, R.SIZE, 3) == (600, 600, 3)
+    assert frame.dtype == np.uint8
+    assert frame.flags.writeable and frame.flags.c_contiguous
+
+
+def test_the_frame_follows_the_robot():
     env = _make()
     first = env.render()
-    assert isinstance(first, np.ndarray)
-    assert first.shape == (R.SIZE, R.SIZE, 3) == (600, 600, 3)
-    assert first.dtype == np.uint8
-    assert first.flags.writeable and first.flags.c_contiguous
     obs, info = env.reset(seed=0)
     start = np.array(info["position"])
     policy = PIDPolicy(env)
@@ -65,7 +69,7 @@ def test_reset_to_another_scenario_redraws_the_background():
     assert np.array_equal(switched, fresh)
 
 
-def test_lifted_wheel_and_tether_kinds_are_drawn():
+def test_a_lifted_wheel_is_drawn():
     env = _make()
     env.step(np.zeros(2, dtype=np.float32))
     normal = env.render()
@@ -74,6 +78,9 @@ def test_lifted_wheel_and_tether_kinds_are_drawn():
     assert robot.lifted[0]
     lifted = env.render()
     assert np.any(lifted != normal)
+
+
+def test_each_tether_kind_is_drawn_differently():
     frames = {kind: _make(tether=kind).render() for kind in ("none", "lumped", "chain")}
     assert not np.array_equal(frames["none"], frames["lumped"])
     assert not np.array_equal(frames["lumped"], frames["chain"])
@@ -114,13 +121,20 @@ def test_human_mode_runs_headless(monkeypatch):
     assert not pygame.display.get_init()
 
 
-def test_header_shows_integer_overrides_and_the_last_frame_says_how_it_ended():
+def test_header_shows_integer_overrides_as_integers():
     from vortex_env.envs.render.hud import scenario_name
 
     env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", area_yaw_deg=30,
                    render_mode="rgb_array")
     assert scenario_name(env.unwrapped) == ("paper-sawtooth-ceiling (area_yaw_deg=30, "
                                             "fidelity=ideal)")
+    env.close()
+
+
+def test_the_last_frame_says_how_the_episode_ended():
+    from vortex_env.envs.render.layout import INFO_TOP
+
+    env = gym.make("vortex_env:VortexSawtooth-v0", fidelity="ideal", render_mode="rgb_array")
     frames = []
     for limit in (None, 1):  # the same first step, going on / truncated there
         env.reset(seed=0)
@@ -131,9 +145,8 @@ def test_header_shows_integer_overrides_and_the_last_frame_says_how_it_ended():
     assert env.unwrapped._end_reason == "truncated"
     differ = np.any(frames[0] != frames[1], axis=2)
     rows = np.flatnonzero(differ.any(axis=1))
-    from vortex_env.envs.render.layout import INFO_TOP
-
     assert rows.size and rows.min() >= INFO_TOP  # only the text panel: "ENDED: truncated"
+    env.close()
 
 
 def _pulse_frames(render_every: int, steps: int = 1500) -> np.ndarray:
@@ -152,14 +165,25 @@ def _pulse_frames(render_every: int, steps: int = 1500) -> np.ndarray:
     return frame
 
 
-def test_one_frame_at_the_end_shows_the_whole_trail_and_full_charts():
+@pytest.fixture(scope="module")
+def pulse_end_frame() -> np.ndarray:
+    """The frame after 30 s of the PID on the floor pulse, rendered only at reset and there."""
+    return _pulse_frames(0)
+
+
+def test_one_frame_at_the_end_is_the_frame_of_rendering_on_the_way(pulse_end_frame):
     # the env records the trail and the chart samples every step, not only when drawn: one
     # render() after 30 s is the same frame, pixel for pixel, as rendering every step
-    once, every, some = _pulse_frames(0), _pulse_frames(1), _pulse_frames(37)
-    assert np.array_equal(once, every)
-    assert np.array_equal(once, some)
-    trail = np.all(_view(once) == R.C["trail"][:3], axis=2).sum()
+    assert np.array_equal(pulse_end_frame, _pulse_frames(1))
+    assert np.array_equal(pulse_end_frame, _pulse_frames(37))
+
+
+def test_one_frame_at_the_end_shows_the_whole_trail(pulse_end_frame):
+    trail = np.all(_view(pulse_end_frame) == R.C["trail"][:3], axis=2).sum()
     assert trail > 200, trail  # the path so far (much of it under the drawn scan lines)
-    plot = once[R.CHART_TOP + 20:R.CHART_TOP + R.CHART_H - 6]
+
+
+def test_one_frame_at_the_end_shows_full_charts(pulse_end_frame):
+    plot = pulse_end_frame[R.CHART_TOP + 20:R.CHART_TOP + R.CHART_H - 6]
     blue = np.all(plot == R.C["scan"], axis=2).sum()
     assert blue > 400, blue  # the two measured series (2 px wide, across both charts)
