@@ -31,14 +31,28 @@ def test_gymnasium_and_sb3_checkers_pass_without_warnings(env_id):
 
 
 @pytest.mark.parametrize("env_id", IDS)
-def test_spaces_and_info_keys(env_id):
+def test_the_observation_space_is_float32_of_the_observation_size(env_id):
     env = gym.make(env_id)
     assert env.observation_space.shape == (SIZE,) and env.observation_space.dtype == np.float32
-    assert env.action_space.shape == (2,)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_the_action_space_has_two_wheel_commands_and_a_throttle_with_the_adhesion_agent(env_id):
+    assert gym.make(env_id).action_space.shape == (2,)
     assert gym.make(env_id, adhesion="agent").action_space.shape == (3,)
-    _, info = env.reset(seed=0)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_reset_info_has_every_documented_key(env_id):
+    _, info = gym.make(env_id).reset(seed=0)
     for key in INFO_KEYS:
         assert key in info, key
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_step_info_has_the_reward_terms(env_id):
+    env = gym.make(env_id)
+    env.reset(seed=0)
     _, _, _, _, info = env.step(env.action_space.sample())
     assert set(info["rewards"]) >= {"tracking", "heading", "coverage", "terminal"}
 
