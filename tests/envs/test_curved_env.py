@@ -27,11 +27,17 @@ COS_ALPHA = 20  # observation entry: cos(alpha) from the IMU
 IDEAL = {"fidelity": "ideal"} if "fidelity" in ScenarioConfig.__dataclass_fields__ else {}
 
 
-def test_the_presets_are_registered_and_flat_stays_the_default():
+def test_the_curved_presets_are_registered():
     assert set(CURVED) <= set(vortex_env.SCENARIOS)
+
+
+def test_flat_stays_the_default_surface():
     assert ScenarioConfig().surface == "flat"
     for name in ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse"):
         assert vortex_env.SCENARIOS[name].surface == "flat"
+
+
+def test_the_fuselage_is_outside_a_horizontal_cylinder_and_the_pipe_inside_one():
     fus = vortex_env.SCENARIOS["fuselage-pulse"]
     assert (fus.surface, fus.radius, fus.cylinder_axis, fus.cylinder_side) == \
         ("cylinder", 1.88, "horizontal", "outside")
@@ -65,10 +71,28 @@ def test_the_curved_presets_have_the_flat_spaces(name):
     assert env.observation_space.shape == (SIZE,) and env.action_space.shape == (2,)
 
 
+@pytest.fixture(scope="module")
+def seed_3_rollout():
+    """``rollout(name)``: the 300 random-action steps of seed 3 on preset ``name``, run once."""
+    cache = {}
+
+    def rollout(name):
+        if name not in cache:
+            cache[name] = _rollout(make_env(name), 3, 300)
+        return cache[name]
+
+    return rollout
+
+
 @pytest.mark.parametrize("name", CURVED)
-def test_same_seed_same_episode_and_another_seed_another(name):
-    a, b, c = (_rollout(make_env(name), s, 300) for s in (3, 3, 4))
+def test_same_seed_same_episode(name, seed_3_rollout):
+    a, b = seed_3_rollout(name), _rollout(make_env(name), 3, 300)
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_another_seed_another_episode(name, seed_3_rollout):
+    a, c = seed_3_rollout(name), _rollout(make_env(name), 4, 300)
     assert not all(np.array_equal(x, y) for x, y in zip(a, c))
 
 
@@ -80,29 +104,52 @@ def test_a_pickled_curved_env_continues_the_same(name):
     assert _rollout(env, 5, 100)[-1].tolist() == _rollout(clone, 5, 100)[-1].tolist()
 
 
-def test_the_imu_and_f_ref_read_the_local_tilt():
-    """fuselage-sawtooth: area 0.6 x 0.2 m at the origin, its centre y_c = 0.1 m at 110 deg
-    from the crown. The sawtooth starts on line 1 at y = 0.025 m, 0.075 m below the centre:
-    alpha = 110 deg + 0.075 / 1.88 rad = 110 + 2.2857 = 112.2857 deg; without noise the IMU's
-    cos(phi) cos(theta) = cos(alpha) = -sin(22.2857 deg) = -0.37923, and F_ref
-    = 1.66 (m g / mu_s sin(alpha) - m g cos(alpha)) = 1.66 (36.1335 * 0.92530 + 21.6801 *
-    0.37923) = 1.66 (33.4345 + 8.2217) = 69.149 N."""
+def _fuselage_sawtooth_start():
+    """``(env, obs, info)`` at the reset of the noiseless ideal fuselage-sawtooth: area 0.6 x
+    0.2 m at the origin, its centre y_c = 0.1 m at 110 deg from the crown. The sawtooth starts
+    on line 1 at y = 0.025 m, 0.075 m below the centre: alpha = 110 deg + 0.075 / 1.88 rad =
+    110 + 2.2857 = 112.2857 deg."""
     env = make_env("fuselage-sawtooth", noise=False, **IDEAL)
     obs, info = env.reset(seed=0)
+    return env, obs, info
+
+
+def test_the_surface_inclination_at_the_start_is_the_local_tilt():
+    env, _, info = _fuselage_sawtooth_start()
     alpha = math.radians(110) + 0.075 / 1.88
     assert math.degrees(alpha) == pytest.approx(112.2857, abs=1e-4)
     assert env.unwrapped.world.surface.inclination_at(*info["position"]) == \
         pytest.approx(alpha, abs=1e-12)
+
+
+def test_the_imu_reads_the_local_tilt():
+    # without noise the IMU's cos(phi) cos(theta) = cos(alpha) = -sin(22.2857 deg) = -0.37923
+    _, obs, _ = _fuselage_sawtooth_start()
     assert obs[COS_ALPHA] == pytest.approx(-0.37923, abs=1e-5)
+
+
+def test_f_ref_reads_the_local_tilt():
+    # F_ref = 1.66 (m g / mu_s sin(alpha) - m g cos(alpha)) = 1.66 (36.1335 * 0.92530 + 21.6801
+    # * 0.37923) = 1.66 (33.4345 + 8.2217) = 69.149 N
+    _, _, info = _fuselage_sawtooth_start()
+    alpha = math.radians(110) + 0.075 / 1.88
     f_ref = reference_force(critical_force(2.21, 0.6, alpha), 0.66)
     assert f_ref == pytest.approx(69.149, abs=1e-3)
     assert info["adhesion_ref"] == pytest.approx(f_ref, abs=1e-6)
+
+
+def test_the_fan_at_full_throttle_falls_short_of_that_f_ref():
     # the fan cannot give it: 70 N * 0.78992 (the skirt factor) = 55.2941 N at full throttle
+    _, _, info = _fuselage_sawtooth_start()
     assert info["throttle"] == 1.0 and info["adhesion_force"] == pytest.approx(55.2941, abs=1e-3)
-    # and the normal force is F_VA + m g cos(alpha) - the cable's pull off the surface, which the
+
+
+def test_the_normal_force_takes_the_weight_and_the_cable_at_their_inclinations():
+    # the normal force is F_VA + m g cos(alpha) - the cable's pull off the surface, which the
     # lumped tether takes at the area centre's inclination (110 deg): 0.3 m of 0.06 kg/m cable
     # hanging, 0.06 * 9.81 * cos(70 deg) * 0.3 = 0.06039 N: 55.2941 - 21.6801 * 0.37923
     # - 0.06039 = 47.0121 N
+    _, _, info = _fuselage_sawtooth_start()
     assert info["normal_force"] == pytest.approx(47.0121, abs=1e-3)
 
 
@@ -178,9 +225,9 @@ def test_the_turns_slide_warning_names_a_cylinders_least_favourable_inclination(
         make_env("pipe-sawtooth", area_angle_deg=145.0, k_comp=0.66)
 
 
-def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lifts_one():
+def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels():
     """The paper's Section III: along the axis (the sawtooth's lines, no turns) a rigid chassis
-    keeps four wheels down; turning in place through 45 deg it does not."""
+    keeps four wheels down."""
     env = make_env("fuselage-sawtooth", **IDEAL)
     policy = PIDPolicy(env)
     obs, _ = env.reset(seed=0)
@@ -190,6 +237,11 @@ def test_the_pid_on_the_fuselage_sawtooth_stays_on_four_wheels_and_the_pulse_lif
         lifted.append(info["wheels_lifted"])
         assert not (term or trunc)
     assert max(lifted) == 0
+
+
+def test_the_pid_on_the_fuselage_pulse_lifts_one_wheel_in_the_corner_turns():
+    """The paper's Section III: turning in place through 45 deg a rigid chassis does not keep
+    four wheels down."""
     env = make_env("fuselage-pulse", **IDEAL)
     policy = PIDPolicy(env)
     obs, _ = env.reset(seed=0)
