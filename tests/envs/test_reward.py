@@ -70,9 +70,13 @@ def test_energy_term_is_minus_the_throttle_to_the_power_2_25(first_step):
     assert info["rewards"]["energy"] == pytest.approx(-info["throttle"] ** 2.25)
 
 
-def test_effort_and_smoothness_terms_of_the_first_step(first_step):
+def test_effort_term_of_the_first_step(first_step):
     t = first_step[1]["rewards"]
     assert t["effort"] == pytest.approx(-0.04)  # -(0.2^2 + 0.2^2) / 2
+
+
+def test_smoothness_term_of_the_first_step(first_step):
+    t = first_step[1]["rewards"]
     assert t["smoothness"] == pytest.approx(-0.04)  # previous action 0 after the reset
 
 
