@@ -134,26 +134,39 @@ def test_sensor_reading_is_the_composition_of_the_documented_functions():
                 assert (r.x, r.y, r.yaw_rate) == (0.1 + n[0], -0.2 + n[1], 0.05 + n[3])
 
 
-def test_load_cells_and_g2_against_hand_numbers():
-    """SPEC §2: F_S = F_VA + m' g cos(phi) cos(theta); G2 subtracts the same term. The IMU angles
-    enter only through cos(phi) cos(theta) = cos(alpha) (SPEC §1), so the EDF's own weight adds
-    m' g cos(alpha) to the reading whatever the yaw."""
-    m_edf = 0.40  # m' (SPEC §1 table)
-    assert RobotConfig().edf_mass == m_edf
+M_EDF = 0.40  # m' (SPEC §1 table): the hand numbers below use it
+
+
+def test_the_edf_mass_is_the_spec_value():
+    assert RobotConfig().edf_mass == M_EDF
+
+
+def test_the_load_cells_read_f_va_plus_the_edfs_weight_along_the_normal():
+    """SPEC §2: F_S = F_VA + m' g cos(phi) cos(theta). The IMU angles enter only through
+    cos(phi) cos(theta) = cos(alpha) (SPEC §1), so the EDF's own weight adds m' g cos(alpha) to
+    the reading whatever the yaw."""
     # ceiling, yaw 0.3: cos(alpha) = -1, the EDF hangs off the load cells:
     # 10 - 0.4 * 9.81 = 10 - 3.924 = 6.076 N
     ceiling = imu_angles(math.pi, 0.3)
-    assert load_cell_reading(10.0, m_edf, *ceiling) == pytest.approx(6.076, abs=1e-9)
+    assert load_cell_reading(10.0, M_EDF, *ceiling) == pytest.approx(6.076, abs=1e-9)
     # vertical wall: cos(alpha) = 0, the reading is F_VA itself
-    assert load_cell_reading(10.0, m_edf, *imu_angles(math.pi / 2, 0.3)) == pytest.approx(
+    assert load_cell_reading(10.0, M_EDF, *imu_angles(math.pi / 2, 0.3)) == pytest.approx(
         10.0, abs=1e-9)
     # 60 deg, yaw -1: cos(alpha) = 0.5: 10 + 0.4 * 9.81 * 0.5 = 11.962 N
-    assert load_cell_reading(10.0, m_edf, *imu_angles(math.radians(60), -1.0)) == pytest.approx(
+    assert load_cell_reading(10.0, M_EDF, *imu_angles(math.radians(60), -1.0)) == pytest.approx(
         11.962, abs=1e-9)
+
+
+def test_g2_subtracts_the_edfs_weight_along_the_normal():
     # G2 on the ceiling reading gives F_VA back: 6.076 + 3.924 = 10 N
-    assert g2_calibration(6.076, m_edf, *ceiling) == pytest.approx(10.0, abs=1e-9)
-    # noise passes straight through the reading: +0.5 N of noise -> 6.576 N
-    assert load_cell_reading(10.0, m_edf, *ceiling, noise=0.5) == pytest.approx(6.576, abs=1e-9)
+    assert g2_calibration(6.076, M_EDF, *imu_angles(math.pi, 0.3)) == pytest.approx(10.0,
+                                                                                   abs=1e-9)
+
+
+def test_load_cell_noise_passes_straight_through_the_reading():
+    # +0.5 N of noise on the ceiling's 6.076 N -> 6.576 N
+    assert load_cell_reading(10.0, M_EDF, *imu_angles(math.pi, 0.3), noise=0.5) == pytest.approx(
+        6.576, abs=1e-9)
 
 
 def test_sensor_noise_sizes_are_the_spec_values():
