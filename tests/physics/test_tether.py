@@ -48,22 +48,39 @@ def settled_pull(w, tether, throttle, settle=1.0, average=1.0):
 
 
 # ---------------------------------------------------------------------- factory and interface
-def test_make_tether_kinds_and_bad_kind():
+def test_make_tether_makes_each_kind():
     assert isinstance(make_tether("none", TC, anchor=(0, 0), length=1.0), NoTether)
     assert isinstance(make_tether("lumped", TC, anchor=(0, 0), length=1.0), LumpedTether)
     chain = make_tether("chain", TC, anchor=(0, 0), length=1.0)
     assert isinstance(chain, ChainTether) and chain.applies_force is False
+
+
+def test_make_tether_names_the_kinds_for_a_bad_kind():
     with pytest.raises(ValueError, match="tether.*none.*lumped.*chain"):
         make_tether("rope", TC, anchor=(0, 0), length=1.0)
+
+
+def test_make_tether_refuses_a_zero_length():
     with pytest.raises(ValueError, match="length"):
         make_tether("lumped", TC, anchor=(0, 0), length=0.0)
 
 
-def test_point_is_the_rear_attachment_and_twist_counts_net_yaw():
+def _lumped_on_the_floor():
+    """``(world, tether)``: a 3 m lumped cable from the origin to a floor robot at (0.5, 0.2),
+    yaw 0.3."""
     w, tether, _ = make_world("lumped", 0, anchor=(0.0, 0.0), length=3.0, position=(0.5, 0.2),
                               yaw=0.3)
+    return w, tether
+
+
+def test_point_is_the_rear_attachment():
+    _, tether = _lumped_on_the_floor()
     # rear point: centre + attach_x (cos yaw, sin yaw) = (0.5 - 0.1 cos 0.3, 0.2 - 0.1 sin 0.3)
     assert tether.point == pytest.approx((0.5 - 0.1 * math.cos(0.3), 0.2 - 0.1 * math.sin(0.3)))
+
+
+def test_twist_counts_net_yaw():
+    w, tether = _lumped_on_the_floor()
     for _ in range(int(2.0 / DT)):
         w.step(-1.0, 1.0, 0.0)  # spin in place, counter-clockwise
     assert tether.twist == pytest.approx(w.robot.yaw - 0.3, abs=1e-12)
