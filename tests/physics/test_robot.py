@@ -83,13 +83,21 @@ def test_ceiling_zero_throttle_detaches_at_the_hand_computed_time():
     assert w.detached and t == pytest.approx(math.ceil(t_hand / DT) * DT)
 
 
-def test_floor_straight_line_speed_and_heading():
+def _floor_straight_line():
+    """The robot after 1 s of both wheels at 0.06 m/s on the floor."""
     w, _ = make_world(0, 0.0)
     frac = 0.06 / R.max_wheel_speed
     for _ in range(int(1.0 / DT)):
         w.step(frac, frac, 0.0)
-    assert w.robot.forward_speed() == pytest.approx(0.06, rel=0.02)
-    assert abs(w.robot.yaw) < 1e-3
+    return w.robot
+
+
+def test_floor_straight_line_reaches_the_wheel_speed():
+    assert _floor_straight_line().forward_speed() == pytest.approx(0.06, rel=0.02)
+
+
+def test_floor_straight_line_keeps_its_heading():
+    assert abs(_floor_straight_line().yaw) < 1e-3
 
 
 def test_spin_in_place_skid_slip_ratio():
@@ -103,20 +111,32 @@ def test_spin_in_place_skid_slip_ratio():
     assert ratio == pytest.approx(expected, rel=0.05)
 
 
-def test_wheel_loads_sum_and_transfer_on_wall():
+def _wall_world(yaw):
+    """A wall world at 1.2 F_c after one step with zero command, the robot at ``yaw``."""
     fc = critical_force(R.mass, R.mu_static, math.pi / 2)
-    w, thr = make_world(90, 1.2 * fc, yaw=math.pi / 2)  # facing up-slope
+    w, thr = make_world(90, 1.2 * fc, yaw=yaw)
     w.step(0.0, 0.0, thr)
+    return w
+
+
+def test_wheel_loads_sum_to_the_normal_force_on_a_wall():
+    w = _wall_world(math.pi / 2)  # facing up-slope
+    assert sum(w.robot.wheel_loads) == pytest.approx(w.normal_force, rel=1e-9)
+
+
+def test_facing_up_a_wall_the_front_wheels_lose_load_to_the_rear():
+    w = _wall_world(math.pi / 2)
     loads = w.robot.wheel_loads
-    assert sum(loads) == pytest.approx(w.normal_force, rel=1e-9)
     # gravity -m g along body x at height h: front wheels lose m g h / (4 a) = 2.41 N each
     d = R.mass * G * R.com_height / (4 * R.wheel_a)
     assert loads[0] == pytest.approx(w.normal_force / 4 - d, rel=1e-3)
     assert loads[2] == pytest.approx(w.normal_force / 4 + d, rel=1e-3)
+
+
+def test_at_a_yaw_of_one_radian_on_a_wall_the_load_moves_back_and_to_the_right():
     # yaw 1 rad: gravity (0, -m g) in the body frame is (-m g sin 1, -m g cos 1); the front
     # loses m g sin(1) h / (4 a), the left side m g cos(1) h / (4 b) (left = body +y)
-    w, thr = make_world(90, 1.2 * fc, yaw=1.0)
-    w.step(0.0, 0.0, thr)
+    w = _wall_world(1.0)
     n4 = w.normal_force / 4
     dx = R.mass * G * math.sin(1.0) * R.com_height / (4 * R.wheel_a)
     dy = R.mass * G * math.cos(1.0) * R.com_height / (4 * R.wheel_b)
