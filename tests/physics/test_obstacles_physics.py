@@ -20,7 +20,11 @@ def test_a_concave_polygon_is_solid_where_it_is_and_nowhere_else(points):
     space.add(*shapes)  # as World does (a shape's geometry is cached when it joins a space)
     assert _solid(shapes, (0.1, 0.9)) and _solid(shapes, (0.9, 0.1))  # in the legs
     assert not _solid(shapes, (0.6, 0.6))  # in the notch: a single pymunk.Poly (its hull) fills it
-    # the pieces tile the L exactly: their areas sum to 0.2 + 0.8 * 0.2 = 0.36 m^2
+
+
+@pytest.mark.parametrize("points", [L_SHAPE, L_SHAPE[::-1]])  # either winding
+def test_the_convex_pieces_tile_a_concave_polygon_exactly(points):
+    # the L's area: 0.2 + 0.8 * 0.2 = 0.36 m^2
     area = sum(pymunk.Poly(None, piece).area for piece in convex_pieces(points))
     assert area == pytest.approx(0.36, abs=1e-12)
 
