@@ -62,23 +62,51 @@ def world_at(surface, y, throttle, yaw=0.0):
     return w
 
 
-@pytest.mark.parametrize("y, alpha_deg, hand", [
+#: crown, side and belly: arc position y, the inclination there and the normal force by hand
+CROWN_SIDE_BELLY = pytest.mark.parametrize("y, alpha_deg, hand", [
     (QUARTER, 0.0, 61.2457),  # crown: N = 0.78992 * 50.0879 + 21.6801 = 39.5656 + 21.6801
     (0.0, 90.0, 39.5656),  # side: N = F_VA
     (-QUARTER, 180.0, 17.8855),  # belly: N = 39.5656 - 21.6801
 ])
-def test_normal_force_at_crown_side_and_belly_is_the_flat_panels(y, alpha_deg, hand):
-    throttle = 0.8  # flat: F = 70 * 0.8^1.5 = 50.0879 N; on the fuselage 0.78992 of it
-    w = world_at(fuselage(), y, throttle)
-    assert w.edf.force == pytest.approx(ETA * 50.0879, abs=1e-3)
-    assert w.normal_force == pytest.approx(hand, abs=1e-3)
+THROTTLE = 0.8  # flat: F = 70 * 0.8^1.5 = 50.0879 N; on the fuselage 0.78992 of it
+
+
+def _flat_twin(w, alpha_deg):
+    """A flat panel at ``alpha_deg`` with the fan's force of ``w``, reset at the origin."""
     flat = World(CFG, Surface.from_degrees(alpha_deg))
     flat.reset((0.0, 0.0), 0.0, flat.edf.throttle_for(w.edf.force))
-    assert w.normal_force == pytest.approx(flat.normal_force, abs=1e-9)
-    # along the axis the four wheels share it as on the flat panel
-    assert w.robot.wheel_loads == pytest.approx(flat.robot.wheel_loads, abs=1e-9)
+    return flat
+
+
+@CROWN_SIDE_BELLY
+def test_the_fan_gives_the_skirt_factor_of_its_flat_force(y, alpha_deg, hand):
+    w = world_at(fuselage(), y, THROTTLE)
+    assert w.edf.force == pytest.approx(ETA * 50.0879, abs=1e-3)
+
+
+@CROWN_SIDE_BELLY
+def test_normal_force_at_crown_side_and_belly_by_hand(y, alpha_deg, hand):
+    assert world_at(fuselage(), y, THROTTLE).normal_force == pytest.approx(hand, abs=1e-3)
+
+
+@CROWN_SIDE_BELLY
+def test_normal_force_at_crown_side_and_belly_is_the_flat_panels(y, alpha_deg, hand):
+    w = world_at(fuselage(), y, THROTTLE)
+    assert w.normal_force == pytest.approx(_flat_twin(w, alpha_deg).normal_force, abs=1e-9)
+
+
+@CROWN_SIDE_BELLY
+def test_along_the_axis_the_wheels_share_the_normal_force_as_on_the_flat_panel(y, alpha_deg, hand):
+    w = world_at(fuselage(), y, THROTTLE)
+    assert w.robot.wheel_loads == pytest.approx(_flat_twin(w, alpha_deg).robot.wheel_loads,
+                                                abs=1e-9)
+
+
+@CROWN_SIDE_BELLY
+def test_held_with_zero_command_at_crown_side_and_belly_the_robot_stays(y, alpha_deg, hand):
+    w = world_at(fuselage(), y, THROTTLE)
     for _ in range(int(1.0 / DT)):  # held with zero command: crown and belly have no
-        w.step(0.0, 0.0, throttle)  # in-plane gravity, and on the side F_VA > F_c = 36.13 N
+        w.step(0.0, 0.0, THROTTLE)  # in-plane gravity, and on the side F_VA > F_c = 36.13 N
     assert math.hypot(w.robot.position[0], w.robot.position[1] - y) < 1e-3
 
 
