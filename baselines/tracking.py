@@ -114,6 +114,22 @@ class TrackingController:
             return c.floor_gains
         return c.wall_gains if a < c.schedule_cos else c.floor_gains
 
+    def _cross_track_integral(self, ct: float, seg: float, dist: float, pause: bool,
+                              g: LoopGains) -> float:
+        """The integral LOS's cross-track integral [m s] after this step: restarted on a new
+        segment, integrated only near the line and p_ref and not in pauses, bounded at a 45 deg
+        aim (``los_ki`` times it at most ``los_lookahead``). ``ct`` [m], ``seg`` the segment
+        heading in the body frame [rad], ``dist`` the distance to p_ref [m]."""
+        c = self.cfg
+        if self.ct_segment is None or abs(wrap(seg - self.ct_segment)) > NEW_SEGMENT_JUMP:
+            self.ct_integral = 0.0  # the last segment's integral says nothing about this line
+        self.ct_segment = seg
+        if (not pause and dist < c.los_integral_lags * g.lag_set
+                and abs(ct) < c.los_integral_band):
+            bound = g.los_lookahead / g.los_ki
+            self.ct_integral = max(-bound, min(bound, self.ct_integral + ct * self.dt))
+        return self.ct_integral
+
     def __call__(self, obs: np.ndarray) -> tuple[float, float, float | None]:
         """Left, right wheel commands in [-1, 1] and the throttle in [0, 1] (None: env's own)."""
         c = self.cfg
@@ -135,18 +151,10 @@ class TrackingController:
             # on it) instead of cutting straight across to p_ref; with los_ki, integral LOS
             ct = float(obs[O.CROSS_TRACK])
             seg = float(obs[O.SEGMENT_HEADING])
-            if self.ct_segment is None or abs(wrap(seg - self.ct_segment)) > NEW_SEGMENT_JUMP:
-                # a new segment: the integral of the last one says nothing about this line
-                self.ct_integral = 0.0
-            self.ct_segment = seg
-            if (g.los_ki > 0.0 and not pause and dist < c.los_integral_lags * g.lag_set
-                    and abs(ct) < c.los_integral_band):
-                # integral LOS: a steady crab or yaw disturbance leaves no steady cross-track
-                self.ct_integral += ct * self.dt
-                bound = g.los_lookahead / g.los_ki  # anti-windup: at most a 45 deg aim
-                self.ct_integral = max(-bound, min(bound, self.ct_integral))
-            e = wrap(float(obs[O.SEGMENT_HEADING])
-                     + math.atan2(-(ct + g.los_ki * self.ct_integral), g.los_lookahead))
+            aim = ct
+            if g.los_ki > 0.0:
+                aim += g.los_ki * self._cross_track_integral(ct, seg, dist, pause, g)
+            e = wrap(seg + math.atan2(-aim, g.los_lookahead))
         else:
             e = math.atan2(y, x)
         # Eq. 5: from the bearing (paper), or from the path segment's direction (addition)

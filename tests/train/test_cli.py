@@ -266,16 +266,22 @@ def test_tensorboard_missing_is_a_usage_error(tmp_path, tiny_hp, monkeypatch, ca
     assert not (tmp_path / "tb").exists()  # no half-made run folder
 
 
-@pytest.fixture(scope="module")
-def agent_run(tmp_path_factory, tiny_hp_text):
-    """A PPO model trained with ``--env adhesion=agent`` (3 actions) on wall-pulse: its file."""
-    out = tmp_path_factory.mktemp("agent")
+def _train_tiny(out, tiny_hp_text, scenario, *extra):
+    """Train PPO for 64 steps on ``scenario`` into ``out/run`` (``extra``: more CLI args)."""
     hp = out / "ppo.yaml"
     hp.write_text(tiny_hp_text["ppo"])
     main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", str(hp), "--out",
           str(out), "--name", "run", "--eval-freq", "0", "--no-progress", "--scenario",
-          "wall-pulse", "--env", "adhesion=agent"])
-    return out / "run" / "model.zip"
+          scenario, *extra])
+    return out / "run"
+
+
+@pytest.fixture(scope="module")
+def agent_run(tmp_path_factory, tiny_hp_text):
+    """A PPO model trained with ``--env adhesion=agent`` (3 actions) on wall-pulse: its file."""
+    run = _train_tiny(tmp_path_factory.mktemp("agent"), tiny_hp_text, "wall-pulse",
+                      "--env", "adhesion=agent")
+    return run / "model.zip"
 
 
 @pytest.mark.slow
@@ -304,13 +310,7 @@ def test_an_explicit_env_kwarg_overrides_the_trained_one(agent_run, tmp_path, ca
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory, tiny_hp_text):
     """A PPO model trained for 64 steps on the ceiling sawtooth: its run folder."""
-    out = tmp_path_factory.mktemp("tiny")
-    hp = out / "ppo.yaml"
-    hp.write_text(tiny_hp_text["ppo"])
-    main(["train", "--algo", "ppo", "--timesteps", "64", "--hyperparams", str(hp), "--out",
-          str(out), "--name", "run", "--eval-freq", "0", "--no-progress", "--scenario",
-          "paper-sawtooth-ceiling"])
-    return out / "run"
+    return _train_tiny(tmp_path_factory.mktemp("tiny"), tiny_hp_text, "paper-sawtooth-ceiling")
 
 
 @pytest.mark.slow
