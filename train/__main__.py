@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 from train.algorithms import DEFAULT_MIX
-from train.argtypes import DefaultsHelpFormatter, at_least
+from train.argtypes import DefaultsHelpFormatter, at_least, positive_float
 from train.argtypes import scenario as _scenario
 from train.policies import BUILTIN_POLICIES
 
@@ -89,7 +89,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command")
     from train.experiments.multi_expert import add_expert_for_argument
     from train.imitation import ImitateArgs
-    from train.training import TrainArgs
+    from train.training import MAX_MINUTES, TrainArgs
 
     T, M = TrainArgs(), ImitateArgs()  # the defaults live in the dataclasses, documented there
 
@@ -102,6 +102,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "crossq, recurrent_ppo: sb3-contrib's (docs/TRAINING.md)")
     t.add_argument("--timesteps", type=_positive("--timesteps"), default=T.timesteps,
                    help="environment steps to train for")
+    t.add_argument("--max-minutes", type=positive_float("--max-minutes", MAX_MINUTES), default=None,
+                   help="also stop after this wall-clock time [min] (a budget in time, e.g. "
+                        "for algorithms of different speeds)")
     t.add_argument("--scenario", "--scenarios", dest="scenarios", nargs="+", type=_scenario,
                    default=list(T.scenarios), help="training mix")
     t.add_argument("--n-envs", type=_positive("--n-envs"), default=None,
@@ -344,8 +347,9 @@ def main(argv: list[str] | None = None) -> int:
     elif a.command == "train":
         from train.training import TrainArgs, train
 
-        args = TrainArgs(algo=a.algo, timesteps=a.timesteps, scenarios=tuple(a.scenarios),
-                         n_envs=a.n_envs, seed=a.seed, hyperparams=a.hyperparams, out=a.out,
+        args = TrainArgs(algo=a.algo, timesteps=a.timesteps, max_minutes=a.max_minutes,
+                         scenarios=tuple(a.scenarios), n_envs=a.n_envs, seed=a.seed,
+                         hyperparams=a.hyperparams, out=a.out,
                          name=a.name, eval_freq=a.eval_freq, checkpoint_freq=a.checkpoint_freq,
                          tensorboard=a.tensorboard, progress_bar=not a.no_progress,
                          resume=a.resume, init_from=a.init_from, env_kwargs=dict(a.env))

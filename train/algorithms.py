@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from baselines import PIDPolicy
+from train.action_repeat import MAX_REPEAT, ActionRepeat
 from train.env_ids import ENV_IDS, env_id
 from train.extra_algos import (  # noqa: F401  (OFF_POLICY, model_class: train.training's)
     ALGO_KEYS,
@@ -46,17 +47,18 @@ HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
-                 "freeze_obs_normalization", "rsi_prob", "rsi_start", *MEMORY_KEYS)
+                 "freeze_obs_normalization", "rsi_prob", "rsi_start", "action_repeat",
+                 *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
 VEC_ENVS = ("dummy", "subproc")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
-            "clip_range", "ent_coef", "vf_coef", "max_grad_norm")
+            "clip_range", "ent_coef", "vf_coef", "max_grad_norm", "use_sde", "sde_sample_freq")
 SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "tau", "gamma",
             "train_freq", "gradient_steps")
 
 #: keys whose value is an integer >= 1, and keys whose value is a number
 INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
-            "gradient_steps", "critic_warmup_steps", "frame_stack")
+            "gradient_steps", "critic_warmup_steps", "frame_stack", "action_repeat")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
                "rsi_prob", "memory_ct_integral_s")
@@ -73,6 +75,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "learning_starts": (0, 1e9, False), "critic_warmup_steps": (1, 1e9, False),
     "rsi_prob": (0.0, 1.0, False), "memory_prev_actions": (0, 8, False),
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
+    "action_repeat": (1, MAX_REPEAT, False),
 }
 
 
@@ -110,12 +113,17 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
     if key == "area_scale" and value is not None and not (
             isinstance(value, list) and len(value) == 2 and all(number(v) for v in value)):
         raise ValueError(f"{where}: area_scale={value!r} must be a pair [lo, hi] of numbers")
-    if key in ("normalize_reward", "freeze_obs_normalization") and not isinstance(value, bool):
+    if key in ("normalize_reward", "freeze_obs_normalization", "use_sde") and not isinstance(
+            value, bool):
         raise ValueError(f"{where}: {key}={value!r} must be true or false")
     if key == "train_env" and not isinstance(value, dict):
         raise ValueError(f"{where}: train_env must be a mapping of gymnasium.make kwargs")
     if key in ("policy", "vec_env") and not isinstance(value, str):
         raise ValueError(f"{where}: {key}={value!r} must be a name")
+    if key == "sde_sample_freq" and not (isinstance(value, int) and not isinstance(value, bool)
+                                         and value >= -1):
+        raise ValueError(f"{where}: sde_sample_freq={value!r} must be an integer >= -1 (-1: "
+                         "a new noise matrix only at each rollout's start)")
     if key == "rsi_start" and value not in START_KINDS[1:]:
         raise ValueError(f"{where}: rsi_start={value!r}; allowed one of {list(START_KINDS[1:])}")
     check_extra_hyperparam(where, key, value)
@@ -199,6 +207,9 @@ def load_hyperparams(algo: str, section: str = "default", path: str | Path | Non
     if algo not in ("ppo", "residual") and "critic_warmup_steps" in hp:
         raise ValueError(f"{path}: critic_warmup_steps is for ppo and residual (on-policy "
                          f"actor-critic with an MLP), not {algo}")
+    if algo == "residual" and hp.get("action_repeat", 1) != 1:
+        raise ValueError(f"{path}: action_repeat is not for residual (its PID acts on every "
+                         "control step)")
     if algo == "residual" and MemorySpec.from_mapping(hp).active:
         raise ValueError(f"{path}: the memory keys ({', '.join(MEMORY_KEYS)}) are not for "
                          "residual (its PID acts on the env's own observation)")
@@ -219,6 +230,11 @@ def start_mix(hp: dict[str, Any]) -> tuple[float, str] | None:
     if not hp.get("rsi_prob"):
         return None
     return float(hp["rsi_prob"]), str(hp.get("rsi_start", "random"))
+
+
+def action_repeat(hp: dict[str, Any]) -> int:
+    """Control steps per decision (``train.action_repeat``; 1: off)."""
+    return int(hp.get("action_repeat", 1))
 
 
 def memory_spec(hp: dict[str, Any]) -> MemorySpec:
@@ -339,11 +355,11 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
                 residual_scale: float | None = None, env_kwargs: dict | None = None,
                 cycle: bool = False, area_scale: tuple[float, float] | None = None,
                 episode_seed: int | None = None, memory: MemorySpec | None = None,
-                start: tuple[float, str] | None = None):
+                start: tuple[float, str] | None = None, repeat: int = 1):
     """A picklable env factory for SB3's ``make_vec_env``. The env's id is the one the mix's
     presets share (``train.env_ids.env_id``; ``VortexSawtooth-v0`` for a mixed one).
     ``memory``: the observation's memory entries (``train.memory``); ``start``:
-    ``(rsi_prob, rsi_start)``."""
+    ``(rsi_prob, rsi_start)``; ``repeat``: control steps per decision (``train.action_repeat``)."""
     if residual and residual_scale is None:
         raise ValueError("make_env_fn(residual=True) needs residual_scale")
     mix_id = env_id(scenarios)
@@ -357,6 +373,8 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
                           *(start or (0.0, "random")))
         if residual:
             env = ResidualWrapper(env, residual_scale)
+        if repeat > 1:
+            env = ActionRepeat(env, repeat)
         if memory is not None and memory.active:
             env = MemoryObservation(env, memory)
         return env

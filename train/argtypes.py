@@ -26,6 +26,24 @@ def at_least(name: str, lo: int, hi: int | None = None):
     return parse
 
 
+def positive_float(name: str, hi: float | None = None):
+    """An argparse type: a finite number > 0 (and <= ``hi``), else an error naming the flag and
+    the range."""
+    import math
+
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not (math.isfinite(v) and v > 0 and (hi is None or v <= hi)):
+            allowed = "> 0" if hi is None else f"(0, {hi:g}]"
+            raise argparse.ArgumentTypeError(f"{name}={text} is out of range; allowed {allowed}")
+        return v
+
+    return parse
+
+
 def scenario(text: str) -> str:
     """An argparse type: a scenario preset's name, else an error with the nearest one."""
     from vortex_env.scenarios import SCENARIOS

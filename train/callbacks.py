@@ -35,6 +35,27 @@ class AtomicCheckpoint(BaseCallback):
         return not self.stop_requested
 
 
+class WallClockLimit(BaseCallback):
+    """Ends training once ``seconds`` of wall-clock time have passed since training started
+    (``--max-minutes``: the same budget for algorithms of different speeds); ``reached`` says
+    whether it did."""
+
+    def __init__(self, seconds: float, clock: Callable[[], float] = time.monotonic) -> None:
+        super().__init__()
+        self.seconds, self.clock = float(seconds), clock
+        self.reached = False
+        self._t0: float | None = None
+
+    def _on_training_start(self) -> None:
+        self._t0 = self.clock()
+
+    def _on_step(self) -> bool:
+        if self._t0 is None:
+            self._t0 = self.clock()
+        self.reached = self.clock() - self._t0 >= self.seconds
+        return not self.reached
+
+
 class SaveBestSidecars(BaseCallback):
     """On a new best evaluation (after ``EvalCallback`` wrote ``<stem>.zip``): its VecNormalize
     statistics and a record (``record(model)`` plus the best mean return), so that the best

@@ -142,18 +142,21 @@ class MemoryFeatures:
         return np.concatenate(parts, axis=1).astype(np.float32)
 
 
-def _dt(env: gym.Env) -> float:
-    """The env's control period [s]."""
-    return float(env.unwrapped.physics_cfg.sim.control_dt)
+def _dt(env: gym.Env, repeat: int = 1) -> float:
+    """The time between two decisions [s]: the env's control period times ``repeat`` (the
+    control steps per decision: ``train.action_repeat``)."""
+    return float(env.unwrapped.physics_cfg.sim.control_dt) * repeat
 
 
 class MemoryObservation(gym.Wrapper):
-    """The env with ``spec``'s memory entries after its own observation (one robot)."""
+    """The env with ``spec``'s memory entries after its own observation (one robot); its steps
+    are ``repeat`` control steps each when ``env`` is an ``ActionRepeat``."""
 
-    def __init__(self, env: gym.Env, spec: MemorySpec) -> None:
+    def __init__(self, env: gym.Env, spec: MemorySpec, repeat: int | None = None) -> None:
         super().__init__(env)
+        repeat = getattr(env, "repeat", 1) if repeat is None else repeat
         self.features = MemoryFeatures(spec, env.observation_space, env.action_space.shape[0],
-                                       _dt(env))
+                                       _dt(env, repeat))
         self.observation_space = self.features.space
 
     def reset(self, **kwargs):
@@ -172,10 +175,10 @@ class MemoryPolicy:
     as one that takes the env's own: it builds the entries from the observations it is given
     and the actions it returns. Resets at ``episode_start`` (or ``reset()``)."""
 
-    def __init__(self, inner: Any, spec: MemorySpec, env: gym.Env) -> None:
+    def __init__(self, inner: Any, spec: MemorySpec, env: gym.Env, repeat: int = 1) -> None:
         self.inner, self.spec = inner, spec
         self.features = MemoryFeatures(spec, env.observation_space, env.action_space.shape[0],
-                                       _dt(env))
+                                       _dt(env, repeat))
         self._last: np.ndarray | None = None  # the actions of the last call; None: a new start
 
     def reset(self) -> None:

@@ -190,6 +190,7 @@ def model_algorithm(path: Path, record: dict[str, Any]) -> tuple[str, bool]:
 def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     """Load a trained model (a file, or a shipped model's name) for ``env``; a clear
     ``ValueError`` if there is no such model, or it is corrupt or mismatched."""
+    from train.action_repeat import RepeatPolicy, check_repeat
     from train.extra_algos import model_class
     from train.memory import MemoryObservation, MemoryPolicy, MemorySpec
 
@@ -199,8 +200,12 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     algo, residual = model_algorithm(path, record)
     cls = model_class(algo)
     memory, raw_env = MemorySpec.from_mapping(record.get("memory")), env
+    try:
+        repeat = check_repeat(record.get("action_repeat", 1))
+    except ValueError as exc:
+        raise ValueError(f"run record {str(record_path)!r}: {exc}") from None
     if memory.active:  # the model sees the observation with its memory entries
-        env = MemoryObservation(env, memory)
+        env = MemoryObservation(env, memory, repeat)
     try:
         model = cls.load(str(path), device="cpu")
     except Exception as exc:  # zip, pickle or torch errors: all mean "not a usable model"
@@ -224,7 +229,9 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     composer = (ResidualComposer(PIDPolicy(env), record.get("residual_scale", RESIDUAL_SCALE))
                 if residual else None)
     policy = LearnedPolicy(model, obs_rms, clip if clip is not None else 10.0, residual=composer)
-    return MemoryPolicy(policy, memory, raw_env) if memory.active else policy
+    if memory.active:
+        policy = MemoryPolicy(policy, memory, raw_env, repeat)
+    return RepeatPolicy(policy, repeat) if repeat > 1 else policy
 
 
 def paper_loop_config() -> ControllerConfig:

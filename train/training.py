@@ -25,6 +25,7 @@ import numpy as np
 from train.algorithms import (
     DEFAULT_MIX,
     OFF_POLICY,
+    action_repeat,
     build_model,
     hyperparams_section,
     load_hyperparams,
@@ -53,6 +54,8 @@ from train.run_folder import (
 #: the periodic evaluation's episode seed is this plus the run's seed: every evaluation round
 #: replays the same episode per scenario (disjoint from the training envs' seeds 0..n_envs-1)
 EVAL_ENV_SEED = 10_000
+#: the largest --max-minutes [min] (a week)
+MAX_MINUTES = 7 * 24 * 60.0
 
 
 @dataclass
@@ -61,6 +64,7 @@ class TrainArgs:
 
     algo: str = "ppo"  # one of train.algorithms.ALGOS: "ppo", "sac", "residual", "tqc", ...
     timesteps: int = 200_000  # total environment steps
+    max_minutes: float | None = None  # also stop after this wall-clock time [min] (None: no limit)
     scenarios: tuple[str, ...] = DEFAULT_MIX  # training mix, drawn at every reset
     n_envs: int | None = None  # parallel envs (default: the hyperparameter file's)
     seed: int = 0  # seed of the model and the envs
@@ -88,6 +92,9 @@ class TrainArgs:
                              f"recurrent_ppo), not {self.algo}")
         if self.timesteps < 1:
             raise ValueError(f"--timesteps={self.timesteps} must be >= 1")
+        if self.max_minutes is not None and not 0 < self.max_minutes <= MAX_MINUTES:
+            raise ValueError(f"--max-minutes={self.max_minutes!r} is out of range; allowed "
+                             f"(0, {MAX_MINUTES:g}]")
         for flag, value in (("--seed", self.seed), ("--eval-freq", self.eval_freq),
                             ("--checkpoint-freq", self.checkpoint_freq)):
             if value < 0:
@@ -114,7 +121,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.callbacks import AtomicCheckpoint, ProgressLines, SaveBestSidecars
+    from train.callbacks import AtomicCheckpoint, ProgressLines, SaveBestSidecars, WallClockLimit
     from train.experiments.fine_tune import fine_tune_callbacks
 
     def record(model) -> dict[str, Any]:
@@ -124,12 +131,16 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
                             lambda model: save_checkpoint(model, run, record(model)))
     first, later = fine_tune_callbacks(hp, venv_norm)  # --init-from from an imitation
     cbs = [*first, ckpt, *later]
+    limit = None
+    if args.max_minutes is not None:
+        limit = WallClockLimit(60.0 * args.max_minutes)
+        cbs.append(limit)
     evaluation = None
     if args.eval_freq:
         fn = make_env_fn(args.scenarios, residual=args.algo == "residual",
                          residual_scale=residual_scale(hp), env_kwargs=args.env_kwargs,
                          cycle=True, episode_seed=EVAL_ENV_SEED + args.seed,
-                         memory=memory_spec(hp))
+                         memory=memory_spec(hp), repeat=action_repeat(hp))
         eval_env = make_vec_env(fn, n_envs=1, seed=EVAL_ENV_SEED + args.seed)
         if venv_norm is not None:
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
@@ -153,7 +164,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
         cbs.append(evaluation)
     if progress_lines:  # after the evaluation: a line at its step reports it
         cbs.append(ProgressLines(evaluation))
-    return CallbackList(cbs), ckpt
+    return CallbackList(cbs), ckpt, limit
 
 
 def residual_scale(hp: dict) -> float:
@@ -167,7 +178,8 @@ def model_record(args: TrainArgs, hp: dict, model) -> dict[str, Any]:
             "residual_scale": residual_scale(hp), "timesteps": int(model.num_timesteps),
             "seed": args.seed, "scenarios": list(args.scenarios),
             "env_kwargs": dict(args.env_kwargs),  # train --env: the env the model acts in
-            "memory": memory_spec(hp).record()}  # the observation's memory entries
+            "memory": memory_spec(hp).record(),  # the observation's memory entries
+            "action_repeat": action_repeat(hp)}  # control steps per decision
 
 
 def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
@@ -181,6 +193,7 @@ def train(args: TrainArgs, argv: list[str] | None = None) -> Path:
         prev = read_config(resume)["args"]
         args = TrainArgs(**{**prev, "scenarios": tuple(prev["scenarios"]),
                             "timesteps": args.timesteps, "resume": str(resume),
+                            "max_minutes": args.max_minutes,
                             "progress_bar": args.progress_bar})
         run = resume
     else:
@@ -221,7 +234,7 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
                      residual_scale=residual_scale(hp),
                      env_kwargs={**hp.get("train_env", {}), **args.env_kwargs},
                      area_scale=hp.get("area_scale"), memory=memory_spec(hp),
-                     start=start_mix(hp))
+                     start=start_mix(hp), repeat=action_repeat(hp))
     monitor_dir = new_monitor_dir(run)  # one per session: a resumed run keeps the earlier logs
     venv = make_vec_env(fn, n_envs=n_envs, seed=args.seed, monitor_dir=str(monitor_dir),
                         vec_env_cls=vec_env_class(hp))
@@ -264,7 +277,8 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
 
     # the progress bar on a terminal; elsewhere (a file, a pipe), where it does not draw, lines
     bar = args.progress_bar and progress_bar_draws()
-    callbacks, ckpt = _callbacks(args, run, hp, venv, progress_lines=args.progress_bar and not bar)
+    callbacks, ckpt, limit = _callbacks(args, run, hp, venv,
+                                        progress_lines=args.progress_bar and not bar)
     previous = signal.getsignal(signal.SIGINT)
 
     def _stop(signum, frame):  # finish the current step, save, return
@@ -289,7 +303,8 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
                "wall_time_s": wall + previous_wall,  # all sessions of this run
                "fps": (model.num_timesteps - start_steps) / max(wall, 1e-9),  # this session
                "command": commands[0], "resumed_with": commands[1:],
-               "interrupted": ckpt.stop_requested}
+               "interrupted": ckpt.stop_requested,
+               "time_limited": limit is not None and limit.reached}  # --max-minutes ended it
     save_model_files(run / "model", model, venv, {**record, **summary})
     venv.close()
     return run
