@@ -184,13 +184,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_sweep_arguments(sub.add_parser("sweep", help="a YAML grid of cells and trials on Ray",
                                    formatter_class=DefaultsHelpFormatter))
-    from train import ablation, tune_pid
+    from train import ablation, curves, tune_pid
 
     for name, module, text in (
             ("tune-pid", tune_pid, "re-tune the PID's gains by a grid search over seeds, per "
              "surface class (--write: into baselines/tuned.py)"),
             ("ablation", ablation, "the PID with each of its additions switched off alone, on "
-             "the same seeds: a markdown table")):
+             "the same seeds: a markdown table"),
+            ("curves", curves, "learning curves against wall-clock time from run folders, one "
+             "line per recipe, the PID's level dashed")):
         module.add_arguments(sub.add_parser(name, help=text,
                                             description=module.__doc__.splitlines()[0],
                                             formatter_class=DefaultsHelpFormatter))
@@ -330,6 +332,10 @@ def main(argv: list[str] | None = None) -> int:
         from train.ablation import ablation, args_from
 
         ablation(args_from(a))
+    elif a.command == "curves":
+        from train.curves import args_from, curves
+
+        print(f"wrote {curves(args_from(a))}")
     elif a.command == "sweep":
         from train.sweep import cli as sweep_cli
 

@@ -57,3 +57,31 @@ def test_one_line_per_algorithm_with_its_seed_band_and_the_pid_dashed(tmp_path):
     plt.close(fig)
     path = wallclock_curves({"ppo": ppo}, None, tmp_path / "curve.png")
     assert path.is_file() and path.stat().st_size > 1000
+
+
+def test_curves_command_draws_the_recipes_named_on_its_command_line(tmp_path, capsys):
+    from train.__main__ import main
+
+    a = _run(tmp_path / "a", [[0, 0], [2, 2], [4, 4]])
+    b = _run(tmp_path / "b", [[1, 1], [1, 1], [1, 1]])
+    out = tmp_path / "img" / "c.png"
+    main(["curves", "--runs", f"ppo={a},{a}", f"tqc={b}", "--out", str(out), "--no-pid"])
+    assert out.is_file() and out.stat().st_size > 1000
+    assert f"wrote {out}" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("spec", ["ppo", "ppo=", "=x"])
+def test_curves_command_refuses_a_malformed_recipe(spec, capsys):
+    from train.__main__ import main
+
+    with pytest.raises(SystemExit):
+        main(["curves", "--runs", spec])
+    assert "expected NAME=RUN_DIR" in capsys.readouterr().err
+
+
+def test_curves_command_refuses_a_folder_without_evaluations(tmp_path, capsys):
+    from train.__main__ import main
+
+    with pytest.raises(SystemExit):
+        main(["curves", "--runs", f"ppo={tmp_path}"])
+    assert "no evaluations.npz" in capsys.readouterr().err
