@@ -6,10 +6,12 @@ Each setting trains PPO as ``train.training`` builds it (the four-preset mix, on
 outside the update), in a fresh process, for ``--steps-per-run`` rollout-and-update iterations
 after one of warm-up; the settings run in turn, ``--rounds`` times (interleaved, so that a
 change in the machine's load touches every setting alike). Per setting it prints the median
-over rounds of: the wall fps; the main process's CPU fps (steps per CPU-second of the process
-that steps the envs, runs the policy and updates it: on a shared machine this moves less than
-the wall fps); the worker processes' CPU seconds (``grouped``); the rollout and update seconds
-per iteration; and the wall and CPU ratios to ``today`` (medians of the per-round ratios).
+over rounds of: the wall fps (control steps per second: with ``action_repeat`` k, k per
+decision, the decisions per second are printed beside); the main process's CPU fps (steps per
+CPU-second of the process that steps the envs, runs the policy and updates it: on a shared
+machine this moves less than the wall fps); the worker processes' CPU seconds (``grouped``);
+the rollout and update seconds per iteration; and the wall and CPU ratios to ``today``
+(medians of the per-round ratios).
 """
 
 from __future__ import annotations
@@ -36,6 +38,8 @@ SETTINGS: dict[str, tuple[dict, int, int]] = {
     "16_envs_batch_2048": ({"n_envs": 16, "n_steps": 256, "batch_size": 2048}, 1, 0),
     "grouped_2x4": ({}, 1, 2),
     "grouped_2x8_batch_2048": ({"n_envs": 16, "n_steps": 256, "batch_size": 2048}, 1, 2),
+    # train/hyperparams/ppo_repeat.yaml: a decision per 4 control steps
+    "action_repeat_4": ({"action_repeat": 4, "gamma": 0.98}, 1, 0),
 }
 
 
@@ -63,7 +67,8 @@ def run_one(name: str, iterations: int) -> dict:
     over, threads, workers = SETTINGS[name]
     hp = {**load_hyperparams("ppo"), **over}
     torch.set_num_threads(1)
-    fn = make_env_fn(DEFAULT_MIX, area_scale=hp.get("area_scale"))
+    repeat = int(hp.get("action_repeat", 1))  # control steps per decision
+    fn = make_env_fn(DEFAULT_MIX, area_scale=hp.get("area_scale"), repeat=repeat)
     if workers:
         venv = make_vec_env(fn, n_envs=hp["n_envs"], seed=0, vec_env_cls=GroupedSubprocVecEnv,
                             vec_env_kwargs={"n_workers": workers})
@@ -98,8 +103,9 @@ def run_one(name: str, iterations: int) -> dict:
     wall = time.perf_counter() - t0
     cpu, workers_cpu = time.process_time() - cpu0, sum(_proc_cpu(p) for p in pids) - w0
     venv.close()
-    steps = iterations * per
+    steps = iterations * per * repeat  # control steps (env steps of the unwrapped env)
     return {"setting": name, "fps": steps / wall, "cpu_fps_main": steps / cpu,
+            "decisions_per_s": steps / repeat / wall,
             "cpu_s_workers_per_1k_steps": 1000 * workers_cpu / steps,
             "rollout_s_per_iter": acc["rollout"] / iterations,
             "update_s_per_iter": acc["update"] / iterations, "steps_per_iter": per}
@@ -135,10 +141,11 @@ def main(argv: list[str] | None = None) -> dict:
         res[s]["fps_ratio"] = med(r["fps"] / t["fps"] for r, t in zip(rs, runs["today"]))
         res[s]["cpu_fps_ratio"] = med(r["cpu_fps_main"] / t["cpu_fps_main"]
                                       for r, t in zip(rs, runs["today"]))
-    print(f"{'setting':<24} {'fps':>7} {'ratio':>6} {'cpu fps':>8} {'ratio':>6} "
-          f"{'worker cpu s/1k':>15} {'rollout s':>9} {'update s':>8}")
+    print(f"{'setting':<24} {'fps':>7} {'ratio':>6} {'decisions/s':>11} {'cpu fps':>8} "
+          f"{'ratio':>6} {'worker cpu s/1k':>15} {'rollout s':>9} {'update s':>8}")
     for s, r in res.items():
-        print(f"{s:<24} {r['fps']:>7,.0f} {r['fps_ratio']:>6.2f} {r['cpu_fps_main']:>8,.0f} "
+        print(f"{s:<24} {r['fps']:>7,.0f} {r['fps_ratio']:>6.2f} {r['decisions_per_s']:>11,.0f} "
+              f"{r['cpu_fps_main']:>8,.0f} "
               f"{r['cpu_fps_ratio']:>6.2f} {r['cpu_s_workers_per_1k_steps']:>15.2f} "
               f"{r['rollout_s_per_iter']:>9.2f} {r['update_s_per_iter']:>8.2f}")
     load = os.getloadavg() if hasattr(os, "getloadavg") else None
