@@ -45,7 +45,7 @@ TARGETS = {
     "step_cost_ratio_cylinder": ("<=", 1.3, None,
                                  "per-step time, fuselage-sawtooth over its flat twin"),
     "async2_speedup": (">=", 1.6, None, "2-env AsyncVectorEnv steps/s over one env's"),
-    "ppo_fps": (">=", 3000.0, None, "SB3 PPO learning fps, project hyperparameters"),
+    "ppo_fps": (">=", 3000.0, None, "SB3 PPO learning fps [control steps/s], ppo.yaml"),
 }
 
 
@@ -176,9 +176,12 @@ def async_speedup(reps: int, steps: int, env_id: str = SAWTOOTH) -> dict[str, fl
             "main_cpu_us_per_vector_step": med(cpu_us)}
 
 
-def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
-    """Median learning fps of SB3 PPO built as ``train.training.train`` builds it: with
-    ``torch.set_num_threads(1)`` (as training runs), then with torch's default threads."""
+def ppo_fps(reps: int, rollouts: int = 1, path: Path | None = None,
+            default_threads: bool = True) -> tuple[float, float | None, dict]:
+    """Median learning fps of SB3 PPO built as ``train.training.train`` builds it, with the
+    hyperparameter file ``path`` (default ``ppo.yaml``): with ``torch.set_num_threads(1)`` (as
+    training runs), then (``default_threads``) with torch's default threads. In control steps
+    per second: with ``action_repeat`` k, k per decision."""
     import torch
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
@@ -191,11 +194,13 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
         vec_env_class,
     )
 
-    hp = load_hyperparams("ppo", "default")
+    hp = load_hyperparams("ppo", "default", path)
     n_envs = int(hp.get("n_envs", 1))
+    repeat = int(hp.get("action_repeat", 1))
     fn = make_env_fn(DEFAULT_MIX, residual=False,
                      residual_scale=float(hp.get("residual_scale", 0.3)),
-                     env_kwargs=hp.get("train_env"), area_scale=hp.get("area_scale"))
+                     env_kwargs=hp.get("train_env"), area_scale=hp.get("area_scale"),
+                     repeat=repeat)
     venv = make_vec_env(fn, n_envs=n_envs, seed=0, vec_env_cls=vec_env_class(hp))
     venv = VecNormalize(venv, norm_obs=True, norm_reward=bool(hp.get("normalize_reward", True)),
                         gamma=float(hp.get("gamma", 0.99)))
@@ -209,7 +214,7 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
             start = model.num_timesteps
             t0 = time.perf_counter()
             model.learn(total_timesteps=per_learn, reset_num_timesteps=False)
-            fps.append((model.num_timesteps - start) / (time.perf_counter() - t0))
+            fps.append(repeat * (model.num_timesteps - start) / (time.perf_counter() - t0))
         return statistics.median(fps)
 
     try:
@@ -217,12 +222,12 @@ def ppo_fps(reps: int, rollouts: int = 1) -> tuple[float, float, dict]:
         model.learn(total_timesteps=int(hp["n_steps"]) * n_envs)  # warm-up rollout + update
         one = measure()
         torch.set_num_threads(threads)
-        default = measure()
+        default = measure() if default_threads else None
     finally:
         torch.set_num_threads(threads)
         venv.close()
     return one, default, {"n_envs": n_envs, "vec_env": hp.get("vec_env", "dummy"),
-                          "n_steps": int(hp["n_steps"]),
+                          "n_steps": int(hp["n_steps"]), "action_repeat": repeat,
                           "steps_per_learn": per_learn, "torch_threads": threads,
                           "scenarios": list(DEFAULT_MIX)}
 
@@ -343,6 +348,10 @@ def main(argv: list[str] | None = None) -> dict:
 
     if not args.quick:
         res["ppo_fps"], res["ppo_fps_torch_default_threads"], res["ppo_setup"] = ppo_fps(5)
+        from train.algorithms import EVERY_STEP_HYPERPARAMS  # the recipe before action repeat
+
+        res["ppo_fps_every_step"] = ppo_fps(5, path=EVERY_STEP_HYPERPARAMS,
+                                            default_threads=False)[0]
     res["reps"] = args.reps
     res["wall_time_s"] = time.perf_counter() - t_start
     res["machine"] = machine()
@@ -386,6 +395,7 @@ def print_table(res: dict) -> None:
         ("async2_cartpole_main_cpu_us_per_vector_step", "{:.0f}", None),
         ("ppo_fps", "{:,.0f}", "ppo_fps"),
         ("ppo_fps_torch_default_threads", "{:,.0f}", "ppo_fps"),
+        ("ppo_fps_every_step", "{:,.0f}", None),
     ]
     print(f"{'figure':<44} {'value':>12}  {'target':<16} met")
     print("-" * 80)

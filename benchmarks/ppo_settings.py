@@ -1,4 +1,6 @@
-"""PPO training throughput under other settings than ``train/hyperparams/ppo.yaml``'s.
+"""PPO training throughput under other settings than ``train/hyperparams/ppo_every_step.yaml``'s
+(``today``: PPO deciding on every control step, the main job's recipe until 2026-12-23;
+``action_repeat_4`` is ``ppo.yaml``'s, the main job's recipe now).
 
     python benchmarks/ppo_settings.py [--rounds 2] [--steps-per-run 3] [--json FILE]
 
@@ -38,7 +40,7 @@ SETTINGS: dict[str, tuple[dict, int, int]] = {
     "16_envs_batch_2048": ({"n_envs": 16, "n_steps": 256, "batch_size": 2048}, 1, 0),
     "grouped_2x4": ({}, 1, 2),
     "grouped_2x8_batch_2048": ({"n_envs": 16, "n_steps": 256, "batch_size": 2048}, 1, 2),
-    # train/hyperparams/ppo_repeat.yaml: a decision per 4 control steps
+    # train/hyperparams/ppo.yaml: a decision per 4 control steps
     "action_repeat_4": ({"action_repeat": 4, "gamma": 0.98}, 1, 0),
 }
 
@@ -57,6 +59,7 @@ def run_one(name: str, iterations: int) -> dict:
 
     from train.algorithms import (
         DEFAULT_MIX,
+        EVERY_STEP_HYPERPARAMS,
         build_model,
         load_hyperparams,
         make_env_fn,
@@ -65,7 +68,7 @@ def run_one(name: str, iterations: int) -> dict:
     from train.vec_envs import GroupedSubprocVecEnv
 
     over, threads, workers = SETTINGS[name]
-    hp = {**load_hyperparams("ppo"), **over}
+    hp = {**load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS), **over}
     torch.set_num_threads(1)
     repeat = int(hp.get("action_repeat", 1))  # control steps per decision
     fn = make_env_fn(DEFAULT_MIX, area_scale=hp.get("area_scale"), repeat=repeat)

@@ -81,10 +81,15 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m train", description=__doc__.splitlines()[0],
                                 formatter_class=DefaultsHelpFormatter)
+    from train.main_job import FULL_TIMESTEPS, QUICK_TIMESTEPS
+
     p.add_argument("--quick", action="store_true", help="the whole pipeline in about a minute")
     p.add_argument("--timesteps", type=_positive("--timesteps"), default=None,
-                   help="training budget of the main job (default: 2,500,000 steps; with "
-                        "--quick 4,096)")
+                   help="training budget of the main job [decisions, 4 control steps each] "
+                        f"(default: {FULL_TIMESTEPS:,}; with --quick {QUICK_TIMESTEPS:,})")
+    p.add_argument("--seed", dest="main_seed", metavar="SEED", type=at_least("--seed", 0),
+                   default=0,
+                   help="training seed of the main job's PPO (the evaluation seeds stay fixed)")
     p.add_argument("--out", default="runs/main", help="folder of the main job's outputs")
     sub = p.add_subparsers(dest="command")
     from train.experiments.multi_expert import add_expert_for_argument
@@ -363,7 +368,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         from train.main_job import main_job
 
-        main_job(quick=a.quick, timesteps=a.timesteps, out=a.out, argv=argv)
+        main_job(quick=a.quick, timesteps=a.timesteps, out=a.out, seed=a.main_seed, argv=argv)
     return 0
 
 

@@ -44,6 +44,8 @@ ALGOS = ("ppo", "sac", "residual", *CONTRIB_ALGOS)
 #: the default training mix: both paper scenarios and the wall presets
 DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "wall-pulse")
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
+#: PPO deciding on every control step (ppo.yaml without its action repeat): imitate's default
+EVERY_STEP_HYPERPARAMS = HYPERPARAMS_DIR / "ppo_every_step.yaml"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",

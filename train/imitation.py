@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from train.algorithms import build_model, load_hyperparams, make_env_fn
+from train.algorithms import EVERY_STEP_HYPERPARAMS, build_model, load_hyperparams, make_env_fn
 from train.experiments.multi_expert import check_expert_for, experts_by_preset
 from train.policies import check_policy, make_policy_factory
 from train.run_folder import (
@@ -60,7 +60,7 @@ class ImitateArgs:
     log_std_init: float = -2.0  # the Gaussian's log-std, for PPO fine-tuning afterwards
     area_scale: tuple[float, float] | None = (0.3, 1.0)  # scan-line length fraction drawn
     seed: int = 0  # seed of the network, the fit's shuffling and the episodes
-    hyperparams: str | None = None  # PPO YAML of the model built (default: ppo.yaml)
+    hyperparams: str | None = None  # PPO YAML of the model built (default: ppo_every_step.yaml)
     out: str = "runs"  # parent folder of run folders
     name: str | None = None  # run folder name (default: imitate-<expert>-s<seed>-<time>)
     env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
@@ -130,8 +130,12 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     torch.set_num_threads(1)
     torch.manual_seed(args.seed)
     generator = torch.Generator().manual_seed(args.seed)
-    hp = {**load_hyperparams("ppo", "default", args.hyperparams),
+    # the student acts on every control step, as its expert: a file without action repeat
+    hp = {**load_hyperparams("ppo", "default", args.hyperparams or EVERY_STEP_HYPERPARAMS),
           "net_arch": list(args.net_arch), "log_std_init": args.log_std_init}
+    if hp.get("action_repeat", 1) != 1:
+        raise ValueError(f"--hyperparams {args.hyperparams!r}: action_repeat is not for imitate "
+                         "(the student learns its expert's action at every control step)")
     stamp = time.strftime("%Y%m%d-%H%M%S")
     name = args.name or f"imitate-{Path(args.expert).stem}-s{args.seed}-{stamp}"
     run = Path(args.out) / name

@@ -7,6 +7,7 @@ PID's level on the same evaluation episodes drawn in).
 
 from __future__ import annotations
 
+import json
 import shutil
 import sys
 import time
@@ -20,8 +21,9 @@ from train.policies import make_policy_factory
 from train.report import compare_table, write_csv
 from train.training import EVAL_ENV_SEED, TrainArgs, train
 
-#: default budget: about 15 minutes on 2 cores
-FULL_TIMESTEPS = 2_500_000  # ~12 min of training at ~3,400 fps (8 envs, one core)
+#: default budget [decisions]: ppo.yaml acts every 4th control step, so 4,000,000 control steps;
+#: ~11-14 min of training at ~1,200-1,500 decisions/s (8 envs, one core)
+FULL_TIMESTEPS = 1_000_000
 QUICK_TIMESTEPS = 4_096
 #: seeds of the fixed evaluation set (disjoint from training seeds)
 EVAL_SEED = 1000
@@ -43,7 +45,7 @@ def pid_level(scenarios: tuple[str, ...], seed: int, episodes: int) -> float:
 
 
 def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "runs/main",
-             argv: list[str] | None = None) -> Path:
+             seed: int = 0, argv: list[str] | None = None) -> Path:
     """Train PPO, evaluate PPO and PID, print and write the comparison."""
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -52,7 +54,7 @@ def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "r
     t0 = time.time()
     shutil.rmtree(out_dir / "ppo", ignore_errors=True)  # the main job replaces its last run
     args = TrainArgs(algo="ppo", timesteps=steps, scenarios=DEFAULT_MIX, out=str(out_dir),
-                     name="ppo", eval_freq=steps // 2 if quick else 50_000,
+                     name="ppo", seed=seed, eval_freq=steps // 2 if quick else 50_000,
                      checkpoint_freq=0 if quick else 50_000, eval_episodes=1)
     run = train(args, argv or [])
     train_time = time.time() - t0
@@ -82,5 +84,7 @@ def _learning_curve(run: Path, out_dir: Path, scenarios: tuple[str, ...], seed: 
 
     data = np.load(log)
     level = pid_level(scenarios, EVAL_ENV_SEED + seed, 1)  # the periodic evaluation's episodes
-    path = learning_curve(data["timesteps"], data["results"], level, out_dir / "learning_curve.png")
+    repeat = json.loads((run / "model.json").read_text()).get("action_repeat", 1)
+    path = learning_curve(data["timesteps"] * repeat, data["results"], level,  # control steps
+                          out_dir / "learning_curve.png")
     print(f"learning curve: {path}", file=sys.stderr)

@@ -38,4 +38,4 @@ def test_main_job_timesteps_default_matches_its_help(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert f"default: {FULL_TIMESTEPS:,} steps; with --quick {QUICK_TIMESTEPS:,}" in text
+    assert f"(default: {FULL_TIMESTEPS:,}; with --quick {QUICK_TIMESTEPS:,})" in text

@@ -4,7 +4,7 @@ import pytest
 
 from train.algorithms import HYPERPARAMS_DIR, load_hyperparams, read_hyperparams_file
 
-PPO = load_hyperparams("ppo")
+PPO = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_every_step.yaml")
 
 
 def _write(folder, name: str, text: str):
@@ -92,5 +92,11 @@ def test_a_bad_key_inherited_from_the_base_is_still_an_error(tmp_path):
     ("ppo_precise_gamma098.yaml", {"learning_rate": 5e-5, "gamma": 0.98, "train_env": {
         "reward": {"cross_track": 4.0, "cross_track_scale": 0.001}}}),
 ])
-def test_the_shipped_stage_files_are_ppo_yaml_with_their_own_keys(name, changed):
+def test_the_shipped_stage_files_are_the_every_step_file_with_their_own_keys(name, changed):
     assert load_hyperparams("ppo", path=HYPERPARAMS_DIR / name) == {**PPO, **changed}
+
+
+def test_the_main_recipe_is_the_every_step_file_with_action_repeat():
+    # ppo.yaml: a decision per 4 control steps, gamma 0.995^4 per decision; nothing else differs
+    assert load_hyperparams("ppo") == {**PPO, "action_repeat": 4, "gamma": 0.98}
+    assert 0.995**4 == pytest.approx(0.98, abs=1e-3)

@@ -1,15 +1,18 @@
-# PPO hyperparameters (stable-baselines3 names). Plain values only; read with yaml.safe_load.
-# Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and set only the keys
-# that differ (train.algorithms.read_hyperparams_file). See docs/TRAINING.md for what was tried.
+# PPO hyperparameters (stable-baselines3 names), the main job's recipe. Plain values only; read
+# with yaml.safe_load. Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and
+# set only the keys that differ (train.algorithms.read_hyperparams_file). docs/TRAINING.md has
+# what was tried. The agent decides every 4th control step (action_repeat): --timesteps count
+# decisions, 4 control steps each.
 default:
   n_envs: 8            # envs per rollout: one batched policy call serves all 8
   vec_env: dummy       # stepped in turn in this process (faster than subprocesses here)
   policy: MlpPolicy
+  action_repeat: 4     # a decision per 4 control steps (12.5 Hz), held for 0.08 s
   learning_rate: 0.0003
-  n_steps: 512         # rollout length per env (8 x 512 = 4096 steps per update)
+  n_steps: 512         # decisions per env per rollout (8 x 512 = 4096 per update; 164 s of robot)
   batch_size: 512
   n_epochs: 10
-  gamma: 0.995         # long episodes (4,000-7,000 steps): a long horizon
+  gamma: 0.98          # per decision: 0.995 per control step, a 4 s horizon
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0

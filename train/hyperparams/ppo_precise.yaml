@@ -1,10 +1,10 @@
 # PPO fine-tuning for precision, stage 3 of models/ppo_default's recipe (docs/TRAINING.md):
-# ppo.yaml with a lower learning rate and a sharper cross-track reward in the training envs.
-# Use with --init-from: python -m train train --init-from MODEL --hyperparams <this file> ...
-# (log_std_init of ppo.yaml is unused with --init-from: the loaded policy's log-std is kept)
-base: ppo.yaml
+# ppo_every_step.yaml with a lower learning rate and a sharper cross-track reward in the
+# training envs. Use with --init-from: python -m train train --init-from MODEL --hyperparams
+# <this file> ... (log_std_init is unused with --init-from: the loaded policy's log-std is kept)
+base: ppo_every_step.yaml
 default:
-  learning_rate: 0.0001  # ppo.yaml's 3e-4 / 3: refine the loaded policy, do not relearn it
+  learning_rate: 0.0001  # ppo_every_step.yaml's 3e-4 / 3: refine the loaded policy, do not relearn it
   train_env:           # gymnasium.make kwargs of the training envs only (evaluation: defaults)
     reward:
       cross_track: 2.0         # 4x the env's default weight (0.5) ...
