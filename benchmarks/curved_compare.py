@@ -36,7 +36,7 @@ from vortex_env.scenarios import SCENARIOS  # noqa: E402
 
 CURVED = ("fuselage-sawtooth", "fuselage-pulse", "pipe-sawtooth")
 #: the policies of the table: the PID, pursuit and the shipped learned ones
-POLICIES = ("pid", "pursuit", "models/residual_default.zip", "models/ppo_default.zip",
+POLICIES = ("pid", "pursuit", "models/residual_default.zip", "models/ppo_staged_ideal.zip",
             "models/distilled_pid_ppo.zip", "models/ppo_from_distilled.zip",
             "models/imitation_wall_pulse.zip")
 #: table columns: (header, metric, format, scale)

@@ -1,4 +1,4 @@
-# PPO fine-tuning for precision, stage 3 of models/ppo_default's recipe (docs/TRAINING.md):
+# PPO fine-tuning for precision, stage 3 of models/ppo_staged_ideal's recipe (docs/TRAINING.md):
 # ppo_every_step.yaml with a lower learning rate and a sharper cross-track reward in the
 # training envs. Use with --init-from: python -m train train --init-from MODEL --hyperparams
 # <this file> ... (log_std_init is unused with --init-from: the loaded policy's log-std is kept)

@@ -1,4 +1,4 @@
-# PPO fine-tuning for precision, stage 4 of models/ppo_default's recipe (docs/TRAINING.md):
+# PPO fine-tuning for precision, stage 4 of models/ppo_staged_ideal's recipe (docs/TRAINING.md):
 # ppo_precise.yaml with half its learning rate and the cross-track term twice as heavy at half
 # the scale. Use with --init-from on the model of stage 3 (ppo_precise.yaml).
 base: ppo_precise.yaml
