@@ -5,7 +5,14 @@ envs never do."""
 import numpy as np
 import pytest
 
-from train.algorithms import DEFAULT_MIX, ScenarioMix, load_hyperparams, make_env_fn, start_mix
+from train.algorithms import (
+    DEFAULT_MIX,
+    EVERY_STEP_HYPERPARAMS,
+    ScenarioMix,
+    load_hyperparams,
+    make_env_fn,
+    start_mix,
+)
 
 
 class _Spy(ScenarioMix):
@@ -55,7 +62,8 @@ def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
     f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: segment\n")
     hp = load_hyperparams("ppo", path=f)
     assert start_mix(hp) == (1.0, "segment")
-    assert start_mix(load_hyperparams("ppo")) is None  # ppo.yaml: off
+    assert start_mix(load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS)) is None  # off there
+    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner")  # the main recipe: on
     from vortex_env.envs.start import segment_starts
 
     env = make_env_fn(DEFAULT_MIX, start=start_mix(hp))()
