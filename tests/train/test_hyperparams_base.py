@@ -96,9 +96,9 @@ def test_the_shipped_stage_files_are_the_every_step_file_with_their_own_keys(nam
     assert load_hyperparams("ppo", path=HYPERPARAMS_DIR / name) == {**PPO, **changed}
 
 
-def test_the_main_recipe_is_the_every_step_file_with_action_repeat_and_corner_starts():
-    # ppo.yaml: a decision per 4 control steps, gamma 0.995^4 per decision, 30 % of the resets
-    # before a turn; nothing else differs
-    assert load_hyperparams("ppo") == {**PPO, "action_repeat": 4, "gamma": 0.98, "rsi_prob": 0.3,
-                                       "rsi_start": "corner"}
+def test_the_main_recipe_is_the_every_step_file_with_action_repeat():
+    # ppo.yaml: a decision per 4 control steps, gamma 0.995^4 per decision; nothing else differs
+    assert load_hyperparams("ppo") == {**PPO, "action_repeat": 4, "gamma": 0.98}
+    corner = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_corner.yaml")
+    assert corner == {**load_hyperparams("ppo"), "rsi_prob": 0.3, "rsi_start": "corner"}
     assert 0.995**4 == pytest.approx(0.98, abs=1e-3)

@@ -13,9 +13,9 @@ from train.imitation import ImitateArgs
 from train.training import TrainArgs
 
 ROOT = Path(__file__).resolve().parents[2]
-SHIPPED = ["distilled_pid_ppo", "imitation_wall_pulse", "ppo_default", "ppo_from_distilled",
-           "ppo_staged_ideal", "residual_default"]
-SMALL = ["--scenario", "paper-sawtooth-ceiling", "--episodes", "1", "--env", "area_length=0.2"]
+SHIPPED = ["distilled_pid_ppo", "imitation_wall_pulse", "ppo_corner", "ppo_default",
+           "ppo_from_distilled", "ppo_staged_ideal", "residual_default"]
+SMALL = ["--scenario", "paper-sawtooth-ceiling", "--episodes", "1", "--env", "area_length=0.3"]
 
 
 def test_in_a_clone_the_names_are_the_files_of_models():

@@ -63,7 +63,7 @@ def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
     hp = load_hyperparams("ppo", path=f)
     assert start_mix(hp) == (1.0, "segment")
     assert start_mix(load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS)) is None  # off there
-    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner")  # the main recipe: on
+    assert start_mix(load_hyperparams("ppo")) is None  # the main recipe: off
     from vortex_env.envs.start import segment_starts
 
     env = make_env_fn(DEFAULT_MIX, start=start_mix(hp))()

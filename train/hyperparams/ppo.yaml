@@ -2,8 +2,7 @@
 # with yaml.safe_load. Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and
 # set only the keys that differ (train.algorithms.read_hyperparams_file). docs/TRAINING.md has
 # what was tried. The agent decides every 4th control step (action_repeat): --timesteps count
-# decisions, 4 control steps each; 30 % of the training resets start before a turn of the path
-# (rsi_start: corner), where a policy otherwise loses the walls' paths.
+# decisions, 4 control steps each.
 default:
   n_envs: 8            # envs per rollout: one batched policy call serves all 8
   vec_env: dummy       # stepped in turn in this process (faster than subprocesses here)
@@ -23,5 +22,3 @@ default:
   net_arch: [64, 64]
   normalize_reward: true
   area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's (corners more often)
-  rsi_prob: 0.3        # 30 % of training resets start part-way along the path ...
-  rsi_start: corner    # ... within 2 s before a turn (a corner, a return); evaluation: at its start

@@ -2,8 +2,6 @@
 # leaky integral of it (train/memory.py), the information the PID's integral line of sight has.
 # A memoryless policy cannot tell a steady offset (the servos' gain mismatch holds a P loop
 # 0.2-0.4 mm off the line) from noise (docs/TRAINING.md, "Levers").
-# Measured before ppo.yaml got its corner starts: they are off here, as in that run.
 base: ppo.yaml
 default:
   memory_ct_integral_s: 5.0   # I += dt (ct - I / 5 s) [m s], dt = one decision (0.08 s)
-  rsi_prob: 0.0               # no corner starts (ppo.yaml's 0.3 came after this measurement)
