@@ -188,6 +188,7 @@ def ppo_fps(reps: int, rollouts: int = 1, path: Path | None = None,
 
     from train.algorithms import (
         DEFAULT_MIX,
+        action_repeat,
         build_model,
         load_hyperparams,
         make_env_fn,
@@ -196,7 +197,7 @@ def ppo_fps(reps: int, rollouts: int = 1, path: Path | None = None,
 
     hp = load_hyperparams("ppo", "default", path)
     n_envs = int(hp.get("n_envs", 1))
-    repeat = int(hp.get("action_repeat", 1))
+    repeat = action_repeat(hp)
     fn = make_env_fn(DEFAULT_MIX, residual=False,
                      residual_scale=float(hp.get("residual_scale", 0.3)),
                      env_kwargs=hp.get("train_env"), area_scale=hp.get("area_scale"),

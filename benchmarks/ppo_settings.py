@@ -60,6 +60,7 @@ def run_one(name: str, iterations: int) -> dict:
     from train.algorithms import (
         DEFAULT_MIX,
         EVERY_STEP_HYPERPARAMS,
+        action_repeat,
         build_model,
         load_hyperparams,
         make_env_fn,
@@ -70,7 +71,7 @@ def run_one(name: str, iterations: int) -> dict:
     over, threads, workers = SETTINGS[name]
     hp = {**load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS), **over}
     torch.set_num_threads(1)
-    repeat = int(hp.get("action_repeat", 1))  # control steps per decision
+    repeat = action_repeat(hp)  # control steps per decision
     fn = make_env_fn(DEFAULT_MIX, area_scale=hp.get("area_scale"), repeat=repeat)
     if workers:
         venv = make_vec_env(fn, n_envs=hp["n_envs"], seed=0, vec_env_cls=GroupedSubprocVecEnv,

@@ -209,7 +209,7 @@ def load_hyperparams(algo: str, section: str = "default", path: str | Path | Non
     if algo not in ("ppo", "residual") and "critic_warmup_steps" in hp:
         raise ValueError(f"{path}: critic_warmup_steps is for ppo and residual (on-policy "
                          f"actor-critic with an MLP), not {algo}")
-    if algo == "residual" and hp.get("action_repeat", 1) != 1:
+    if algo == "residual" and action_repeat(hp) != 1:
         raise ValueError(f"{path}: action_repeat is not for residual (its PID acts on every "
                          "control step)")
     if algo == "residual" and MemorySpec.from_mapping(hp).active:

@@ -44,14 +44,12 @@ class WallClockLimit(BaseCallback):
         super().__init__()
         self.seconds, self.clock = float(seconds), clock
         self.reached = False
-        self._t0: float | None = None
+        self._t0 = 0.0  # set when training starts
 
     def _on_training_start(self) -> None:
         self._t0 = self.clock()
 
     def _on_step(self) -> bool:
-        if self._t0 is None:
-            self._t0 = self.clock()
         self.reached = self.clock() - self._t0 >= self.seconds
         return not self.reached
 

@@ -30,7 +30,13 @@ from typing import Any
 
 import numpy as np
 
-from train.algorithms import EVERY_STEP_HYPERPARAMS, build_model, load_hyperparams, make_env_fn
+from train.algorithms import (
+    EVERY_STEP_HYPERPARAMS,
+    action_repeat,
+    build_model,
+    load_hyperparams,
+    make_env_fn,
+)
 from train.experiments.multi_expert import check_expert_for, experts_by_preset
 from train.policies import check_policy, make_policy_factory
 from train.run_folder import (
@@ -133,7 +139,7 @@ def imitate(args: ImitateArgs, argv: list[str] | None = None) -> Path:
     # the student acts on every control step, as its expert: a file without action repeat
     hp = {**load_hyperparams("ppo", "default", args.hyperparams or EVERY_STEP_HYPERPARAMS),
           "net_arch": list(args.net_arch), "log_std_init": args.log_std_init}
-    if hp.get("action_repeat", 1) != 1:
+    if action_repeat(hp) != 1:
         raise ValueError(f"--hyperparams {args.hyperparams!r}: action_repeat is not for imitate "
                          "(the student learns its expert's action at every control step)")
     stamp = time.strftime("%Y%m%d-%H%M%S")

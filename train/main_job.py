@@ -22,7 +22,7 @@ from train.report import compare_table, write_csv
 from train.training import EVAL_ENV_SEED, TrainArgs, train
 
 #: default budget [decisions]: ppo.yaml acts every 4th control step, so 4,000,000 control steps;
-#: ~11-14 min of training at ~1,200-1,500 decisions/s (8 envs, one core)
+#: ~10-13 min of training at ~1,300-1,700 decisions/s (8 envs, one core)
 FULL_TIMESTEPS = 1_000_000
 QUICK_TIMESTEPS = 4_096
 #: seeds of the fixed evaluation set (disjoint from training seeds)

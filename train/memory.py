@@ -152,9 +152,9 @@ class MemoryObservation(gym.Wrapper):
     """The env with ``spec``'s memory entries after its own observation (one robot); its steps
     are ``repeat`` control steps each when ``env`` is an ``ActionRepeat``."""
 
-    def __init__(self, env: gym.Env, spec: MemorySpec, repeat: int | None = None) -> None:
+    def __init__(self, env: gym.Env, spec: MemorySpec) -> None:
         super().__init__(env)
-        repeat = getattr(env, "repeat", 1) if repeat is None else repeat
+        repeat = getattr(env, "repeat", 1)  # an ActionRepeat's control steps per decision
         self.features = MemoryFeatures(spec, env.observation_space, env.action_space.shape[0],
                                        _dt(env, repeat))
         self.observation_space = self.features.space

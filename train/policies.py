@@ -205,7 +205,7 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
     except ValueError as exc:
         raise ValueError(f"run record {str(record_path)!r}: {exc}") from None
     if memory.active:  # the model sees the observation with its memory entries
-        env = MemoryObservation(env, memory, repeat)
+        env = MemoryObservation(env, memory)
     try:
         model = cls.load(str(path), device="cpu")
     except Exception as exc:  # zip, pickle or torch errors: all mean "not a usable model"

@@ -111,37 +111,3 @@ def test_model_trained_with_repeat_records_it_and_holds_its_actions(tmp_path, ti
         np.testing.assert_array_equal(wheels[k:k + 3], np.repeat(wheels[k:k + 1], 3, axis=0))
     assert not np.array_equal(wheels[0], wheels[3])  # and a new one after them
 
-
-class _Recorder:
-    """An inner policy that plays fixed actions and keeps the observations it is given."""
-
-    def __init__(self, actions):
-        self.actions, self.seen = actions, []
-
-    def predict(self, obs, state=None, episode_start=None, deterministic=True):
-        self.seen.append(np.array(obs))
-        return self.actions[len(self.seen) - 1], state
-
-
-def test_memory_over_repeat_sees_in_evaluation_what_it_saw_in_training():
-    from train.memory import MemoryObservation, MemoryPolicy, MemorySpec
-
-    spec = MemorySpec(prev_actions=1, ct_integral_s=1.0)
-    rng = np.random.default_rng(1)
-    actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(6)]
-    trained = MemoryObservation(ActionRepeat(make_env("paper-sawtooth-ceiling"), 3), spec)
-    obs, _ = trained.reset(seed=2)
-    shown = []
-    for a in actions:
-        shown.append(obs)
-        obs, *_ = trained.step(a)
-    raw = make_env("paper-sawtooth-ceiling")
-    inner = _Recorder(actions)
-    policy = RepeatPolicy(MemoryPolicy(inner, spec, raw, repeat=3), 3)
-    obs, _ = raw.reset(seed=2)
-    for k in range(3 * len(actions)):
-        action, _ = policy.predict(obs, episode_start=np.array([k == 0]))
-        obs, *_ = raw.step(action)
-    # the same observations, the integral stepped by one decision (0.06 s) at a time
-    np.testing.assert_allclose(np.array(inner.seen), np.array(shown), rtol=1e-6, atol=1e-9)
-    assert trained.features.dt == pytest.approx(0.06)

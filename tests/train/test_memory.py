@@ -92,6 +92,30 @@ def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
     np.testing.assert_array_equal(np.array(policy.inner.seen), np.array(shown))
 
 
+def test_memory_over_repeat_sees_in_evaluation_what_it_saw_in_training():
+    from train.action_repeat import ActionRepeat, RepeatPolicy
+
+    spec = MemorySpec(prev_actions=1, ct_integral_s=1.0)
+    rng = np.random.default_rng(1)
+    actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(6)]
+    trained = MemoryObservation(ActionRepeat(make_env("paper-sawtooth-ceiling"), 3), spec)
+    obs, _ = trained.reset(seed=2)
+    shown = []
+    for a in actions:
+        shown.append(obs)
+        obs, *_ = trained.step(a)
+    raw = make_env("paper-sawtooth-ceiling")
+    inner = _Recorder(actions)
+    policy = RepeatPolicy(MemoryPolicy(inner, spec, raw, repeat=3), 3)
+    obs, _ = raw.reset(seed=2)
+    for k in range(3 * len(actions)):
+        action, _ = policy.predict(obs, episode_start=np.array([k == 0]))
+        obs, *_ = raw.step(action)
+    # the same observations, the integral stepped by one decision (0.06 s) at a time
+    np.testing.assert_allclose(np.array(inner.seen), np.array(shown), rtol=1e-6, atol=1e-9)
+    assert trained.features.dt == policy.inner.features.dt == pytest.approx(0.06)
+
+
 def test_memory_keys_are_checked(tmp_path):
     f = tmp_path / "hp.yaml"
     for text, match in (("memory_prev_actions: 9", r"memory_prev_actions=9 is out of range"),
