@@ -186,14 +186,8 @@ def ppo_fps(reps: int, rollouts: int = 1, path: Path | None = None,
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.algorithms import (
-        DEFAULT_MIX,
-        action_repeat,
-        build_model,
-        load_hyperparams,
-        make_env_fn,
-        vec_env_class,
-    )
+    from train.algorithms import DEFAULT_MIX, build_model, make_env_fn, vec_env_class
+    from train.recipes import action_repeat, load_hyperparams
 
     hp = load_hyperparams("ppo", "default", path)
     n_envs = int(hp.get("n_envs", 1))
@@ -349,7 +343,7 @@ def main(argv: list[str] | None = None) -> dict:
 
     if not args.quick:
         res["ppo_fps"], res["ppo_fps_torch_default_threads"], res["ppo_setup"] = ppo_fps(5)
-        from train.algorithms import EVERY_STEP_HYPERPARAMS  # the recipe before action repeat
+        from train.recipes import EVERY_STEP_HYPERPARAMS  # the recipe before action repeat
 
         res["ppo_fps_every_step"] = ppo_fps(5, path=EVERY_STEP_HYPERPARAMS,
                                             default_threads=False)[0]

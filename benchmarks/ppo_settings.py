@@ -57,15 +57,8 @@ def run_one(name: str, iterations: int) -> dict:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.algorithms import (
-        DEFAULT_MIX,
-        EVERY_STEP_HYPERPARAMS,
-        action_repeat,
-        build_model,
-        load_hyperparams,
-        make_env_fn,
-        vec_env_class,
-    )
+    from train.algorithms import DEFAULT_MIX, build_model, make_env_fn, vec_env_class
+    from train.recipes import EVERY_STEP_HYPERPARAMS, action_repeat, load_hyperparams
     from train.vec_envs import GroupedSubprocVecEnv
 
     over, threads, workers = SETTINGS[name]

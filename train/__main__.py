@@ -100,7 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     t = sub.add_parser("train", help="train one policy",
                                    formatter_class=DefaultsHelpFormatter)
-    from train.algorithms import ALGOS
+    from train.recipes import ALGOS
 
     t.add_argument("--algo", choices=list(ALGOS), default=T.algo,
                    help="residual: PPO on a bounded correction of the PID's action; tqc, "

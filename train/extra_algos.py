@@ -1,7 +1,7 @@
 """TQC, CrossQ and recurrent PPO (sb3-contrib) beside PPO and SAC: their hyperparameter keys,
 their construction, and the model class of every ``--algo`` (for loading a saved model).
 
-Imports stable-baselines3 and sb3-contrib only inside the functions: ``train.algorithms`` and
+Imports stable-baselines3 and sb3-contrib only inside the functions: ``train.recipes`` and
 ``train.policies`` import this module at start-up.
 """
 

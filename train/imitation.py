@@ -30,15 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from train.algorithms import (
-    EVERY_STEP_HYPERPARAMS,
-    action_repeat,
-    build_model,
-    load_hyperparams,
-    make_env_fn,
-)
+from train.algorithms import build_model, make_env_fn
 from train.experiments.multi_expert import check_expert_for, experts_by_preset
 from train.policies import check_policy, make_policy_factory
+from train.recipes import EVERY_STEP_HYPERPARAMS, action_repeat, load_hyperparams
 from train.run_folder import (
     command_line,
     save_model_files,

@@ -25,18 +25,20 @@ import numpy as np
 from train.algorithms import (
     DEFAULT_MIX,
     OFF_POLICY,
-    action_repeat,
     build_model,
-    hyperparams_section,
-    load_hyperparams,
     make_env_fn,
-    memory_spec,
     model_class,
-    start_mix,
     vec_env_class,
 )
-from train.algorithms import RANGES as HP_RANGES
 from train.policies import RESIDUAL_SCALE, resolve_model
+from train.recipes import RANGES as HP_RANGES
+from train.recipes import (
+    action_repeat,
+    hyperparams_section,
+    load_hyperparams,
+    memory_spec,
+    start_mix,
+)
 from train.run_folder import (
     BEST_NAME,
     CHECKPOINT_NAME,
@@ -62,7 +64,7 @@ MAX_MINUTES = 7 * 24 * 60.0
 class TrainArgs:
     """Arguments of one training run."""
 
-    algo: str = "ppo"  # one of train.algorithms.ALGOS: "ppo", "sac", "residual", "tqc", ...
+    algo: str = "ppo"  # one of train.recipes.ALGOS: "ppo", "sac", "residual", "tqc", ...
     timesteps: int = 200_000  # total environment steps
     max_minutes: float | None = None  # also stop after this wall-clock time [min] (None: no limit)
     scenarios: tuple[str, ...] = DEFAULT_MIX  # training mix, drawn at every reset
@@ -82,7 +84,7 @@ class TrainArgs:
     env_kwargs: dict = field(default_factory=dict)  # extra gymnasium.make kwargs
 
     def validate(self) -> None:
-        from train.algorithms import ALGOS
+        from train.recipes import ALGOS
         from vortex_env.scenarios import SCENARIOS
 
         if self.algo not in ALGOS:

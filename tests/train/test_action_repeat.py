@@ -9,9 +9,9 @@ import pytest
 
 from train.__main__ import main
 from train.action_repeat import ActionRepeat, RepeatPolicy
-from train.algorithms import load_hyperparams
 from train.evaluate import make_env, rollout
 from train.policies import load_model
+from train.recipes import load_hyperparams
 
 
 def test_wrapper_steps_k_times_and_sums_the_rewards():

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from train.__main__ import build_parser, main
-from train.algorithms import load_hyperparams
 from train.evaluate import make_env, rollout
 from train.extra_algos import model_class
 from train.policies import load_model
+from train.recipes import load_hyperparams
 
 TINY = {
     "tqc": """default:

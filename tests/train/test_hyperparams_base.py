@@ -2,7 +2,7 @@
 
 import pytest
 
-from train.algorithms import HYPERPARAMS_DIR, load_hyperparams, read_hyperparams_file
+from train.recipes import HYPERPARAMS_DIR, load_hyperparams, read_hyperparams_file
 
 PPO = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_every_step.yaml")
 

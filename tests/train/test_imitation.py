@@ -92,7 +92,7 @@ def test_bad_arguments_are_named_before_anything_is_written(tmp_path, bad, name)
 
 
 def test_a_hyperparameter_file_with_action_repeat_is_refused(tmp_path):
-    from train.algorithms import HYPERPARAMS_DIR
+    from train.recipes import HYPERPARAMS_DIR
 
     main_recipe = str(HYPERPARAMS_DIR / "ppo.yaml")  # a decision every 4th control step
     with pytest.raises(ValueError, match="action_repeat is not for imitate"):

@@ -9,10 +9,10 @@ import pytest
 from gymnasium import spaces
 
 from train.__main__ import main
-from train.algorithms import load_hyperparams
 from train.evaluate import make_env, rollout
 from train.memory import MemoryFeatures, MemoryObservation, MemoryPolicy, MemorySpec
 from train.policies import load_model
+from train.recipes import load_hyperparams
 from vortex_env.envs import observation as O
 
 DT = 0.02  # control period [s]

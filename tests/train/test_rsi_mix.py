@@ -5,14 +5,8 @@ envs never do."""
 import numpy as np
 import pytest
 
-from train.algorithms import (
-    DEFAULT_MIX,
-    EVERY_STEP_HYPERPARAMS,
-    ScenarioMix,
-    load_hyperparams,
-    make_env_fn,
-    start_mix,
-)
+from train.algorithms import DEFAULT_MIX, ScenarioMix, make_env_fn
+from train.recipes import EVERY_STEP_HYPERPARAMS, load_hyperparams, start_mix
 
 
 class _Spy(ScenarioMix):

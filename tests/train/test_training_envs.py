@@ -2,7 +2,8 @@
 
 import pytest
 
-from train.algorithms import DEFAULT_MIX, ScenarioMix, load_hyperparams, make_env_fn, vec_env_class
+from train.algorithms import DEFAULT_MIX, ScenarioMix, make_env_fn, vec_env_class
+from train.recipes import load_hyperparams
 from vortex_env.scenarios import resolve_scenario
 
 
@@ -69,7 +70,7 @@ def test_the_residual_file_sets_a_train_env_reward():
 def test_every_shipped_hyperparameter_file_is_valid_and_its_train_env_builds():
     import gymnasium as gym
 
-    from train.algorithms import ALGOS, HYPERPARAMS_DIR
+    from train.recipes import ALGOS, HYPERPARAMS_DIR
 
     files = sorted(HYPERPARAMS_DIR.glob("*.yaml"))
     assert {f.stem for f in files} >= set(ALGOS) | {"ppo_precise"}
@@ -112,7 +113,7 @@ def test_a_missing_hyperparameter_file_is_named(tmp_path):
 
 
 def test_an_env_id_section_applies_to_a_mix_of_that_id(tmp_path):
-    from train.algorithms import hyperparams_section
+    from train.recipes import hyperparams_section
 
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  n_steps: 64\nVortexPulse-v0:\n  n_steps: 32\n")

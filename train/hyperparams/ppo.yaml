@@ -1,6 +1,6 @@
 # PPO hyperparameters (stable-baselines3 names), the main job's recipe. Plain values only; read
 # with yaml.safe_load. Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and
-# set only the keys that differ (train.algorithms.read_hyperparams_file). docs/TRAINING.md has
+# set only the keys that differ (train.recipes.read_hyperparams_file). docs/TRAINING.md has
 # what was tried. The agent decides every 4th control step (action_repeat): --timesteps count
 # decisions, 4 control steps each.
 default:

@@ -182,7 +182,7 @@ def _number(x: Any) -> Any:
 
 
 def _hyperparams(algo: str, data: Any, where: str) -> dict:
-    from train.algorithms import NON_ALGO_KEYS, PPO_KEYS, SAC_KEYS, check_hyperparam
+    from train.recipes import NON_ALGO_KEYS, PPO_KEYS, SAC_KEYS, check_hyperparam
     from vortex_env.config import unknown_key_error
 
     if data is None:

@@ -133,7 +133,7 @@ def expand(grid: dict, learned: str | None = None, *, check_envs: bool = True) -
     ``model`` (a missing one is an error naming it); in mode ``train``, or with no ``model``, it
     is trained with its budget.
     """
-    from train.algorithms import load_hyperparams
+    from train.recipes import load_hyperparams
 
     learned = learned or grid["learned"]
     if learned not in LEARNED_MODES:
