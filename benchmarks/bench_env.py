@@ -183,23 +183,14 @@ def ppo_fps(reps: int, rollouts: int = 1, path: Path | None = None,
     training runs), then (``default_threads``) with torch's default threads. In control steps
     per second: with ``action_repeat`` k, k per decision."""
     import torch
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import VecNormalize
+    from ppo_build import build_ppo
 
-    from train.algorithms import DEFAULT_MIX, build_model, make_env_fn, vec_env_class
-    from train.recipes import action_repeat, load_hyperparams
+    from train.algorithms import DEFAULT_MIX
+    from train.recipes import load_hyperparams
 
     hp = load_hyperparams("ppo", "default", path)
     n_envs = int(hp.get("n_envs", 1))
-    repeat = action_repeat(hp)
-    fn = make_env_fn(DEFAULT_MIX, residual=False,
-                     residual_scale=float(hp.get("residual_scale", 0.3)),
-                     env_kwargs=hp.get("train_env"), area_scale=hp.get("area_scale"),
-                     repeat=repeat)
-    venv = make_vec_env(fn, n_envs=n_envs, seed=0, vec_env_cls=vec_env_class(hp))
-    venv = VecNormalize(venv, norm_obs=True, norm_reward=bool(hp.get("normalize_reward", True)),
-                        gamma=float(hp.get("gamma", 0.99)))
-    model = build_model("ppo", venv, hp, 0)
+    model, venv, repeat = build_ppo(hp)
     per_learn = rollouts * int(hp["n_steps"]) * n_envs
     threads = torch.get_num_threads()
 

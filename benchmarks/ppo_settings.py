@@ -54,25 +54,18 @@ def _proc_cpu(pid: int) -> float:
 def run_one(name: str, iterations: int) -> dict:
     """Measure setting ``name`` in this process (see the module docstring)."""
     import torch
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import VecNormalize
+    from ppo_build import build_ppo
 
-    from train.algorithms import DEFAULT_MIX, build_model, make_env_fn, vec_env_class
-    from train.recipes import EVERY_STEP_HYPERPARAMS, action_repeat, load_hyperparams
+    from train.recipes import EVERY_STEP_HYPERPARAMS, load_hyperparams
     from train.vec_envs import GroupedSubprocVecEnv
 
     over, threads, workers = SETTINGS[name]
     hp = {**load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS), **over}
     torch.set_num_threads(1)
-    repeat = action_repeat(hp)  # control steps per decision
-    fn = make_env_fn(DEFAULT_MIX, area_scale=hp.get("area_scale"), repeat=repeat)
     if workers:
-        venv = make_vec_env(fn, n_envs=hp["n_envs"], seed=0, vec_env_cls=GroupedSubprocVecEnv,
-                            vec_env_kwargs={"n_workers": workers})
+        model, venv, repeat = build_ppo(hp, GroupedSubprocVecEnv, {"n_workers": workers})
     else:
-        venv = make_vec_env(fn, n_envs=hp["n_envs"], seed=0, vec_env_cls=vec_env_class(hp))
-    venv = VecNormalize(venv, gamma=hp["gamma"])
-    model = build_model("ppo", venv, hp, 0)
+        model, venv, repeat = build_ppo(hp)  # repeat: control steps per decision
     acc = {"rollout": 0.0, "update": 0.0}
     collect, update = model.collect_rollouts, model.train
 
