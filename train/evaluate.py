@@ -26,8 +26,8 @@ FORCE_SETTLE_S = 5.0
 #: window after reset in which the throttle's first peak is looked for [s]
 FIRST_PEAK_WINDOW_S = 2.0
 
-TRACE_KEYS = ("time", "x", "y", "ref_x", "ref_y", "heading_error", "speed", "v_ref", "scan",
-              "adhesion_force", "adhesion_ref", "throttle", "cross_track_error",
+TRACE_KEYS = ("time", "x", "y", "yaw", "ref_x", "ref_y", "heading_error", "speed", "v_ref",
+              "scan", "adhesion_force", "adhesion_ref", "throttle", "cross_track_error",
               "tracking_error", "tether_force", "tether_twist", "wheels_lifted", "wheels_sliding")
 
 
@@ -37,7 +37,7 @@ class Trace:
 
     ``data`` maps each of :data:`TRACE_KEYS` to its list of values, in the units of the env's
     ``info``: time [s]; x, y, ref_x, ref_y, cross_track_error, tracking_error [m];
-    heading_error, tether_twist [rad]; speed, v_ref [m/s]; adhesion_force, adhesion_ref,
+    yaw, heading_error, tether_twist [rad]; speed, v_ref [m/s]; adhesion_force, adhesion_ref,
     tether_force [N]; throttle [0-1]; scan a bool; wheels_lifted, wheels_sliding counts [-].
     """
 
@@ -50,6 +50,7 @@ class Trace:
         d["time"].append(info["time"])
         d["x"].append(float(info["position"][0]))
         d["y"].append(float(info["position"][1]))
+        d["yaw"].append(float(info["yaw"]))
         d["ref_x"].append(float(info["reference"][0]))
         d["ref_y"].append(float(info["reference"][1]))
         for k in ("heading_error", "speed", "v_ref", "adhesion_force", "adhesion_ref", "throttle",

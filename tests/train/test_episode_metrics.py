@@ -21,7 +21,7 @@ TETHER = [0.3, 0.5, 0.2, 0.1, 0.0, 0.0, 0.0, 0.4]
 def _trace(scan=SCAN):
     trace = Trace()
     for k, t in enumerate(TIME):
-        trace.add({"time": t, "position": (0.1 * k, 0.0), "reference": (0.1 * k, 0.01),
+        trace.add({"time": t, "position": (0.1 * k, 0.0), "yaw": 0.0, "reference": (0.1 * k, 0.01),
                    "heading_error": HEADING[k], "speed": SPEED[k], "v_ref": 0.06,
                    "scan": scan[k], "adhesion_force": FORCE[k], "adhesion_ref": FORCE_REF[k],
                    "throttle": THROTTLE[k], "cross_track_error": CROSS[k],
@@ -89,7 +89,7 @@ def test_scan_metrics_are_none_without_scan_steps():
 def test_a_trace_shorter_than_the_settling_time_uses_all_its_force_errors():
     trace = Trace()
     for k, t in enumerate(TIME[:3]):  # t <= 3 s < 5 s: nothing has settled
-        trace.add({"time": t, "position": (0.0, 0.0), "reference": (0.0, 0.0),
+        trace.add({"time": t, "position": (0.0, 0.0), "yaw": 0.0, "reference": (0.0, 0.0),
                    "heading_error": 0.0, "speed": 0.0, "v_ref": 0.0, "scan": False,
                    "adhesion_force": FORCE[k], "adhesion_ref": 36.0, "throttle": 0.5,
                    "cross_track_error": 0.0, "tracking_error": 0.0, "tether_force": 0.0,
@@ -109,7 +109,7 @@ def test_wheel_metrics_by_hand():
     sliding = [0, 4, 2, 0, 0, 0, 1, 1]
     trace = Trace()
     for k, t in enumerate(TIME):
-        trace.add({"time": t, "position": (0.1 * k, 0.0), "reference": (0.1 * k, 0.01),
+        trace.add({"time": t, "position": (0.1 * k, 0.0), "yaw": 0.0, "reference": (0.1 * k, 0.01),
                    "heading_error": 0.0, "speed": 0.06, "v_ref": 0.06, "scan": SCAN[k],
                    "adhesion_force": 36.0, "adhesion_ref": 36.0, "throttle": 0.6,
                    "cross_track_error": 0.0, "tracking_error": 0.0, "tether_force": 0.0,

@@ -4,7 +4,9 @@
 - ``multi_expert``: ``imitate --expert-for PRESET=POLICY``, one network distilled from several
   experts, each labelling the presets where it is best;
 - ``fine_tune``: the ``critic_warmup_steps`` and ``freeze_obs_normalization`` hyperparameters of
-  ``train --init-from`` (PPO started from an imitation), as SB3 callbacks.
+  ``train --init-from`` (PPO started from an imitation), as SB3 callbacks;
+- ``corner``: ``python -m train.experiments.corner``, what a policy does at a path's first turn
+  (how far it slides back or overshoots, how fast it leaves along the new line).
 
 The modules import nothing heavy at package import; ``fine_tune`` imports stable-baselines3.
 """
