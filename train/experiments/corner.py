@@ -102,7 +102,7 @@ def main(argv: Sequence[str] | None = None) -> list[dict[str, Any]]:
         ap.error(f"--episodes must be >= 1, got {a.episodes}")
     rows = []
     print("| policy | seed | turn at [s] | moved back [mm] | past the corner [mm] | heading off "
-          f"the new line {AFTER:.0f} s after [rad] | speed out / v_ref | end | coverage |")
+          f"the new line {AFTER:.0f} s after [rad] | net speed out / v_ref | end | coverage |")
     print("|---|---|---|---|---|---|---|---|---|")
     for spec in a.policies:
         name, factory = make_policy_factory(spec)
