@@ -101,4 +101,6 @@ def test_the_main_recipe_is_the_every_step_file_with_action_repeat():
     assert load_hyperparams("ppo") == {**PPO, "action_repeat": 4, "gamma": 0.98}
     corner = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_corner.yaml")
     assert corner == {**load_hyperparams("ppo"), "rsi_prob": 0.3, "rsi_start": "corner"}
+    wall = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_wall_pulse.yaml")
+    assert wall == {**load_hyperparams("ppo"), "rsi_prob": 0.5, "rsi_start": "corner"}
     assert 0.995**4 == pytest.approx(0.98, abs=1e-3)
