@@ -31,20 +31,24 @@ OUT_CHORD = 0.02
 AFTER = 3.0
 
 
+def _moving_steps(ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The steps of ``ref`` (``(n, 2)`` p_ref positions [m]) in which p_ref moves: their
+    indices and their unit directions ``(m, 2)``."""
+    steps = np.diff(ref, axis=0)
+    length = np.hypot(steps[:, 0], steps[:, 1])
+    moving = np.flatnonzero(length > 1e-9)
+    return moving, steps[moving] / length[moving, None]
+
+
 def first_turn(ref: np.ndarray, angle: float = TURN_ANGLE) -> int | None:
     """Index of the first step of ``ref`` (``(n, 2)`` p_ref positions [m]) whose direction of
     travel differs from the first step's by more than ``angle`` [rad]; None if none does.
     Steps where p_ref stands still are skipped."""
-    steps = np.diff(ref, axis=0)
-    moving = np.flatnonzero(np.hypot(steps[:, 0], steps[:, 1]) > 1e-9)
+    moving, d = _moving_steps(ref)
     if moving.size == 0:
         return None
-    d0 = steps[moving[0]] / np.hypot(*steps[moving[0]])
-    for k in moving[1:]:
-        d = steps[k] / np.hypot(*steps[k])
-        if math.acos(float(np.clip(d @ d0, -1.0, 1.0))) > angle:
-            return int(k)
-    return None
+    turned = np.flatnonzero(np.arccos(np.clip(d @ d[0], -1.0, 1.0)) > angle)
+    return int(moving[turned[0]]) if turned.size else None
 
 
 def _line_angle(yaw: float, d: np.ndarray) -> float:
@@ -64,9 +68,8 @@ def turn_summary(trace: Any, metrics: dict[str, Any]) -> dict[str, Any] | None:
     if k is None:
         return None
     c = ref[k]
-    back = np.diff(ref[: k + 1], axis=0)
-    moved = np.flatnonzero(np.hypot(back[:, 0], back[:, 1]) > 1e-9)
-    d_in = back[moved[-1]] / np.hypot(*back[moved[-1]])  # the last step before the turn
+    _, d = _moving_steps(ref[: k + 1])
+    d_in = d[-1]  # the last step p_ref moved before the turn
     far = np.flatnonzero(np.hypot(*(ref[k:] - c).T) >= OUT_CHORD)
     d_out = (ref[k + far[0]] - c) if far.size else ref[-1] - c
     d_out /= np.hypot(*d_out)
