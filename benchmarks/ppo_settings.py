@@ -42,6 +42,10 @@ SETTINGS: dict[str, tuple[dict, int, int]] = {
     "grouped_2x8_batch_2048": ({"n_envs": 16, "n_steps": 256, "batch_size": 2048}, 1, 2),
     # train/hyperparams/ppo.yaml: a decision per 4 control steps
     "action_repeat_4": ({"action_repeat": 4, "gamma": 0.98}, 1, 0),
+    # ppo.yaml's settings with its 8 envs in two worker processes
+    "action_repeat_4_grouped_2x4": ({"action_repeat": 4, "gamma": 0.98}, 1, 2),
+    "action_repeat_4_grouped_2x8": ({"action_repeat": 4, "gamma": 0.98, "n_envs": 16,
+                                     "n_steps": 256}, 1, 2),
 }
 
 

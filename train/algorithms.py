@@ -39,10 +39,14 @@ DEFAULT_MIX = ("paper-sawtooth-ceiling", "paper-pulse-floor", "wall-sawtooth", "
 
 
 def vec_env_class(hp: dict[str, Any]):
-    """The SB3 vector-env class that ``hp["vec_env"]`` names (default ``dummy``)."""
+    """The vector-env class that ``hp["vec_env"]`` names (default ``dummy``;
+    ``train.recipes.VEC_ENVS``)."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    return SubprocVecEnv if hp.get("vec_env", "dummy") == "subproc" else DummyVecEnv
+    from train.vec_envs import GroupedSubprocVecEnv
+
+    return {"subproc": SubprocVecEnv, "grouped": GroupedSubprocVecEnv}.get(
+        hp.get("vec_env", "dummy"), DummyVecEnv)
 
 
 class ScenarioMix(gym.Wrapper):

@@ -21,9 +21,13 @@ from train.policies import make_policy_factory
 from train.report import compare_table, write_csv
 from train.training import EVAL_ENV_SEED, TrainArgs, train
 
-#: default budget [decisions]: ppo.yaml acts every 4th control step, so 4,000,000 control steps;
-#: ~10-13 min of training at ~1,300-1,700 decisions/s (8 envs, one core)
-FULL_TIMESTEPS = 1_000_000
+#: default budget [decisions]: ppo.yaml acts every 4th control step, so 10,000,000 control
+#: steps; ~13-15 min of training on an idle 2-core machine at ~3,000-3,400 decisions/s
+#: (docs/TRAINING.md, "The main job, measured")
+FULL_TIMESTEPS = 2_500_000
+#: decisions between the full job's periodic evaluations (one episode per preset) and between
+#: its checkpoints: 25 points on the learning curve
+FULL_EVAL_FREQ = 100_000
 QUICK_TIMESTEPS = 4_096
 #: seeds of the fixed evaluation set (disjoint from training seeds)
 EVAL_SEED = 1000
@@ -54,8 +58,8 @@ def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "r
     t0 = time.time()
     shutil.rmtree(out_dir / "ppo", ignore_errors=True)  # the main job replaces its last run
     args = TrainArgs(algo="ppo", timesteps=steps, scenarios=DEFAULT_MIX, out=str(out_dir),
-                     name="ppo", seed=seed, eval_freq=steps // 2 if quick else 50_000,
-                     checkpoint_freq=0 if quick else 50_000, eval_episodes=1)
+                     name="ppo", seed=seed, eval_freq=steps // 2 if quick else FULL_EVAL_FREQ,
+                     checkpoint_freq=0 if quick else FULL_EVAL_FREQ, eval_episodes=1)
     run = train(args, argv or [])
     train_time = time.time() - t0
     print(f"trained PPO for {steps} steps in {train_time:.0f} s -> {run}", file=sys.stderr)

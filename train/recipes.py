@@ -36,8 +36,10 @@ NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
                  "freeze_obs_normalization", "rsi_prob", "rsi_start", "action_repeat",
                  *MEMORY_KEYS)
-#: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process) or SubprocVecEnv
-VEC_ENVS = ("dummy", "subproc")
+#: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process), SubprocVecEnv
+#: (one process per env), or ``train.vec_envs.GroupedSubprocVecEnv`` (the envs shared among two
+#: worker processes, each stepping its share in turn; the same episodes as ``dummy``)
+VEC_ENVS = ("dummy", "subproc", "grouped")
 PPO_KEYS = ("learning_rate", "n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda",
             "clip_range", "ent_coef", "vf_coef", "max_grad_norm", "use_sde", "sde_sample_freq")
 SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "tau", "gamma",

@@ -5,14 +5,20 @@ two cores costs more than the step itself (docs/TRAINING.md: 2 subprocesses ran 
 against ~3,000 for 8 envs in one process). Here each of ``n_workers`` processes steps a
 ``DummyVecEnv`` of its share of the envs, and the main process makes one round trip per
 worker per step. Env order, seeds, auto-reset and infos are those of a ``DummyVecEnv`` of all
-the envs. ``benchmarks/ppo_settings.py`` measures it (docs/TRAINING.md, "Levers"); it is not a
-``vec_env`` choice of the hyperparameter files: on two cores it does not double PPO's fps over
-one process's ``DummyVecEnv``.
+the envs, so a training run learns the same weights with it as with a ``DummyVecEnv``; only
+its speed differs. It is the hyperparameter files' ``vec_env: grouped`` (``ppo.yaml``'s):
+on an idle two-core machine the workers step the envs on both cores while the main process
+runs the policy (``benchmarks/ppo_settings.py``, docs/TRAINING.md "Levers"); on a machine
+whose cores are busy with other jobs the workers wait for a core, and ``dummy`` is faster.
+
+The workers ignore SIGINT: a Ctrl-C reaches the main process (``train.training`` saves a
+checkpoint and stops), which then closes them.
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
+import signal
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -33,6 +39,7 @@ COMMANDS = ("step", "reset", "get_attr", "set_attr", "env_method", "env_is_wrapp
 def _worker(remote, parent_remote, fns_wrapper: CloudpickleWrapper) -> None:
     """Serve one ``DummyVecEnv`` of the envs ``fns_wrapper`` makes, command by command."""
     parent_remote.close()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the main process handles a Ctrl-C
     venv = DummyVecEnv(fns_wrapper.var)
     try:
         while True:
@@ -68,12 +75,14 @@ def _worker(remote, parent_remote, fns_wrapper: CloudpickleWrapper) -> None:
 
 
 class GroupedSubprocVecEnv(VecEnv):
-    """``len(env_fns)`` envs in ``n_workers`` processes (as equal shares as they divide into,
-    the first workers taking the extra ones)."""
+    """``len(env_fns)`` envs in ``n_workers`` processes (default: ``N_WORKERS``, or one per env
+    if there are fewer; as equal shares as they divide into, rounded)."""
 
-    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], n_workers: int = N_WORKERS,
+    def __init__(self, env_fns: Sequence[Callable[[], gym.Env]], n_workers: int | None = None,
                  start_method: str | None = None) -> None:
         n = len(env_fns)
+        if n_workers is None:
+            n_workers = min(N_WORKERS, n)
         if not 1 <= n_workers <= n:
             raise ValueError(f"n_workers={n_workers} is out of range; allowed [1, {n}] (the "
                              "number of envs)")

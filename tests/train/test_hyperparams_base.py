@@ -96,11 +96,19 @@ def test_the_shipped_stage_files_are_the_every_step_file_with_their_own_keys(nam
     assert load_hyperparams("ppo", path=HYPERPARAMS_DIR / name) == {**PPO, **changed}
 
 
-def test_the_main_recipe_is_the_every_step_file_with_action_repeat():
-    # ppo.yaml: a decision per 4 control steps, gamma 0.995^4 per decision; nothing else differs
-    assert load_hyperparams("ppo") == {**PPO, "action_repeat": 4, "gamma": 0.98}
-    corner = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_corner.yaml")
-    assert corner == {**load_hyperparams("ppo"), "rsi_prob": 0.3, "rsi_start": "corner"}
+def test_the_main_recipe_is_the_every_step_file_with_action_repeat_and_corner_starts():
+    # ppo.yaml: a decision per 4 control steps, gamma 0.995^4 per decision, a third of the
+    # training resets before a turn, the envs in two worker processes; nothing else differs
+    main = load_hyperparams("ppo")
+    assert main == {**PPO, "action_repeat": 4, "gamma": 0.98, "rsi_prob": 0.3,
+                    "rsi_start": "corner", "vec_env": "grouped"}
+    no_corner = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_no_corner.yaml")
+    assert no_corner == {**main, "rsi_prob": 0.0}
     wall = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_wall_pulse.yaml")
-    assert wall == {**load_hyperparams("ppo"), "rsi_prob": 0.5, "rsi_start": "corner"}
+    assert wall == {**main, "rsi_prob": 0.5, "rsi_start": "corner"}
+    for lever, key in (("ppo_prev_actions.yaml", "memory_prev_actions"),
+                       ("ppo_ct_integral.yaml", "memory_ct_integral_s"),
+                       ("ppo_gsde.yaml", "use_sde")):  # measured against ppo_no_corner.yaml
+        hp = load_hyperparams("ppo", path=HYPERPARAMS_DIR / lever)
+        assert hp["rsi_prob"] == 0.0 and key in hp
     assert 0.995**4 == pytest.approx(0.98, abs=1e-3)

@@ -44,3 +44,37 @@ def test_more_workers_than_envs_is_an_error():
     fn = make_env_fn(("paper-sawtooth-ceiling",))
     with pytest.raises(ValueError, match=r"n_workers=3 is out of range; allowed \[1, 2\]"):
         GroupedSubprocVecEnv([fn, fn], n_workers=3)
+
+
+def test_grouped_is_a_vec_env_choice_with_one_worker_per_env_at_most():
+    from train.algorithms import vec_env_class
+
+    assert vec_env_class({"vec_env": "grouped"}) is GroupedSubprocVecEnv
+    assert vec_env_class({}) is DummyVecEnv
+    fn = make_env_fn(("paper-sawtooth-ceiling",), env_kwargs={"area_length": 0.05})
+    venv = GroupedSubprocVecEnv([fn])  # default: two workers, but one env has one
+    try:
+        assert len(venv.processes) == 1
+        assert venv.reset().shape == (1, *venv.observation_space.shape)
+    finally:
+        venv.close()
+
+
+def test_a_ctrl_c_in_a_worker_leaves_it_stepping():
+    # a Ctrl-C reaches the whole process group: the main process saves and closes the workers
+    import os
+    import signal
+    import time
+
+    fn = make_env_fn(("paper-sawtooth-ceiling",), env_kwargs={"area_length": 0.05})
+    venv = GroupedSubprocVecEnv([fn, fn])
+    try:
+        venv.reset()
+        for p in venv.processes:
+            os.kill(p.pid, signal.SIGINT)
+        time.sleep(0.2)
+        obs, *_ = venv.step(np.zeros((2, 2), dtype=np.float32))
+        assert obs.shape == (2, *venv.observation_space.shape)
+        assert all(p.is_alive() for p in venv.processes)
+    finally:
+        venv.close()

@@ -2,10 +2,12 @@
 # with yaml.safe_load. Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and
 # set only the keys that differ (train.recipes.read_hyperparams_file). docs/TRAINING.md has
 # what was tried. The agent decides every 4th control step (action_repeat): --timesteps count
-# decisions, 4 control steps each.
+# decisions, 4 control steps each. Since 2026-12-24 a third of the training resets start just
+# before a turn (rsi_prob; ppo_no_corner.yaml is the recipe without them).
 default:
   n_envs: 8            # envs per rollout: one batched policy call serves all 8
-  vec_env: dummy       # stepped in turn in this process (faster than subprocesses here)
+  vec_env: grouped     # 2 worker processes of 4 envs each; the same episodes as `dummy` (all 8
+                       # in this process), ~1.1x its fps on an idle 2-core machine, slower on a busy one
   policy: MlpPolicy
   action_repeat: 4     # a decision per 4 control steps (12.5 Hz), held for 0.08 s
   learning_rate: 0.0003
@@ -22,3 +24,5 @@ default:
   net_arch: [64, 64]
   normalize_reward: true
   area_scale: [0.2, 1.0]  # training areas: scan lines 20-100 % of the preset's (corners more often)
+  rsi_prob: 0.3        # 30 % of the training resets start within 2 s before a turn of > 45 deg
+  rsi_start: corner    # (the pulse's corners, the sawtooth's returns); evaluation: the path's start
