@@ -108,7 +108,8 @@ def test_the_main_recipe_is_the_every_step_file_with_action_repeat_and_corner_st
     assert wall == {**main, "rsi_prob": 0.5, "rsi_start": "corner"}
     for lever, key in (("ppo_prev_actions.yaml", "memory_prev_actions"),
                        ("ppo_ct_integral.yaml", "memory_ct_integral_s"),
-                       ("ppo_gsde.yaml", "use_sde")):  # measured against ppo_no_corner.yaml
+                       ("ppo_gsde.yaml", "use_sde"), ("ppo_frame_stack.yaml", "frame_stack"),
+                       ("ppo_long_horizon.yaml", "gae_lambda")):  # against ppo_no_corner.yaml
         hp = load_hyperparams("ppo", path=HYPERPARAMS_DIR / lever)
         assert hp["rsi_prob"] == 0.0 and key in hp
     assert 0.995**4 == pytest.approx(0.98, abs=1e-3)
