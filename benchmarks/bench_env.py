@@ -46,6 +46,9 @@ TARGETS = {
                                  "per-step time, fuselage-sawtooth over its flat twin"),
     "async2_speedup": (">=", 1.6, None, "2-env AsyncVectorEnv steps/s over one env's"),
     "ppo_fps": (">=", 3000.0, None, "SB3 PPO learning fps [control steps/s], ppo.yaml"),
+    "ppo_fps_over_every_step": (">=", 2.0, None,
+                                "ppo_fps over ppo_fps_every_step (the recipe before action "
+                                "repeat and workers), same run"),
 }
 
 
@@ -338,6 +341,7 @@ def main(argv: list[str] | None = None) -> dict:
 
         res["ppo_fps_every_step"] = ppo_fps(5, path=EVERY_STEP_HYPERPARAMS,
                                             default_threads=False)[0]
+        res["ppo_fps_over_every_step"] = res["ppo_fps"] / res["ppo_fps_every_step"]
     res["reps"] = args.reps
     res["wall_time_s"] = time.perf_counter() - t_start
     res["machine"] = machine()
@@ -382,6 +386,7 @@ def print_table(res: dict) -> None:
         ("ppo_fps", "{:,.0f}", "ppo_fps"),
         ("ppo_fps_torch_default_threads", "{:,.0f}", "ppo_fps"),
         ("ppo_fps_every_step", "{:,.0f}", None),
+        ("ppo_fps_over_every_step", "{:.2f}", "ppo_fps_over_every_step"),
     ]
     print(f"{'figure':<44} {'value':>12}  {'target':<16} met")
     print("-" * 80)

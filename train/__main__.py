@@ -81,12 +81,17 @@ def _add_eval_args(p: argparse.ArgumentParser, *, many: bool) -> None:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m train", description=__doc__.splitlines()[0],
                                 formatter_class=DefaultsHelpFormatter)
-    from train.main_job import FULL_TIMESTEPS, QUICK_TIMESTEPS
+    from train.main_job import FULL_MAX_MINUTES, FULL_TIMESTEPS, QUICK_TIMESTEPS
+    from train.training import MAX_MINUTES
 
     p.add_argument("--quick", action="store_true", help="the whole pipeline in about a minute")
     p.add_argument("--timesteps", type=_positive("--timesteps"), default=None,
                    help="training budget of the main job [decisions, 4 control steps each] "
                         f"(default: {FULL_TIMESTEPS:,}; with --quick {QUICK_TIMESTEPS:,})")
+    p.add_argument("--max-minutes", dest="main_max_minutes", metavar="MINUTES",
+                   type=positive_float("--max-minutes", MAX_MINUTES), default=FULL_MAX_MINUTES,
+                   help="the main job's training also stops after this wall-clock time [min] "
+                        "(not with --quick)")
     p.add_argument("--seed", dest="main_seed", metavar="SEED", type=at_least("--seed", 0),
                    default=0,
                    help="training seed of the main job's PPO (the evaluation seeds stay fixed)")
@@ -94,7 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command")
     from train.experiments.multi_expert import add_expert_for_argument
     from train.imitation import ImitateArgs
-    from train.training import MAX_MINUTES, TrainArgs
+    from train.training import TrainArgs
 
     T, M = TrainArgs(), ImitateArgs()  # the defaults live in the dataclasses, documented there
 
@@ -368,7 +373,8 @@ def main(argv: list[str] | None = None) -> int:
     else:
         from train.main_job import main_job
 
-        main_job(quick=a.quick, timesteps=a.timesteps, out=a.out, seed=a.main_seed, argv=argv)
+        main_job(quick=a.quick, timesteps=a.timesteps, out=a.out, seed=a.main_seed,
+                 max_minutes=a.main_max_minutes, argv=argv)
     return 0
 
 

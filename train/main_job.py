@@ -25,6 +25,10 @@ from train.training import EVAL_ENV_SEED, TrainArgs, train
 #: steps; ~13-15 min of training on an idle 2-core machine at ~3,000-3,400 decisions/s
 #: (docs/TRAINING.md, "The main job, measured")
 FULL_TIMESTEPS = 2_500_000
+#: the full job's training also stops after this wall-clock time [min], so that the whole job
+#: (training, then ~10-30 s of comparison) stays within 20 minutes on a slower day than the one
+#: the budget was measured on; the run record's ``time_limited`` says whether it did
+FULL_MAX_MINUTES = 18.0
 #: decisions between the full job's periodic evaluations (one episode per preset) and between
 #: its checkpoints: 25 points on the learning curve
 FULL_EVAL_FREQ = 100_000
@@ -49,8 +53,10 @@ def pid_level(scenarios: tuple[str, ...], seed: int, episodes: int) -> float:
 
 
 def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "runs/main",
-             seed: int = 0, argv: list[str] | None = None) -> Path:
-    """Train PPO, evaluate PPO and PID, print and write the comparison."""
+             seed: int = 0, max_minutes: float | None = FULL_MAX_MINUTES,
+             argv: list[str] | None = None) -> Path:
+    """Train PPO, evaluate PPO and PID, print and write the comparison. ``max_minutes``: the
+    training's wall-clock limit [min] (None: none; ``quick`` has none)."""
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     steps = timesteps or (QUICK_TIMESTEPS if quick else FULL_TIMESTEPS)
@@ -59,10 +65,15 @@ def main_job(*, quick: bool = False, timesteps: int | None = None, out: str = "r
     shutil.rmtree(out_dir / "ppo", ignore_errors=True)  # the main job replaces its last run
     args = TrainArgs(algo="ppo", timesteps=steps, scenarios=DEFAULT_MIX, out=str(out_dir),
                      name="ppo", seed=seed, eval_freq=steps // 2 if quick else FULL_EVAL_FREQ,
-                     checkpoint_freq=0 if quick else FULL_EVAL_FREQ, eval_episodes=1)
+                     checkpoint_freq=0 if quick else FULL_EVAL_FREQ, eval_episodes=1,
+                     max_minutes=None if quick else max_minutes)
     run = train(args, argv or [])
     train_time = time.time() - t0
-    print(f"trained PPO for {steps} steps in {train_time:.0f} s -> {run}", file=sys.stderr)
+    done = json.loads((run / "model.json").read_text())
+    limited = (f" (stopped at the {max_minutes:g}-minute limit)" if done.get("time_limited")
+               else "")
+    print(f"trained PPO for {done['timesteps']} steps in {train_time:.0f} s{limited} -> {run}",
+          file=sys.stderr)
     records = []
     for spec in ("pid", str(run / "model.zip")):
         name, factory = make_policy_factory(spec)

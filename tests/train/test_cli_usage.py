@@ -39,3 +39,33 @@ def test_main_job_timesteps_default_matches_its_help(capsys):
         main(["--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert f"(default: {FULL_TIMESTEPS:,}; with --quick {QUICK_TIMESTEPS:,})" in text
+
+
+@pytest.mark.parametrize("argv, quick, limit", [
+    ([], False, 18.0), (["--max-minutes", "5"], False, 5.0), (["--quick"], True, None)])
+def test_the_main_job_trains_within_its_minutes(monkeypatch, tmp_path, argv, quick, limit):
+    # the full job's training stops at FULL_MAX_MINUTES (a slow day's budget in time); --quick
+    # has no limit
+    import train.main_job as job
+
+    seen = {}
+
+    class Stop(Exception):
+        pass
+
+    def fake_train(args, argv):
+        seen["args"] = args
+        raise Stop
+
+    monkeypatch.setattr(job, "train", fake_train)
+    with pytest.raises(Stop):
+        main([*argv, "--out", str(tmp_path / "main")])
+    assert seen["args"].max_minutes == limit
+    assert job.FULL_MAX_MINUTES == 18.0
+    assert (seen["args"].timesteps == job.QUICK_TIMESTEPS) is quick
+
+
+def test_the_main_jobs_minutes_are_checked(capsys):
+    with pytest.raises(SystemExit):
+        main(["--max-minutes", "0"])
+    assert "--max-minutes" in capsys.readouterr().err

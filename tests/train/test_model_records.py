@@ -29,7 +29,7 @@ def test_an_unknown_algorithm_in_a_record_names_the_record():
         model_algorithm(Path("runs/m.zip"), {"algo": "a2c"})
 
 
-@pytest.mark.parametrize("name", ["ppo_default", "ppo_corner", "ppo_staged_ideal",
+@pytest.mark.parametrize("name", ["ppo_default", "ppo_staged_ideal",
                                   "residual_default", "distilled_pid_ppo"])
 def test_every_shipped_model_has_its_algorithm_in_its_record(name):
     from train.policies import read_record, shipped_models, sidecars

@@ -20,7 +20,7 @@ def _world_of(name: str) -> list[str]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["ppo_default", "ppo_corner", "ppo_staged_ideal",
+@pytest.mark.parametrize("name", ["ppo_default", "ppo_staged_ideal",
                                   "residual_default", "distilled_pid_ppo", "ppo_from_distilled"])
 def test_shipped_model_evaluates(tmp_path, name):
     model = MODELS / f"{name}.zip"

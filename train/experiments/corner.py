@@ -1,6 +1,6 @@
 """What a policy does at a path's first turn (docs/TRAINING.md, "Wall pulse from reward alone").
 
-    python -m train.experiments.corner --policies pid ppo_corner [--scenario wall-pulse]
+    python -m train.experiments.corner --policies pid ppo_default [--scenario wall-pulse]
                                        [--episodes 3] [--seed 1000]
 
 For each policy and seed: one episode from the path's start (``train.evaluate.rollout``), and
