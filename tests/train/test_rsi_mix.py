@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from train.algorithms import DEFAULT_MIX, ScenarioMix, make_env_fn
-from train.recipes import EVERY_STEP_HYPERPARAMS, load_hyperparams, start_mix
+from train.recipes import EVERY_STEP_HYPERPARAMS, HYPERPARAMS_DIR, load_hyperparams, start_mix
 
 
 class _Spy(ScenarioMix):
@@ -57,7 +57,8 @@ def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
     hp = load_hyperparams("ppo", path=f)
     assert start_mix(hp) == (1.0, "segment")
     assert start_mix(load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS)) is None  # off there
-    assert start_mix(load_hyperparams("ppo")) is None  # the main recipe: off
+    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner")  # the main recipe: before turns
+    assert start_mix(load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_no_corner.yaml")) is None
     from vortex_env.envs.start import segment_starts
 
     env = make_env_fn(DEFAULT_MIX, start=start_mix(hp))()
