@@ -98,14 +98,17 @@ def test_the_shipped_stage_files_are_the_every_step_file_with_their_own_keys(nam
 
 def test_the_main_recipe_is_the_every_step_file_with_action_repeat_and_corner_starts():
     # ppo.yaml: a decision per 4 control steps, gamma 0.995^4 per decision, a third of the
-    # training resets before a turn, the envs in two worker processes; nothing else differs
+    # training resets before a turn, 16 envs x 256 decisions per rollout (the same 4096 per
+    # update) in two worker processes; nothing else differs
     main = load_hyperparams("ppo")
     assert main == {**PPO, "action_repeat": 4, "gamma": 0.98, "rsi_prob": 0.3,
-                    "rsi_start": "corner", "vec_env": "grouped"}
+                    "rsi_start": "corner", "vec_env": "grouped", "n_envs": 16, "n_steps": 256}
+    assert main["n_envs"] * main["n_steps"] == PPO["n_envs"] * PPO["n_steps"]
+    before = {"rsi_prob": 0.0, "n_envs": 8, "n_steps": 512}  # the main recipe of 2026-12-23
     no_corner = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_no_corner.yaml")
-    assert no_corner == {**main, "rsi_prob": 0.0}
+    assert no_corner == {**main, **before}
     wall = load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_wall_pulse.yaml")
-    assert wall == {**main, "rsi_prob": 0.5, "rsi_start": "corner"}
+    assert wall == {**main, **before, "rsi_prob": 0.5}
     for lever, key in (("ppo_prev_actions.yaml", "memory_prev_actions"),
                        ("ppo_ct_integral.yaml", "memory_ct_integral_s"),
                        ("ppo_gsde.yaml", "use_sde"), ("ppo_frame_stack.yaml", "frame_stack"),

@@ -3,15 +3,17 @@
 # set only the keys that differ (train.recipes.read_hyperparams_file). docs/TRAINING.md has
 # what was tried. The agent decides every 4th control step (action_repeat): --timesteps count
 # decisions, 4 control steps each. Since 2026-12-24 a third of the training resets start just
-# before a turn (rsi_prob; ppo_no_corner.yaml is the recipe without them).
+# before a turn (rsi_prob), and a rollout is 16 envs x 256 decisions (was 8 x 512);
+# ppo_no_corner.yaml is the recipe before both.
 default:
-  n_envs: 8            # envs per rollout: one batched policy call serves all 8
-  vec_env: grouped     # 2 worker processes of 4 envs each; the same episodes as `dummy` (all 8
-                       # in this process), ~1.1x its fps on an idle 2-core machine, slower on a busy one
+  n_envs: 16           # envs per rollout: one batched policy call serves all 16
+  vec_env: grouped     # 2 worker processes of 8 envs each; the same episodes as `dummy` (all 16
+                       # in this process), faster on an idle 2-core machine, slower on a busy one
   policy: MlpPolicy
   action_repeat: 4     # a decision per 4 control steps (12.5 Hz), held for 0.08 s
   learning_rate: 0.0003
-  n_steps: 512         # decisions per env per rollout (8 x 512 = 4096 per update; 164 s of robot)
+  n_steps: 256         # decisions per env per rollout (16 x 256 = 4096 per update; 20 s of robot
+                       # per env: a rollout holds 16 stretches of episodes, 8 x 512 held 8 of 41 s)
   batch_size: 512
   n_epochs: 10
   gamma: 0.98          # per decision: 0.995 per control step, a 4 s horizon

@@ -6,3 +6,5 @@ base: ppo.yaml
 default:
   rsi_prob: 0.5          # half of the training resets start before a turn
   rsi_start: corner
+  n_envs: 8              # as measured: 8 envs x 512 decisions per rollout
+  n_steps: 512
