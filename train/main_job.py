@@ -22,8 +22,8 @@ from train.report import compare_table, write_csv
 from train.training import EVAL_ENV_SEED, TrainArgs, train
 
 #: default budget [decisions]: ppo.yaml acts every 4th control step, so 10,000,000 control
-#: steps; ~13-15 min of training on an idle 2-core machine at ~3,000-3,400 decisions/s
-#: (docs/TRAINING.md, "The main job, measured")
+#: steps; ~12 min of training on an idle 2-core machine at ~3,450 decisions/s, ~15 min with
+#: another job on the other core (docs/TRAINING.md, "The main job, measured")
 FULL_TIMESTEPS = 2_500_000
 #: the full job's training also stops after this wall-clock time [min], so that the whole job
 #: (training, then ~10-30 s of comparison) stays within 20 minutes on a slower day than the one
