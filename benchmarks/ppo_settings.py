@@ -1,6 +1,7 @@
 """PPO training throughput under other settings than ``train/hyperparams/ppo_every_step.yaml``'s
-(``today``: PPO deciding on every control step, the main job's recipe until 2026-12-23;
-``action_repeat_4`` is ``ppo.yaml``'s, the main job's recipe now).
+(``today``: PPO deciding on every control step, as the main job's recipe did until 2026-12-23;
+``action_repeat_4_grouped_2x8`` has ``ppo.yaml``'s throughput settings: a decision per 4
+control steps, 16 envs x 256 decisions in two worker processes).
 
     python benchmarks/ppo_settings.py [--rounds 2] [--steps-per-run 3] [--json FILE]
 
@@ -42,7 +43,8 @@ SETTINGS: dict[str, tuple[dict, int, int]] = {
     "grouped_2x8_batch_2048": ({"n_envs": 16, "n_steps": 256, "batch_size": 2048}, 1, 2),
     # train/hyperparams/ppo.yaml: a decision per 4 control steps
     "action_repeat_4": ({"action_repeat": 4, "gamma": 0.98}, 1, 0),
-    # ppo.yaml's settings with its 8 envs in two worker processes
+    # action repeat with the envs in two worker processes: 8 envs of 512 decisions, and 16 of
+    # 256 (ppo.yaml's)
     "action_repeat_4_grouped_2x4": ({"action_repeat": 4, "gamma": 0.98}, 1, 2),
     "action_repeat_4_grouped_2x8": ({"action_repeat": 4, "gamma": 0.98, "n_envs": 16,
                                      "n_steps": 256}, 1, 2),

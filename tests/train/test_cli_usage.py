@@ -60,8 +60,7 @@ def test_the_main_job_trains_within_its_minutes(monkeypatch, tmp_path, argv, qui
     monkeypatch.setattr(job, "train", fake_train)
     with pytest.raises(Stop):
         main([*argv, "--out", str(tmp_path / "main")])
-    assert seen["args"].max_minutes == limit
-    assert job.FULL_MAX_MINUTES == 18.0
+    assert seen["args"].max_minutes == limit  # 18: README and docs/API.md say so
     assert (seen["args"].timesteps == job.QUICK_TIMESTEPS) is quick
 
 

@@ -2,9 +2,9 @@
 # with yaml.safe_load. Keys: an env id, or "default"; a file may start with "base: ppo.yaml" and
 # set only the keys that differ (train.recipes.read_hyperparams_file). docs/TRAINING.md has
 # what was tried. The agent decides every 4th control step (action_repeat): --timesteps count
-# decisions, 4 control steps each. Since 2026-12-24 a third of the training resets start just
-# before a turn (rsi_prob), and a rollout is 16 envs x 256 decisions (was 8 x 512);
-# ppo_no_corner.yaml is the recipe before both.
+# decisions, 4 control steps each. A third of the training resets start just before a turn
+# (rsi_prob); ppo_no_corner.yaml is the recipe without them and with 8 envs x 512 rollouts,
+# the base of the lever files measured against it.
 default:
   n_envs: 16           # envs per rollout: one batched policy call serves all 16
   vec_env: grouped     # 2 worker processes of 8 envs each; the same episodes as `dummy` (all 16
