@@ -1,5 +1,7 @@
 """Memory levers in the observation: previous actions, a leaky cross-track integral and a frame
-stack, added to the env's 28 entries by a wrapper (the env's observation is unchanged).
+stack, added to the env's 28 entries by a wrapper (the env's observation is unchanged); and,
+built by the same wrapper though they are not memory, fine-scaled copies of the cross-track and
+heading entries.
 
 The same ``MemoryFeatures`` builds the extra entries in training (``MemoryObservation``, a
 gymnasium wrapper of each training and evaluation env) and when a saved model acts
@@ -13,13 +15,24 @@ Hyperparameter keys (all off by default):
 - ``memory_ct_integral_s``: 0 (off) or a time constant ``tau`` in (0, 60] s: the leaky integral
   of the cross-track entry, ``I += dt * (ct - I / tau)`` [m s];
 - ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
-  before the reset), as SB3's ``VecFrameStack`` stacks them.
+  before the reset), as SB3's ``VecFrameStack`` stacks them;
+- ``fine_cross_track_m``: 0 (off) or a scale ``s`` in (0, 0.1] m: ``asinh(ct / s)`` of the
+  newest cross-track entry (entry 10) [-];
+- ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
+  newest sine of the heading relative to the segment (entry 27) [-].
 
-Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1)``.
+Why the fine entries: VecNormalize divides each entry by its spread over training, and the
+cross-track entry's is centimetres (a run's failures and its walls), so a 0.1 mm offset is
+~0.003 of a unit of the network's input; ``asinh(ct / s)`` is linear below ``s`` and
+logarithmic above, so sub-millimetre offsets stay visible next to the spread of the large ones.
+
+Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1) |
+fine cross-track (1) | fine heading (1)`` (each part only when on).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -29,9 +42,12 @@ from gymnasium import spaces
 
 from vortex_env.envs import observation as O
 
-MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack")
-#: allowed ranges of the keys: previous actions [-], time constant [s], frames [-]
+MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
+               "fine_cross_track_m", "fine_heading_rad")
+#: allowed ranges of the keys: previous actions [-], time constant [s], frames [-], the fine
+#: entries' scales [m], [rad]
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
+MAX_FINE_CT_M, MAX_FINE_HEADING_RAD = 0.1, 0.5
 
 
 @dataclass(frozen=True)
@@ -41,6 +57,8 @@ class MemorySpec:
     prev_actions: int = 0
     ct_integral_s: float = 0.0  # leak time constant [s]; 0: no integral
     frame_stack: int = 1
+    fine_cross_track_m: float = 0.0  # scale of asinh(ct / s) [m]; 0: no such entry
+    fine_heading_rad: float = 0.0  # scale of asinh(sin(heading) / h) [rad]; 0: no such entry
 
     def __post_init__(self) -> None:
         for key, value, lo, hi in (("memory_prev_actions", self.prev_actions, 0, MAX_PREV_ACTIONS),
@@ -48,16 +66,21 @@ class MemorySpec:
             if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
                 raise ValueError(f"{key}={value!r} is out of range; allowed an integer in "
                                  f"[{lo}, {hi}]")
-        tau = self.ct_integral_s
-        if isinstance(tau, bool) or not isinstance(tau, (int, float)) or not (
-                tau == 0 or 0 < tau <= MAX_TAU_S):
-            raise ValueError(f"memory_ct_integral_s={tau!r} is out of range; allowed 0 (off) or "
-                             f"(0, {MAX_TAU_S:g}] s")
+        for key, value, hi, unit in (("memory_ct_integral_s", self.ct_integral_s, MAX_TAU_S, "s"),
+                                     ("fine_cross_track_m", self.fine_cross_track_m,
+                                      MAX_FINE_CT_M, "m"),
+                                     ("fine_heading_rad", self.fine_heading_rad,
+                                      MAX_FINE_HEADING_RAD, "rad")):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    value == 0 or 0 < value <= hi):
+                raise ValueError(f"{key}={value!r} is out of range; allowed 0 (off) or "
+                                 f"(0, {hi:g}] {unit}")
 
     @property
     def active(self) -> bool:
         """Whether any entry is added."""
-        return self.prev_actions > 0 or self.ct_integral_s > 0 or self.frame_stack > 1
+        return (self.prev_actions > 0 or self.ct_integral_s > 0 or self.frame_stack > 1
+                or self.fine_cross_track_m > 0 or self.fine_heading_rad > 0)
 
     @classmethod
     def from_mapping(cls, hp: dict[str, Any] | None) -> MemorySpec:
@@ -65,13 +88,20 @@ class MemorySpec:
         hp = hp or {}
         return cls(prev_actions=hp.get("memory_prev_actions", 0),
                    ct_integral_s=hp.get("memory_ct_integral_s", 0.0),
-                   frame_stack=hp.get("frame_stack", 1))
+                   frame_stack=hp.get("frame_stack", 1),
+                   fine_cross_track_m=hp.get("fine_cross_track_m", 0.0),
+                   fine_heading_rad=hp.get("fine_heading_rad", 0.0))
 
     def record(self) -> dict[str, Any]:
-        """The run record's ``memory`` entry (``from_mapping`` reads it back)."""
+        """The run record's ``memory`` entry (``from_mapping`` reads it back; the fine keys only
+        when on, so that the records of runs without them are as before)."""
         d = asdict(self)
-        return {"memory_prev_actions": d["prev_actions"],
-                "memory_ct_integral_s": d["ct_integral_s"], "frame_stack": d["frame_stack"]}
+        out = {"memory_prev_actions": d["prev_actions"],
+               "memory_ct_integral_s": d["ct_integral_s"], "frame_stack": d["frame_stack"]}
+        for key in ("fine_cross_track_m", "fine_heading_rad"):
+            if d[key] > 0:
+                out[key] = d[key]
+        return out
 
 
 class MemoryFeatures:
@@ -95,6 +125,12 @@ class MemoryFeatures:
             bound = float(obs_space.high[O.CROSS_TRACK]) * spec.ct_integral_s
             lo.append(np.array([-bound], dtype=np.float32))
             hi.append(np.array([bound], dtype=np.float32))
+        for scale, entry_bound in ((spec.fine_cross_track_m, obs_space.high[O.CROSS_TRACK]),
+                                   (spec.fine_heading_rad, 1.0)):  # |sin| <= 1
+            if scale > 0:
+                bound = math.asinh(float(entry_bound) / scale)
+                lo.append(np.array([-bound], dtype=np.float32))
+                hi.append(np.array([bound], dtype=np.float32))
         self.space = spaces.Box(np.concatenate(lo).astype(np.float32),
                                 np.concatenate(hi).astype(np.float32), dtype=np.float32)
         self.frames = self.actions = self.integral = None
@@ -139,6 +175,13 @@ class MemoryFeatures:
         parts = [self.frames.reshape(n, -1), self.actions.reshape(n, -1)]
         if self.spec.ct_integral_s > 0:
             parts.append(self.integral[:, None])
+        newest = self.frames[:, -1].astype(np.float64)
+        if self.spec.fine_cross_track_m > 0:
+            parts.append(np.arcsinh(newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1]
+                                    / self.spec.fine_cross_track_m))
+        if self.spec.fine_heading_rad > 0:  # entry 27: the sine of the heading to the segment
+            parts.append(np.arcsinh(newest[:, O.SEGMENT_DIR.stop - 1:O.SEGMENT_DIR.stop]
+                                    / self.spec.fine_heading_rad))
         return np.concatenate(parts, axis=1).astype(np.float32)
 
 

@@ -50,7 +50,7 @@ INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train
             "gradient_steps", "critic_warmup_steps", "frame_stack", "action_repeat")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
-               "rsi_prob", "memory_ct_integral_s")
+               "rsi_prob", "memory_ct_integral_s", "fine_cross_track_m", "fine_heading_rad")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -65,6 +65,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "rsi_prob": (0.0, 1.0, False), "memory_prev_actions": (0, 8, False),
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
     "action_repeat": (1, MAX_REPEAT, False),
+    "fine_cross_track_m": (0.0, 0.1, False), "fine_heading_rad": (0.0, 0.5, False),
 }
 
 

@@ -42,6 +42,27 @@ def test_features_by_hand():
     np.testing.assert_allclose(f.observation()[0][56:60], [-0.2, 0.1, 0.5, 1.0], rtol=1e-6)
 
 
+def test_fine_entries_by_hand():
+    space = spaces.Box(-1.0, 1.0, (28,), np.float32)
+    spec = MemorySpec(ct_integral_s=1.0, fine_cross_track_m=0.001, fine_heading_rad=0.01)
+    f = MemoryFeatures(spec, space, 2, DT)
+    assert f.space.shape == (28 + 1 + 2,)
+    # bounds: asinh(1 m / 1 mm) and asinh(1 / 0.01) (|sin| <= 1)
+    assert f.space.high[-2] == pytest.approx(7.6009, abs=1e-4)
+    assert f.space.high[-1] == pytest.approx(5.2983, abs=1e-4)
+    o = np.zeros(28, dtype=np.float32)
+    o[O.CROSS_TRACK] = -0.002  # 2 mm right of the line
+    o[27] = 0.005  # sin of the heading to the segment
+    f.reset(o)
+    x = f.observation()[0]
+    assert x[28] == pytest.approx(DT * -0.002, rel=1e-6)  # the integral stays before them
+    assert x[29] == pytest.approx(-1.4436355, rel=1e-6)  # asinh(-2)
+    assert x[30] == pytest.approx(0.4812118, rel=1e-6)  # asinh(0.5)
+    o[O.CROSS_TRACK] = 0.0
+    f.step(np.zeros((1, 2)), o)
+    assert f.observation()[0][29] == 0.0  # the newest observation's, not a memory
+
+
 def test_wrapper_observation_holds_the_actions_taken_and_the_integral():
     env = MemoryObservation(make_env("paper-sawtooth-ceiling"),
                             MemorySpec(prev_actions=1, ct_integral_s=2.0))
@@ -122,6 +143,9 @@ def test_memory_keys_are_checked(tmp_path):
                         ("memory_prev_actions: 1.5", "memory_prev_actions=1.5 must be an int"),
                         ("frame_stack: 0", "frame_stack=0 must be an integer >= 1"),
                         ("memory_ct_integral_s: -1.0", "memory_ct_integral_s=-1.0 is out of"),
+                        ("fine_cross_track_m: 0.5",
+                         r"fine_cross_track_m=0.5 is out of range; allowed \[0, 0.1\]"),
+                        ("fine_heading_rad: 1.0", r"fine_heading_rad=1.0 is out of range"),
                         ("rsi_prob: 1.5", r"rsi_prob=1.5 is out of range; allowed \[0, 1\]"),
                         ("rsi_start: anywhere", "rsi_start='anywhere'; allowed one of")):
         f.write_text(f"default:\n  {text}\n")
@@ -137,18 +161,19 @@ def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path)
     hp = tmp_path / "ppo.yaml"
     hp.write_text("default:\n  n_envs: 1\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"
                   "  net_arch: [16, 16]\n  memory_prev_actions: 2\n"
-                  "  memory_ct_integral_s: 1.0\n  frame_stack: 2\n")
+                  "  memory_ct_integral_s: 1.0\n  frame_stack: 2\n"
+                  "  fine_cross_track_m: 0.001\n")
     main(["train", "--algo", "ppo", "--timesteps", "128", "--hyperparams", str(hp), "--out",
           str(tmp_path), "--name", "mem", "--eval-freq", "64", "--checkpoint-freq", "0",
           "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
     run = tmp_path / "mem"
     record = json.loads((run / "model.json").read_text())
     assert record["memory"] == {"memory_prev_actions": 2, "memory_ct_integral_s": 1.0,
-                                "frame_stack": 2}
+                                "frame_stack": 2, "fine_cross_track_m": 0.001}
     env = make_env("paper-sawtooth-ceiling", area_length=0.05)
     policy = load_model(run / "model.zip", env)
     assert isinstance(policy, MemoryPolicy)
-    assert policy.inner.model.observation_space.shape == (2 * 28 + 2 * 2 + 1,)
+    assert policy.inner.model.observation_space.shape == (2 * 28 + 2 * 2 + 1 + 1,)
     m1, _ = rollout(env, policy, seed=0)
     m2, _ = rollout(env, load_model(run / "model.zip", env), seed=0)
     assert m1 == m2 and m1["steps"] > 0
