@@ -17,7 +17,8 @@ Hyperparameter keys (all off by default):
 - ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
   before the reset), as SB3's ``VecFrameStack`` stacks them;
 - ``fine_cross_track_m``: 0 (off) or a scale ``s`` in (0, 0.1] m: ``asinh(ct / s)`` of the
-  newest cross-track entry (entry 10) [-];
+  newest cross-track entry (entry 10) [-], and, with the integral on, ``asinh(I / (tau s))``
+  of the integral's mean ``I / tau`` (the cross-track averaged over ~tau) [-];
 - ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
   newest sine of the heading relative to the segment (entry 27) [-].
 
@@ -27,7 +28,7 @@ cross-track entry's is centimetres (a run's failures and its walls), so a 0.1 mm
 logarithmic above, so sub-millimetre offsets stay visible next to the spread of the large ones.
 
 Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1) |
-fine cross-track (1) | fine heading (1)`` (each part only when on).
+fine cross-track (1) | fine integral (1) | fine heading (1)`` (each part only when on).
 """
 
 from __future__ import annotations
@@ -125,7 +126,9 @@ class MemoryFeatures:
             bound = float(obs_space.high[O.CROSS_TRACK]) * spec.ct_integral_s
             lo.append(np.array([-bound], dtype=np.float32))
             hi.append(np.array([bound], dtype=np.float32))
-        for scale, entry_bound in ((spec.fine_cross_track_m, obs_space.high[O.CROSS_TRACK]),
+        ct_max = obs_space.high[O.CROSS_TRACK]  # |I / tau| <= max |ct| too
+        fine_integral = spec.fine_cross_track_m if spec.ct_integral_s > 0 else 0.0
+        for scale, entry_bound in ((spec.fine_cross_track_m, ct_max), (fine_integral, ct_max),
                                    (spec.fine_heading_rad, 1.0)):  # |sin| <= 1
             if scale > 0:
                 bound = math.asinh(float(entry_bound) / scale)
@@ -176,9 +179,11 @@ class MemoryFeatures:
         if self.spec.ct_integral_s > 0:
             parts.append(self.integral[:, None])
         newest = self.frames[:, -1].astype(np.float64)
-        if self.spec.fine_cross_track_m > 0:
-            parts.append(np.arcsinh(newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1]
-                                    / self.spec.fine_cross_track_m))
+        s, tau = self.spec.fine_cross_track_m, self.spec.ct_integral_s
+        if s > 0:
+            parts.append(np.arcsinh(newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1] / s))
+            if tau > 0:  # the integral's mean I / tau [m], scaled as the cross-track
+                parts.append(np.arcsinh(self.integral[:, None] / (tau * s)))
         if self.spec.fine_heading_rad > 0:  # entry 27: the sine of the heading to the segment
             parts.append(np.arcsinh(newest[:, O.SEGMENT_DIR.stop - 1:O.SEGMENT_DIR.stop]
                                     / self.spec.fine_heading_rad))

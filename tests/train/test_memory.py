@@ -46,10 +46,9 @@ def test_fine_entries_by_hand():
     space = spaces.Box(-1.0, 1.0, (28,), np.float32)
     spec = MemorySpec(ct_integral_s=1.0, fine_cross_track_m=0.001, fine_heading_rad=0.01)
     f = MemoryFeatures(spec, space, 2, DT)
-    assert f.space.shape == (28 + 1 + 2,)
-    # bounds: asinh(1 m / 1 mm) and asinh(1 / 0.01) (|sin| <= 1)
-    assert f.space.high[-2] == pytest.approx(7.6009, abs=1e-4)
-    assert f.space.high[-1] == pytest.approx(5.2983, abs=1e-4)
+    assert f.space.shape == (28 + 1 + 3,)
+    # bounds: asinh(1 m / 1 mm) (the cross-track and the integral's mean), asinh(1 / 0.01)
+    np.testing.assert_allclose(f.space.high[-3:], [7.6009, 7.6009, 5.2983], atol=1e-4)
     o = np.zeros(28, dtype=np.float32)
     o[O.CROSS_TRACK] = -0.002  # 2 mm right of the line
     o[27] = 0.005  # sin of the heading to the segment
@@ -57,7 +56,9 @@ def test_fine_entries_by_hand():
     x = f.observation()[0]
     assert x[28] == pytest.approx(DT * -0.002, rel=1e-6)  # the integral stays before them
     assert x[29] == pytest.approx(-1.4436355, rel=1e-6)  # asinh(-2)
-    assert x[30] == pytest.approx(0.4812118, rel=1e-6)  # asinh(0.5)
+    # the integral's mean I / tau = -0.04 mm: asinh(-0.04 mm / 1 mm)
+    assert x[30] == pytest.approx(-0.0399893, rel=1e-5)
+    assert x[31] == pytest.approx(0.4812118, rel=1e-6)  # asinh(0.5)
     o[O.CROSS_TRACK] = 0.0
     f.step(np.zeros((1, 2)), o)
     assert f.observation()[0][29] == 0.0  # the newest observation's, not a memory
@@ -173,7 +174,7 @@ def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path)
     env = make_env("paper-sawtooth-ceiling", area_length=0.05)
     policy = load_model(run / "model.zip", env)
     assert isinstance(policy, MemoryPolicy)
-    assert policy.inner.model.observation_space.shape == (2 * 28 + 2 * 2 + 1 + 1,)
+    assert policy.inner.model.observation_space.shape == (2 * 28 + 2 * 2 + 1 + 2,)
     m1, _ = rollout(env, policy, seed=0)
     m2, _ = rollout(env, load_model(run / "model.zip", env), seed=0)
     assert m1 == m2 and m1["steps"] > 0
