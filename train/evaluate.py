@@ -20,6 +20,8 @@ import numpy as np
 
 import vortex_env  # noqa: F401  (registers the ids)
 from train.env_ids import env_id
+from vortex_env.envs.reward import TERMS as REWARD_TERMS
+from vortex_env.envs.reward import reward_weights
 
 #: seconds at the start excluded from the force-error statistics (the paper's transient) [s]
 FORCE_SETTLE_S = 5.0
@@ -74,6 +76,8 @@ def make_env(scenario: str, **kwargs: Any) -> gym.Env:
 
 def rollout(env: gym.Env, policy: Any, seed: int) -> tuple[dict[str, Any], Trace]:
     """Run one episode with ``policy.predict`` (deterministic); return its metrics and trace."""
+    weights = reward_weights(env.unwrapped.reward_cfg)  # in REWARD_TERMS' order
+    by_term = [0.0] * len(REWARD_TERMS)  # each term's weighted sum over the episode
     obs, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         policy.reset()
@@ -89,16 +93,25 @@ def rollout(env: gym.Env, policy: Any, seed: int) -> tuple[dict[str, Any], Trace
         start = np.zeros((1,), dtype=bool)
         obs, reward, terminated, truncated, info = env.step(action)
         total += float(reward)
+        terms = info["rewards"]
+        for i, name in enumerate(REWARD_TERMS):
+            by_term[i] += weights[i] * terms[name]
         trace.add(info)
         if terminated or truncated:
             reason = info["termination_reason"]
             break
-    return episode_metrics(trace, info, reason, truncated, total), trace
+    return episode_metrics(trace, info, reason, truncated, total,
+                           dict(zip(REWARD_TERMS, by_term))), trace
 
 
 def episode_metrics(trace: Trace, info: dict[str, Any], reason: str | None, truncated: bool,
-                    total_reward: float) -> dict[str, Any]:
-    """The ``results.json`` metrics of one episode (SI units, names carry the unit)."""
+                    total_reward: float, return_by_term: dict[str, float] | None = None
+                    ) -> dict[str, Any]:
+    """The ``results.json`` metrics of one episode (SI units, names carry the unit).
+
+    ``return_by_term``: each reward term's share of the return (its weight times its sum over
+    the episode), as ``return_<term>``; None where the caller has no rewards (a trace made by
+    hand)."""
     t = trace.array("time")
     scan = trace.array("scan").astype(bool)
     ct = trace.array("cross_track_error")
@@ -142,6 +155,8 @@ def episode_metrics(trace: Trace, info: dict[str, Any], reason: str | None, trun
         "wheel_lift_fraction": float(np.mean(lifted >= 1)),
         "sliding_wheel_fraction": float(np.mean(trace.array("wheels_sliding")) / 4.0),
         "return": total_reward,
+        **{f"return_{name}": (None if return_by_term is None else float(return_by_term[name]))
+           for name in REWARD_TERMS},
         "steps": int(len(t)),
     }
 

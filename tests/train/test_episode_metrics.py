@@ -124,3 +124,28 @@ def test_a_trace_without_wheel_counts_has_four_wheels_down_none_sliding():
     m = episode_metrics(_trace(), INFO, "completed", False, 0.0)  # made by hand: no counts
     assert m["three_wheel_fraction"] == m["wheel_lift_fraction"] == 0.0
     assert m["sliding_wheel_fraction"] == 0.0
+
+
+def test_return_by_term_adds_up_to_the_return():
+    """Each term's share of the return: the shares add up to the return; on a completed path
+    the completion share is its weight (20 x 1), the terminal share 0, the coverage share 20 x
+    the coverage and the progress share 5 x 1 (p_ref went the whole way)."""
+    from baselines import PIDPolicy
+    from train.evaluate import make_env, rollout
+
+    env = make_env("paper-sawtooth-ceiling", area_length=0.05)
+    m, _ = rollout(env, PIDPolicy(env), 0)
+    assert m["success"]
+    shares = {k: v for k, v in m.items() if k.startswith("return_")}
+    assert len(shares) == 10
+    assert sum(shares.values()) == pytest.approx(m["return"], rel=1e-9)
+    assert m["return_completion"] == 20.0
+    assert m["return_terminal"] == 0.0
+    assert m["return_coverage"] == pytest.approx(20.0 * m["coverage"], rel=1e-6)
+    assert m["return_progress"] == pytest.approx(5.0, rel=1e-6)
+    assert m["return_tracking"] > 0 > m["return_cross_track"]
+
+
+def test_return_by_term_unknown_without_rewards():
+    m = episode_metrics(_trace(), INFO, "completed", False, 4.25)
+    assert m["return"] == 4.25 and m["return_tracking"] is None
