@@ -1,0 +1,47 @@
+"""train.experiments.steering: the spectrum's period and the longest scan stretch by hand, and
+the turn probe against hand-worked driving (straight: forward x max wheel speed x time)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from train.experiments.steering import _longest_run, dominant_period, main, turn_response
+
+
+def test_dominant_period_of_a_sine_with_a_mean():
+    dt = 0.02
+    t = np.arange(500) * dt  # 10 s: the period 1.25 s is the spectrum's 8th bin exactly
+    x = 3e-4 + 4e-4 * np.sin(2 * math.pi * t / 1.25) + 1e-5 * np.sin(2 * math.pi * t / 0.1)
+    assert dominant_period(x, dt) == pytest.approx(1.25, rel=1e-9)
+    assert dominant_period(x[:7], dt) is None
+
+
+def test_longest_run():
+    m = np.array([1, 1, 0, 1, 1, 1, 0, 0, 1], dtype=bool)
+    assert _longest_run(m) == slice(3, 6)
+    assert _longest_run(np.array([0, 1, 1], dtype=bool)) == slice(1, 3)  # to the end
+    assert _longest_run(np.zeros(3, dtype=bool)) == slice(0, 0)
+
+
+def test_straight_on_the_floor_drives_forward_times_the_wheel_speed():
+    t = turn_response("paper-pulse-floor", 0, 0.33, 0.0, 1.5)
+    # 0.33 x 0.18 m/s x 1.5 s = 89.1 mm, the servos already at speed after 0.5 s of driving
+    assert t["moved_along_heading_mm"] == pytest.approx(89.1, rel=0.03)
+    assert abs(t["yaw_change_rad"]) < 1e-3
+
+
+def test_facing_up_a_wall_a_spin_hardly_turns_and_slides_down():
+    ceiling = turn_response("paper-sawtooth-ceiling", 600, 0.33, 1.0, 1.5)
+    up = turn_response("wall-pulse", 1400, 0.33, 1.0, 1.5)  # on the climb, facing up
+    assert ceiling["yaw_change_rad"] > 0.5  # a left turn
+    assert abs(up["yaw_change_rad"]) < 0.1 * ceiling["yaw_change_rad"]
+    assert up["moved_along_heading_mm"] < 0  # down the wall, against its heading
+
+
+def test_cli_needs_a_mode_and_checks_ranges(capsys):
+    with pytest.raises(SystemExit):
+        main([])
+    with pytest.raises(SystemExit):
+        main(["--turn", "wall-pulse", "--forward", "2"])
+    assert "--forward=2.0 is out of range; allowed [-1, 1]" in capsys.readouterr().err
