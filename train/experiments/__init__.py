@@ -6,7 +6,9 @@
 - ``fine_tune``: the ``critic_warmup_steps`` and ``freeze_obs_normalization`` hyperparameters of
   ``train --init-from`` (PPO started from an imitation), as SB3 callbacks;
 - ``corner``: ``python -m train.experiments.corner``, what a policy does at a path's first turn
-  (how far it slides back or overshoots, how fast it leaves along the new line).
+  (how far it slides back or overshoots, how fast it leaves along the new line);
+- ``steering``: ``python -m train.experiments.steering``, how a policy steers on a scan line
+  with and without sensor noise, and how the robot turns under a held steering difference.
 
 The modules import nothing heavy at package import; ``fine_tune`` imports stable-baselines3.
 """
