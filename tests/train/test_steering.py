@@ -45,3 +45,14 @@ def test_cli_needs_a_mode_and_checks_ranges(capsys):
     with pytest.raises(SystemExit):
         main(["--turn", "wall-pulse", "--forward", "2"])
     assert "--forward=2.0 is out of range; allowed [-1, 1]" in capsys.readouterr().err
+
+
+def test_an_episode_from_a_trajectory_point_runs_the_rest_of_the_path():
+    from train.experiments.steering import steering_stats
+
+    s = steering_stats("pid", "paper-sawtooth-ceiling", 0, noise=False, start_index=3200)
+    assert s["end"] == "completed"
+    # the path takes 84.5 s (the PID's completion time from the start); from point 3200
+    # (0.02 s apart) 84.5 - 64.0 = 20.5 s are left
+    assert s["length_s"] == pytest.approx(20.5, abs=0.05)
+    assert s["steer_std"] > 0 and s["rms_mm"] < 2.0  # the start's +-5 mm jitter settles

@@ -3,10 +3,14 @@
 
     python -m train.experiments.steering --policies pid ppo_default
                                          [--scenario paper-sawtooth-ceiling] [--seed 1000]
+    python -m train.experiments.steering --policies ppo_default pursuit --scenario wall-pulse
+                                         --start-index 1400
     python -m train.experiments.steering --turn wall-pulse --start-index 1400
 
 With ``--policies``: for each policy one episode (``train.evaluate.rollout``'s loop, with the
-actions recorded), with and without sensor noise (``noise=False``). On the scan steps: the RMS
+actions recorded; from trajectory point ``--start-index`` with the env's reset option, the
+path's start by default), with and without sensor noise (``noise=False``): how it ended and
+after how long [s]. On the scan steps: the RMS
 cross-track error [mm], the steering command's spread (the right minus the left wheel command,
 a fraction of the max wheel speed: its standard deviation [-]), the spread of the heading
 relative to the segment (its sine: the observation's entry 27, std [-]), and the dominant
@@ -63,10 +67,11 @@ def _longest_run(mask: np.ndarray) -> slice:
     return best_slice
 
 
-def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = True
-                   ) -> dict[str, Any]:
-    """One episode of ``policy_spec`` (a ``train.policies`` spec) on ``scenario``: the scan
-    steps' RMS cross-track [mm], steering spread [-], heading spread [-], dominant period [s]."""
+def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = True,
+                   start_index: int = 0) -> dict[str, Any]:
+    """One episode of ``policy_spec`` (a ``train.policies`` spec) on ``scenario`` from
+    trajectory point ``start_index``: how it ended, its length [s], the scan steps' RMS
+    cross-track [mm], steering spread [-], heading spread [-] and dominant period [s]."""
     from train.evaluate import make_env
     from train.policies import load_policy
 
@@ -74,7 +79,8 @@ def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = Tru
     policy = load_policy(policy_spec, env)
     if hasattr(policy, "reset"):
         policy.reset()
-    obs, info = env.reset(seed=seed)
+    obs, info = env.reset(seed=seed, options={"start_index": start_index} if start_index else None)
+    t0 = float(info["time"])
     start, state = np.ones((1,), dtype=bool), None
     rows = []  # (scan, signed offset [m], steering [-], sin heading [-], true error [m])
     while True:
@@ -90,7 +96,8 @@ def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = Tru
     scan = r[:, 0] > 0.5
     line = _longest_run(scan)
     dt = float(env.unwrapped.physics_cfg.sim.control_dt)
-    return {"policy": policy_spec, "noise": noise, "end": info["termination_reason"],
+    return {"policy": policy_spec, "noise": noise, "end": info["termination_reason"] or "truncated",
+            "length_s": float(info["time"]) - t0,
             "rms_mm": 1e3 * math.sqrt(float(np.mean(r[scan, 4] ** 2))) if scan.any() else None,
             "steer_std": float(np.std(r[scan, 2])) if scan.any() else None,
             "heading_std": float(np.std(r[scan, 3])) if scan.any() else None,
@@ -134,7 +141,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     p.add_argument("--scenario", default="paper-sawtooth-ceiling", help="preset (--policies)")
     p.add_argument("--seed", type=int, default=1000, help="episode seed (--policies)")
     p.add_argument("--turn", metavar="SCENARIO", help="the turn probe on this preset")
-    p.add_argument("--start-index", type=int, default=0, help="trajectory point (--turn)")
+    p.add_argument("--start-index", type=int, default=0,
+                   help="trajectory point the episodes start at (0: the path's start)")
     p.add_argument("--forward", type=float, default=0.33,
                    help="mean wheel command, a fraction of the max wheel speed (--turn)")
     p.add_argument("--seconds", type=float, default=1.5, help="steering time [s] (--turn)")
@@ -146,13 +154,14 @@ def main(argv: Sequence[str] | None = None) -> None:
     if not 0.0 < args.seconds <= 60.0:
         p.error(f"--seconds={args.seconds} is out of range; allowed (0, 60]")
     if args.policies:
-        print("| policy | noise | end | RMS ct on scan [mm] | steering std [-] | "
+        print("| policy | noise | end | after [s] | RMS ct on scan [mm] | steering std [-] | "
               "sin heading std [-] | ct period [s] |")
-        print("|---|---|---|---|---|---|---|")
+        print("|---|---|---|---|---|---|---|---|")
         for spec in args.policies:
             for noise in (True, False):
-                s = steering_stats(spec, args.scenario, args.seed, noise)
+                s = steering_stats(spec, args.scenario, args.seed, noise, args.start_index)
                 print(f"| {spec} | {'on' if noise else 'off'} | {s['end']} | "
+                      f"{s['length_s']:.1f} | "
                       f"{_fmt(s['rms_mm'], '.3f')} | {_fmt(s['steer_std'], '.3f')} | "
                       f"{_fmt(s['heading_std'], '.4f')} | {_fmt(s['period_s'], '.2f')} |")
     if args.turn:
