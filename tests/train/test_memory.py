@@ -93,7 +93,8 @@ class _Recorder:
 
 
 def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
-    spec = MemorySpec(prev_actions=2, ct_integral_s=1.0, frame_stack=3)
+    spec = MemorySpec(prev_actions=2, ct_integral_s=1.0, frame_stack=3,
+                      fine_cross_track_m=0.0005, fine_heading_rad=0.005)
     rng = np.random.default_rng(0)
     actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(25)]
     wrapped = MemoryObservation(make_env("paper-sawtooth-ceiling"), spec)
@@ -117,7 +118,7 @@ def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
 def test_memory_over_repeat_sees_in_evaluation_what_it_saw_in_training():
     from train.action_repeat import ActionRepeat, RepeatPolicy
 
-    spec = MemorySpec(prev_actions=1, ct_integral_s=1.0)
+    spec = MemorySpec(prev_actions=1, ct_integral_s=1.0, fine_cross_track_m=0.001)
     rng = np.random.default_rng(1)
     actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(6)]
     trained = MemoryObservation(ActionRepeat(make_env("paper-sawtooth-ceiling"), 3), spec)
