@@ -178,15 +178,16 @@ class MemoryFeatures:
         parts = [self.frames.reshape(n, -1), self.actions.reshape(n, -1)]
         if self.spec.ct_integral_s > 0:
             parts.append(self.integral[:, None])
-        newest = self.frames[:, -1].astype(np.float64)
+        newest = self.frames[:, -1]  # the latest observation (n, 28), float32
         s, tau = self.spec.fine_cross_track_m, self.spec.ct_integral_s
         if s > 0:
-            parts.append(np.arcsinh(newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1] / s))
+            ct = newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1].astype(np.float64)
+            parts.append(np.arcsinh(ct / s))
             if tau > 0:  # the integral's mean I / tau [m], scaled as the cross-track
                 parts.append(np.arcsinh(self.integral[:, None] / (tau * s)))
         if self.spec.fine_heading_rad > 0:  # entry 27: the sine of the heading to the segment
-            parts.append(np.arcsinh(newest[:, O.SEGMENT_DIR.stop - 1:O.SEGMENT_DIR.stop]
-                                    / self.spec.fine_heading_rad))
+            sin = newest[:, O.SEGMENT_DIR.stop - 1:O.SEGMENT_DIR.stop].astype(np.float64)
+            parts.append(np.arcsinh(sin / self.spec.fine_heading_rad))
         return np.concatenate(parts, axis=1).astype(np.float32)
 
 

@@ -119,7 +119,7 @@ def turn_response(scenario: str, start_index: int, forward: float, diff: float,
     straight = np.array([forward, forward], dtype=np.float32)
     turn = np.clip(np.array([forward - diff / 2, forward + diff / 2], dtype=np.float32), -1, 1)
     for _ in range(round((cfg.edf.spinup_hold + STRAIGHT_S) / dt)):
-        _, _, terminated, truncated, info = env.step(straight)
+        info = env.step(straight)[4]
     yaw0, p0 = info["yaw"], np.asarray(info["position"], dtype=float)
     for _ in range(round(seconds / dt)):
         _, _, terminated, truncated, info = env.step(turn)
