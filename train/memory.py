@@ -20,7 +20,17 @@ Hyperparameter keys (all off by default):
   newest cross-track entry (entry 10) [-], and, with the integral on, ``asinh(I / (tau s))``
   of the integral's mean ``I / tau`` (the cross-track averaged over ~tau) [-];
 - ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
-  newest sine of the heading relative to the segment (entry 27) [-].
+  newest sine of the heading relative to the segment (entry 27) [-];
+- ``hide_entries``: a list of distinct entry indices in [0, 27] (empty: off) that the policy
+  sees as 0, in every frame (the observation keeps its size, so a model trained without the
+  key can start a run with it: ``--init-from``).
+
+Why hide the heading error (entry 8, the bearing ``atan2(y0, x0)`` of p_ref): its gain is
+``1 / |p_ref - robot|``. A policy that rides within a millimetre of p_ref, as the tracking term
+pays it to, sees it swing by radians for a tenth of a millimetre sideways, and jump between
++pi and -pi when p_ref falls behind the robot: steering on it is steering on a relay, a
+limit cycle of ~0.4 mm. p_ref's body coordinates (entries 0-1) carry the same information
+linearly. The PID keeps p_ref ~4 mm ahead, where the bearing is well-behaved.
 
 Why the fine entries: VecNormalize divides each entry by its spread over training, and the
 cross-track entry's is centimetres (a run's failures and its walls), so a 0.1 mm offset is
@@ -44,7 +54,7 @@ from gymnasium import spaces
 from vortex_env.envs import observation as O
 
 MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
-               "fine_cross_track_m", "fine_heading_rad")
+               "fine_cross_track_m", "fine_heading_rad", "hide_entries")
 #: allowed ranges of the keys: previous actions [-], time constant [s], frames [-], the fine
 #: entries' scales [m], [rad]
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
@@ -60,8 +70,15 @@ class MemorySpec:
     frame_stack: int = 1
     fine_cross_track_m: float = 0.0  # scale of asinh(ct / s) [m]; 0: no such entry
     fine_heading_rad: float = 0.0  # scale of asinh(sin(heading) / h) [rad]; 0: no such entry
+    hide_entries: tuple[int, ...] = ()  # env entries the policy sees as 0 (indices)
 
     def __post_init__(self) -> None:
+        hide = self.hide_entries
+        if not isinstance(hide, (list, tuple)) or any(
+                isinstance(i, bool) or not isinstance(i, int) or not 0 <= i < O.SIZE
+                for i in hide) or len(set(hide)) != len(hide):
+            raise ValueError(f"hide_entries={hide!r} is out of range; allowed a list of distinct "
+                             f"entry indices in [0, {O.SIZE - 1}]")
         for key, value, lo, hi in (("memory_prev_actions", self.prev_actions, 0, MAX_PREV_ACTIONS),
                                    ("frame_stack", self.frame_stack, 1, MAX_FRAMES)):
             if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
@@ -81,7 +98,8 @@ class MemorySpec:
     def active(self) -> bool:
         """Whether any entry is added."""
         return (self.prev_actions > 0 or self.ct_integral_s > 0 or self.frame_stack > 1
-                or self.fine_cross_track_m > 0 or self.fine_heading_rad > 0)
+                or self.fine_cross_track_m > 0 or self.fine_heading_rad > 0
+                or len(self.hide_entries) > 0)
 
     @classmethod
     def from_mapping(cls, hp: dict[str, Any] | None) -> MemorySpec:
@@ -91,7 +109,8 @@ class MemorySpec:
                    ct_integral_s=hp.get("memory_ct_integral_s", 0.0),
                    frame_stack=hp.get("frame_stack", 1),
                    fine_cross_track_m=hp.get("fine_cross_track_m", 0.0),
-                   fine_heading_rad=hp.get("fine_heading_rad", 0.0))
+                   fine_heading_rad=hp.get("fine_heading_rad", 0.0),
+                   hide_entries=_entries(hp.get("hide_entries", ())))
 
     def record(self) -> dict[str, Any]:
         """The run record's ``memory`` entry (``from_mapping`` reads it back; the fine keys only
@@ -102,7 +121,14 @@ class MemorySpec:
         for key in ("fine_cross_track_m", "fine_heading_rad"):
             if d[key] > 0:
                 out[key] = d[key]
+        if self.hide_entries:
+            out["hide_entries"] = list(self.hide_entries)
         return out
+
+
+def _entries(value: Any) -> Any:
+    """A YAML or JSON list of entry indices as a tuple (anything else as it is, for the check)."""
+    return tuple(value) if isinstance(value, list) else value
 
 
 class MemoryFeatures:
@@ -140,7 +166,7 @@ class MemoryFeatures:
 
     def reset(self, obs: np.ndarray, rows: np.ndarray | None = None) -> None:
         """Start the episodes of ``rows`` (all: None) at observations ``obs`` ``(n, 28)``."""
-        obs = np.atleast_2d(np.asarray(obs, dtype=np.float32))
+        obs = self._hide(obs)
         n = obs.shape[0]
         if self.frames is None or self.frames.shape[0] != n:
             s = self.spec
@@ -156,7 +182,7 @@ class MemoryFeatures:
 
     def step(self, action: np.ndarray, obs: np.ndarray) -> None:
         """Record ``action`` ``(n, n_act)`` (clipped to [-1, 1]) and the observation it led to."""
-        obs = np.atleast_2d(np.asarray(obs, dtype=np.float32))
+        obs = self._hide(obs)
         action = np.clip(np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1), -1, 1)
         if self.spec.frame_stack > 1:
             self.frames[:, :-1] = self.frames[:, 1:]
@@ -165,6 +191,14 @@ class MemoryFeatures:
             self.actions[:, 1:] = self.actions[:, :-1]
             self.actions[:, 0] = action
         self._integrate(obs, np.ones(obs.shape[0], dtype=bool))
+
+    def _hide(self, obs: np.ndarray) -> np.ndarray:
+        """``obs`` as a float32 batch ``(n, 28)``, the hidden entries set to 0 (a copy then)."""
+        obs = np.atleast_2d(np.asarray(obs, dtype=np.float32))
+        if self.spec.hide_entries:
+            obs = obs.copy()
+            obs[:, list(self.spec.hide_entries)] = 0.0
+        return obs
 
     def _integrate(self, obs: np.ndarray, rows: np.ndarray) -> None:
         tau = self.spec.ct_integral_s
