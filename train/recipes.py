@@ -114,6 +114,11 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
                                          and value >= -1):
         raise ValueError(f"{where}: sde_sample_freq={value!r} must be an integer >= -1 (-1: "
                          "a new noise matrix only at each rollout's start)")
+    if key == "hide_entries":  # MemorySpec names the allowed indices
+        try:
+            MemorySpec(hide_entries=tuple(value) if isinstance(value, list) else value)
+        except ValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
     if key == "rsi_start" and value not in START_KINDS[1:]:
         raise ValueError(f"{where}: rsi_start={value!r}; allowed one of {list(START_KINDS[1:])}")
     check_extra_hyperparam(where, key, value)

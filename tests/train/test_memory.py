@@ -92,9 +92,33 @@ class _Recorder:
         return a, state
 
 
+def test_hidden_entries_are_zero_in_every_frame_and_the_input_is_kept():
+    space = spaces.Box(-1.0, 1.0, (28,), np.float32)
+    spec = MemorySpec(frame_stack=2, ct_integral_s=1.0, fine_cross_track_m=0.001,
+                      hide_entries=(O.HEADING_ERROR, 0))
+    f = MemoryFeatures(spec, space, 2, DT)
+    assert f.space.shape == (2 * 28 + 1 + 2,)  # the size without hiding: a mask, not a cut
+    o = np.linspace(-0.5, 0.5, 28).astype(np.float32)
+    o[O.CROSS_TRACK] = 0.002  # 2 mm left of the line: visible, its fine copy asinh(2)
+    kept = o.copy()
+    f.reset(o)
+    f.step(np.zeros((1, 2)), o)
+    x = f.observation()[0]
+    np.testing.assert_array_equal(o, kept)  # the caller's observation is not changed
+    for frame in (x[:28], x[28:56]):
+        assert frame[O.HEADING_ERROR] == 0.0 and frame[0] == 0.0
+        np.testing.assert_array_equal(np.delete(frame, [0, O.HEADING_ERROR]),
+                                      np.delete(o, [0, O.HEADING_ERROR]))
+    assert x[56] == pytest.approx(2 * DT * 0.002 - DT * DT * 0.002, rel=1e-6)  # 2 steps of I
+    assert x[57] == pytest.approx(1.4436355, rel=1e-6)  # asinh(2)
+    assert MemorySpec(hide_entries=(8,)).active and not MemorySpec().active
+    assert MemorySpec.from_mapping({"hide_entries": [8]}).record()["hide_entries"] == [8]
+    assert "hide_entries" not in MemorySpec().record()  # records without it are as before
+
+
 def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
     spec = MemorySpec(prev_actions=2, ct_integral_s=1.0, frame_stack=3,
-                      fine_cross_track_m=0.0005, fine_heading_rad=0.005)
+                      fine_cross_track_m=0.0005, fine_heading_rad=0.005, hide_entries=(8,))
     rng = np.random.default_rng(0)
     actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(25)]
     wrapped = MemoryObservation(make_env("paper-sawtooth-ceiling"), spec)
@@ -148,6 +172,11 @@ def test_memory_keys_are_checked(tmp_path):
                         ("fine_cross_track_m: 0.5",
                          r"fine_cross_track_m=0.5 is out of range; allowed \[0, 0.1\]"),
                         ("fine_heading_rad: 1.0", r"fine_heading_rad=1.0 is out of range"),
+                        ("hide_entries: [28]", r"hide_entries=\(28,\) is out of range; "
+                         r"allowed a list of distinct entry indices in \[0, 27\]"),
+                        ("hide_entries: [8, 8]", r"hide_entries=\(8, 8\) is out of range"),
+                        ("hide_entries: 8", r"hide_entries=8 is out of range"),
+                        ("hide_entries: [true]", r"hide_entries=\(True,\) is out of range"),
                         ("rsi_prob: 1.5", r"rsi_prob=1.5 is out of range; allowed \[0, 1\]"),
                         ("rsi_start: anywhere", "rsi_start='anywhere'; allowed one of")):
         f.write_text(f"default:\n  {text}\n")
@@ -164,14 +193,15 @@ def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path)
     hp.write_text("default:\n  n_envs: 1\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"
                   "  net_arch: [16, 16]\n  memory_prev_actions: 2\n"
                   "  memory_ct_integral_s: 1.0\n  frame_stack: 2\n"
-                  "  fine_cross_track_m: 0.001\n")
+                  "  fine_cross_track_m: 0.001\n  hide_entries: [8]\n")
     main(["train", "--algo", "ppo", "--timesteps", "128", "--hyperparams", str(hp), "--out",
           str(tmp_path), "--name", "mem", "--eval-freq", "64", "--checkpoint-freq", "0",
           "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
     run = tmp_path / "mem"
     record = json.loads((run / "model.json").read_text())
     assert record["memory"] == {"memory_prev_actions": 2, "memory_ct_integral_s": 1.0,
-                                "frame_stack": 2, "fine_cross_track_m": 0.001}
+                                "frame_stack": 2, "fine_cross_track_m": 0.001,
+                                "hide_entries": [8]}
     env = make_env("paper-sawtooth-ceiling", area_length=0.05)
     policy = load_model(run / "model.zip", env)
     assert isinstance(policy, MemoryPolicy)
