@@ -1,0 +1,6 @@
+# ppo_fine_integral.yaml with the heading error hidden (as ppo_hidden_heading.yaml): the fine
+# inputs and the integral remove the hidden-heading policy's steady offset. A lever, off in the
+# shipped files (docs/TRAINING.md, "Levers").
+base: ppo_fine_integral.yaml
+default:
+  hide_entries: [8]
