@@ -56,3 +56,35 @@ def test_an_episode_from_a_trajectory_point_runs_the_rest_of_the_path():
     # (0.02 s apart) 84.5 - 64.0 = 20.5 s are left
     assert s["length_s"] == pytest.approx(20.5, abs=0.05)
     assert s["steer_std"] > 0 and s["rms_mm"] < 2.0  # the start's +-5 mm jitter settles
+
+
+def test_held_actions_change_only_every_kth_step_and_the_pid_keeps_p_ref_ahead():
+    from train.experiments.steering import steering_stats
+
+    free = steering_stats("pid", "paper-sawtooth-ceiling", 0, noise=False)
+    held = steering_stats("pid", "paper-sawtooth-ceiling", 0, noise=False, hold=4)
+    # the PID trails p_ref by its tracking error (~4 mm, docs/REPRODUCTION.md): p_ref is
+    # ahead of it on every scan step
+    assert free["behind_pct"] == 0.0 and 1.0 < free["ahead_mm"] < 20.0
+    assert held["end"] == "completed" and held["steer_std"] != free["steer_std"]
+    with pytest.raises(ValueError, match=r"--hold=9 is out of range; allowed an integer in "):
+        steering_stats("pid", "paper-sawtooth-ceiling", 0, hold=9)
+
+
+def test_the_hold_holds(monkeypatch):
+    import train.experiments.steering as st
+    from train.action_repeat import RepeatPolicy
+
+    seen = []
+    real = RepeatPolicy.predict
+
+    def spy(self, observation, **kw):
+        action, state = real(self, observation, **kw)
+        seen.append(np.asarray(action, dtype=float).copy())
+        return action, state
+
+    monkeypatch.setattr(RepeatPolicy, "predict", spy)
+    st.steering_stats("pid", "paper-sawtooth-ceiling", 0, noise=True, start_index=4100, hold=3)
+    a = np.array(seen)
+    changes = np.flatnonzero(np.any(a[1:] != a[:-1], axis=1)) + 1  # steps with a new action
+    assert len(changes) > 10 and np.all(changes % 3 == 0)

@@ -3,6 +3,7 @@
 
     python -m train.experiments.steering --policies pid ppo_default
                                          [--scenario paper-sawtooth-ceiling] [--seed 1000]
+                                         [--hold 4]
     python -m train.experiments.steering --policies ppo_default pursuit --scenario wall-pulse
                                          --start-index 1400
     python -m train.experiments.steering --turn wall-pulse --start-index 1400
@@ -14,8 +15,13 @@ after how long [s]. On the scan steps: the RMS
 cross-track error [mm], the steering command's spread (the right minus the left wheel command,
 a fraction of the max wheel speed: its standard deviation [-]), the spread of the heading
 relative to the segment (its sine: the observation's entry 27, std [-]), and the dominant
-period of the signed cross-track offset [s] (the peak of its spectrum on the longest scan line).
-A policy whose error is a limit cycle of its own feedback keeps it without noise.
+period of the signed cross-track offset [s] (the peak of its spectrum on the longest scan line);
+and where p_ref is: its mean distance ahead of the robot (the observation's entry 0, body x
+[mm]) and the share of scan steps on which it is behind the robot (x < 0 [%]), where the
+heading error's bearing (entry 8) flips by pi with the sign of the sideways offset.
+A policy whose error is a limit cycle of its own feedback keeps it without noise. ``--hold K``
+holds each policy's action for K control steps (``train.action_repeat.RepeatPolicy``; a model
+trained with an action repeat already holds its own), e.g. the PID at the main job's rate.
 
 With ``--turn SCENARIO``: the robot put at trajectory point ``--start-index`` (the env's reset
 option), driven straight for 0.5 s after the fan's spin-up hold (``edf.spinup_hold``), then
@@ -68,28 +74,35 @@ def _longest_run(mask: np.ndarray) -> slice:
 
 
 def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = True,
-                   start_index: int = 0) -> dict[str, Any]:
-    """One episode of ``policy_spec`` (a ``train.policies`` spec) on ``scenario`` from
-    trajectory point ``start_index``: how it ended, its length [s], the scan steps' RMS
-    cross-track [mm], steering spread [-], heading spread [-] and dominant period [s]."""
+                   start_index: int = 0, hold: int = 1) -> dict[str, Any]:
+    """One episode of ``policy_spec`` (a ``train.policies`` spec; its actions held for ``hold``
+    control steps) on ``scenario`` from trajectory point ``start_index``: how it ended, its
+    length [s], the scan steps' RMS cross-track [mm], steering spread [-], heading spread [-],
+    dominant period [s], p_ref's mean distance ahead [mm] and share of steps behind [%]."""
+    from train.action_repeat import RepeatPolicy, check_repeat
     from train.evaluate import make_env
     from train.policies import load_policy
 
     env = make_env(scenario, noise=noise)
     policy = load_policy(policy_spec, env)
+    if check_repeat(hold, "--hold") > 1:
+        policy = RepeatPolicy(policy, hold)
     if hasattr(policy, "reset"):
         policy.reset()
     obs, info = env.reset(seed=seed, options={"start_index": start_index} if start_index else None)
     t0 = float(info["time"])
     start, state = np.ones((1,), dtype=bool), None
-    rows = []  # (scan, signed offset [m], steering [-], sin heading [-], true error [m])
+    rows = []  # (scan, signed offset [m], steering [-], sin heading [-], true error [m],
+    #          p_ref ahead [m]: the observation the action was chosen on)
     while True:
         action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
         start = np.zeros((1,), dtype=bool)
         a = np.clip(np.asarray(action, dtype=float).reshape(-1), -1.0, 1.0)
+        ahead = float(obs[O.P_REF.start])
         obs, _, terminated, truncated, info = env.step(action)
         rows.append((bool(info["scan"]), float(obs[O.CROSS_TRACK]), a[1] - a[0],
-                     float(obs[O.SEGMENT_DIR.stop - 1]), float(info["cross_track_error"])))
+                     float(obs[O.SEGMENT_DIR.stop - 1]), float(info["cross_track_error"]),
+                     ahead))
         if terminated or truncated:
             break
     r = np.array(rows)
@@ -101,7 +114,9 @@ def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = Tru
             "rms_mm": 1e3 * math.sqrt(float(np.mean(r[scan, 4] ** 2))) if scan.any() else None,
             "steer_std": float(np.std(r[scan, 2])) if scan.any() else None,
             "heading_std": float(np.std(r[scan, 3])) if scan.any() else None,
-            "period_s": dominant_period(r[line, 1], dt)}
+            "period_s": dominant_period(r[line, 1], dt),
+            "ahead_mm": 1e3 * float(np.mean(r[scan, 5])) if scan.any() else None,
+            "behind_pct": 100.0 * float(np.mean(r[scan, 5] < 0)) if scan.any() else None}
 
 
 def turn_response(scenario: str, start_index: int, forward: float, diff: float,
@@ -140,6 +155,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     p.add_argument("--policies", nargs="+", help="policies: 'pid', a shipped model, a file")
     p.add_argument("--scenario", default="paper-sawtooth-ceiling", help="preset (--policies)")
     p.add_argument("--seed", type=int, default=1000, help="episode seed (--policies)")
+    p.add_argument("--hold", type=int, default=1,
+                   help="hold each action for this many control steps, in [1, 8] (--policies)")
     p.add_argument("--turn", metavar="SCENARIO", help="the turn probe on this preset")
     p.add_argument("--start-index", type=int, default=0,
                    help="trajectory point the episodes start at (0: the path's start)")
@@ -153,17 +170,21 @@ def main(argv: Sequence[str] | None = None) -> None:
         p.error(f"--forward={args.forward} is out of range; allowed [-1, 1]")
     if not 0.0 < args.seconds <= 60.0:
         p.error(f"--seconds={args.seconds} is out of range; allowed (0, 60]")
+    if not 1 <= args.hold <= 8:
+        p.error(f"--hold={args.hold} is out of range; allowed an integer in [1, 8]")
     if args.policies:
         print("| policy | noise | end | after [s] | RMS ct on scan [mm] | steering std [-] | "
-              "sin heading std [-] | ct period [s] |")
-        print("|---|---|---|---|---|---|---|---|")
+              "sin heading std [-] | ct period [s] | p_ref ahead [mm] | p_ref behind [%] |")
+        print("|---|---|---|---|---|---|---|---|---|---|")
         for spec in args.policies:
             for noise in (True, False):
-                s = steering_stats(spec, args.scenario, args.seed, noise, args.start_index)
+                s = steering_stats(spec, args.scenario, args.seed, noise, args.start_index,
+                                   args.hold)
                 print(f"| {spec} | {'on' if noise else 'off'} | {s['end']} | "
                       f"{s['length_s']:.1f} | "
                       f"{_fmt(s['rms_mm'], '.3f')} | {_fmt(s['steer_std'], '.3f')} | "
-                      f"{_fmt(s['heading_std'], '.4f')} | {_fmt(s['period_s'], '.2f')} |")
+                      f"{_fmt(s['heading_std'], '.4f')} | {_fmt(s['period_s'], '.2f')} | "
+                      f"{_fmt(s['ahead_mm'], '.2f')} | {_fmt(s['behind_pct'], '.0f')} |")
     if args.turn:
         print(f"\n{args.turn}, from trajectory point {args.start_index}, wheels at "
               f"{args.forward:g} -+ d/2 for {args.seconds:g} s (noise off):\n")
