@@ -1,7 +1,7 @@
 """Memory levers in the observation: previous actions, a leaky cross-track integral and a frame
 stack, added to the env's 28 entries by a wrapper (the env's observation is unchanged); and,
 built by the same wrapper though they are not memory, fine-scaled copies of the cross-track and
-heading entries.
+heading entries, and a mask that shows chosen env entries to the policy as 0.
 
 The same ``MemoryFeatures`` builds the extra entries in training (``MemoryObservation``, a
 gymnasium wrapper of each training and evaluation env) and when a saved model acts
@@ -96,7 +96,7 @@ class MemorySpec:
 
     @property
     def active(self) -> bool:
-        """Whether any entry is added."""
+        """Whether the wrapper changes the observation (an entry added or hidden)."""
         return (self.prev_actions > 0 or self.ct_integral_s > 0 or self.frame_stack > 1
                 or self.fine_cross_track_m > 0 or self.fine_heading_rad > 0
                 or len(self.hide_entries) > 0)
@@ -143,6 +143,7 @@ class MemoryFeatures:
 
     def __init__(self, spec: MemorySpec, obs_space: spaces.Box, n_act: int, dt: float) -> None:
         self.spec, self.n_act, self.dt = spec, n_act, dt
+        self._hidden = np.array(spec.hide_entries, dtype=np.intp)  # indices set to 0
         self.obs_size = int(obs_space.shape[0])
         lo = [np.tile(obs_space.low, spec.frame_stack),
               -np.ones(spec.prev_actions * n_act, dtype=np.float32)]
@@ -195,9 +196,9 @@ class MemoryFeatures:
     def _hide(self, obs: np.ndarray) -> np.ndarray:
         """``obs`` as a float32 batch ``(n, 28)``, the hidden entries set to 0 (a copy then)."""
         obs = np.atleast_2d(np.asarray(obs, dtype=np.float32))
-        if self.spec.hide_entries:
+        if self._hidden.size:
             obs = obs.copy()
-            obs[:, list(self.spec.hide_entries)] = 0.0
+            obs[:, self._hidden] = 0.0
         return obs
 
     def _integrate(self, obs: np.ndarray, rows: np.ndarray) -> None:

@@ -116,7 +116,7 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
                          "a new noise matrix only at each rollout's start)")
     if key == "hide_entries":  # MemorySpec names the allowed indices
         try:
-            MemorySpec(hide_entries=tuple(value) if isinstance(value, list) else value)
+            MemorySpec.from_mapping({key: value})
         except ValueError as exc:
             raise ValueError(f"{where}: {exc}") from None
     if key == "rsi_start" and value not in START_KINDS[1:]:

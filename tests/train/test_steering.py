@@ -66,7 +66,8 @@ def test_held_actions_change_only_every_kth_step_and_the_pid_keeps_p_ref_ahead()
     # the PID trails p_ref by its tracking error (~4 mm, docs/REPRODUCTION.md): p_ref is
     # ahead of it on every scan step
     assert free["behind_pct"] == 0.0 and 1.0 < free["ahead_mm"] < 20.0
-    assert held["end"] == "completed" and held["steer_std"] != free["steer_std"]
+    # held for 0.08 s its correction comes later: the line is held less tightly, even noise-free
+    assert held["end"] == "completed" and held["rms_mm"] > free["rms_mm"]
     with pytest.raises(ValueError, match=r"--hold=9 is out of range; allowed an integer in "):
         steering_stats("pid", "paper-sawtooth-ceiling", 0, hold=9)
 
