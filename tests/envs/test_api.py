@@ -428,7 +428,7 @@ def test_reset_info_has_the_reward_terms_of_a_step_at_zero():
     env = gym.make("vortex_env:VortexSawtooth-v0")
     _, info = env.reset(seed=0)
     _, _, _, _, step_info = env.step(env.action_space.sample())
-    assert set(info["rewards"]) == set(step_info["rewards"]) and len(info["rewards"]) == 10
+    assert set(info["rewards"]) == set(step_info["rewards"]) and len(info["rewards"]) == 11
     assert all(v == 0.0 for v in info["rewards"].values())
     assert set(info) - {"randomized"} == set(step_info)  # the same keys at reset and step
 

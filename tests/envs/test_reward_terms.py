@@ -4,7 +4,9 @@ weights of ``RewardConfig`` and ``info["rewards"]`` must name the same terms, in
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
+from types import SimpleNamespace
 
 import gymnasium as gym
 import numpy as np
@@ -62,7 +64,7 @@ def _reward(cfg: RewardConfig) -> tuple[float, dict[str, float]]:
     from vortex_env.envs.step_state import StepState
 
     step = StepState((0.0,) * 6, 0.0, 0.0, 0.01, 0.3, 0.004, 0.0, 1, 0.0, 0.0, 0.64, True,
-                     0.01, 0.002, [0.5, -0.5], [0.0, 0.1], "lost_path")
+                     0.01, 0.002, [0.5, -0.5], [0.0, 0.1], "lost_path", alignment_error=0.4)
     return step_reward(step, cfg, 1.5)
 
 
@@ -73,3 +75,48 @@ def test_each_terms_weight_scales_only_its_term(term):
     zeroed, _ = _reward(RewardConfig(**{term: 0.0}))
     assert zeroed == pytest.approx(reward - getattr(RewardConfig(), term) * terms[term],
                                    abs=1e-12)
+
+
+def test_alignment_term_is_the_weighted_share_of_its_error():
+    """alignment_error pi/4 at weight 2: the term is -(pi/4) / (pi/2) = -0.5 and the reward
+    is 2 * 0.5 = 1.0 lower than with the term off."""
+    from vortex_env.envs.reward import step_reward
+    from vortex_env.envs.step_state import StepState
+
+    def reward(weight: float) -> tuple[float, dict[str, float]]:
+        step = StepState((0.0,) * 6, 0.0, 0.0, 0.01, 0.3, 0.004, 0.0, 1, 0.0, 0.0, 0.64, False,
+                         0.0, 0.0, [0.0, 0.0], [0.0, 0.0], alignment_error=math.pi / 4)
+        return step_reward(step, RewardConfig(alignment=weight), 1.5)
+
+    (on, terms), (off, _) = reward(2.0), reward(0.0)
+    assert terms["alignment"] == pytest.approx(-0.5, abs=1e-15)
+    assert on - off == pytest.approx(-1.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(("yaw", "want"), [
+    (math.pi / 2, 0.0),                    # along the segment (heading +pi/2)
+    (math.pi / 2 + 0.3, 0.3),              # 0.3 rad off it
+    (-math.pi / 2 + 0.2, 0.2),             # backwards along it, 0.2 rad off: the filter
+    (0.0, math.pi / 2),                    # across it: the largest error
+    (math.pi / 2 + 2 * math.pi - 0.1, 0.1),  # a turn further round
+])
+def test_alignment_error_is_the_filtered_angle_to_p_refs_segment(yaw, want):
+    from vortex_env.envs.episode import alignment_error
+
+    task = SimpleNamespace(view=SimpleNamespace(seg_heading=[0.0, math.pi / 2], seg=[0, 0, 1]),
+                           idx=2)
+    assert alignment_error(task, yaw) == pytest.approx(want, abs=1e-12)
+
+
+def test_env_pays_the_alignment_term_of_the_robots_yaw():
+    """The step's term is -|segment heading - yaw| / (pi/2) of the true yaw in ``info``."""
+    env = gym.make("vortex_env:VortexSawtooth-v0", reward={"alignment": 1.0})
+    env.reset(seed=2)
+    for _ in range(150):  # past the spin-up hold, turning left
+        _, _, _, _, info = env.step(np.array([0.3, 0.6], dtype=np.float32))
+    task = env.unwrapped.task
+    e = abs((task.view.seg_heading[task.view.seg[task.idx]] - info["yaw"] + math.pi)
+            % (2 * math.pi) - math.pi)
+    e = min(e, math.pi - e)
+    assert e > 0.01  # the robot has turned off its start heading
+    assert info["rewards"]["alignment"] == pytest.approx(-e / (math.pi / 2), abs=1e-12)

@@ -129,7 +129,8 @@ def test_a_trace_without_wheel_counts_has_four_wheels_down_none_sliding():
 def test_return_by_term_adds_up_to_the_return():
     """Each term's share of the return: the shares add up to the return; on a completed path
     the completion share is its weight (20 x 1), the terminal share 0, the coverage share 20 x
-    the coverage and the progress share 5 x 1 (p_ref went the whole way)."""
+    the coverage and the progress share 5 x 1 (p_ref went the whole way), the alignment share 0
+    (its default weight)."""
     from baselines import PIDPolicy
     from train.evaluate import make_env, rollout
 
@@ -137,10 +138,10 @@ def test_return_by_term_adds_up_to_the_return():
     m, _ = rollout(env, PIDPolicy(env), 0)
     assert m["success"]
     shares = {k: v for k, v in m.items() if k.startswith("return_")}
-    assert len(shares) == 10
+    assert len(shares) == 11
     assert sum(shares.values()) == pytest.approx(m["return"], rel=1e-9)
     assert m["return_completion"] == 20.0
-    assert m["return_terminal"] == 0.0
+    assert m["return_terminal"] == 0.0 and m["return_alignment"] == 0.0
     assert m["return_coverage"] == pytest.approx(20.0 * m["coverage"], rel=1e-6)
     assert m["return_progress"] == pytest.approx(5.0, rel=1e-6)
     assert m["return_tracking"] > 0 > m["return_cross_track"]

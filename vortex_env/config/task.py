@@ -142,6 +142,9 @@ class RewardConfig:
     energy: float = 0.02  # weight of -(EDF power / max power) per step
     terminal: float = 50.0  # weight of the -1 paid on detached / off_surface / lost_path / ...
     completion: float = 20.0  # weight of the +1 paid when the path is completed
+    alignment: float = 0.0  # weight of -|p_ref's segment heading - yaw| / (pi/2), direction-
+    # filtered, on every step: pays for each radian turned towards a new segment (a shaping
+    # term for the turns of wall-pulse, docs/TRAINING.md; 0: off)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -17,6 +17,7 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     FALL_SPEED_FACTOR,
     PENETRATION_LIMIT,
     RESET_OPTIONS,
+    alignment_error,
     as_config,
     check_start,
     checked_seed,
@@ -100,6 +101,7 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     | energy | ``-(EDF power / max power)`` | [-1, 0] | 0.02 |
     | terminal | -1 on detached, off_surface, lost_path, tether_*, numerical | {-1, 0} | 50 |
     | completion | +1 when the path is completed | {0, 1} | 20 |
+    | alignment | ``-abs(segment heading - yaw) / (pi/2)``, either way, every step | [-1, 0] | 0 |
 
     ``info["cross_track_error"]`` (and the ``cross_track`` term, and the metrics) is the distance
     to the reference polyline near p_ref: its current segment and the one on either side, so that
@@ -315,7 +317,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         step = StepState(state, rx, ry, err, heading_error(x, y, yaw, rx, ry, err),
                          abs(task.cross_track(pos)), yaw - self.yaw0, self.steps,
                          self._reading.f_va, self.f_ref, world.edf.throttle, view.scan[idx],
-                         cov_gain, advanced / ep.progress_den, act, self._prev_action, reason)
+                         cov_gain, advanced / ep.progress_den, act, self._prev_action, reason,
+                         alignment_error(task, yaw))
         if reason is None and not held:
             step.reason = reason = termination(world, task, step, ep)
         reward, terms = step_reward(step, self.reward_cfg, ep.power_exponent,

@@ -55,6 +55,13 @@ def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: fl
     return e
 
 
+def alignment_error(task: CoverageTask, yaw: float) -> float:
+    """How far ``yaw`` [rad] is from the direction of p_ref's segment, driving forwards or
+    backwards along it (the direction filter), in [0, pi/2] [rad]."""
+    e = abs((task.view.seg_heading[task.view.seg[task.idx]] - yaw + math.pi) % _TWO_PI - math.pi)
+    return math.pi - e if e > 0.5 * math.pi else e
+
+
 def speed_limit(max_wheel_speed: float, gravity: float,
                 panel: tuple[float, float, float, float]) -> float:
     """The speed [m/s] beyond which the robot's state counts as numerically broken.
@@ -128,7 +135,7 @@ def reset_step(world: World, task: CoverageTask, yaw0: float, f_va_measured: flo
     err = math.hypot(x - rx, y - ry)
     return StepState(state, rx, ry, err, heading_error(x, y, yaw, rx, ry, err),
                      abs(task.cross_track((x, y))), yaw - yaw0, 0, f_va_measured, f_ref,
-                     world.edf.throttle)
+                     world.edf.throttle, alignment_error=alignment_error(task, yaw))
 
 
 def step_info(world: World, task: CoverageTask, step: StepState,

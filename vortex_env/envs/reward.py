@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # type hints only
 
 #: the reward's named terms, in the order of ``info["rewards"]`` and of the weighted sum
 TERMS = ("tracking", "heading", "cross_track", "coverage", "progress", "effort", "smoothness",
-         "energy", "terminal", "completion")
+         "energy", "terminal", "completion", "alignment")
 
 #: termination reasons that are failures
 FAILURES = ("detached", "off_surface", "lost_path", "tether_overstretch", "tether_twist",
@@ -82,16 +82,18 @@ def step_reward(step: StepState, cfg: RewardConfig, power_exponent: float,
         terminal = -1.0 if reason in FAILURES else 0.0
         completion = 1.0 if reason == "completed" else 0.0
     coverage, progress = step.coverage_gain, step.progress_gain
+    alignment = -step.alignment_error / (0.5 * math.pi)
     # = dict(zip(TERMS, values)) and weighted_sum(terms, cfg), written out (a third of the
     # cost; tests/envs/test_reward_terms.py checks the keys, tests/test_fast_paths.py the sum)
     terms = {"tracking": tracking, "heading": heading, "cross_track": cross,
              "coverage": coverage, "progress": progress, "effort": effort,
              "smoothness": smoothness, "energy": energy, "terminal": terminal,
-             "completion": completion}
-    w0, w1, w2, w3, w4, w5, w6, w7, w8, w9 = (weights if weights is not None
+             "completion": completion, "alignment": alignment}
+    w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10 = (weights if weights is not None
                                               else reward_weights(cfg))  # in TERMS' order
     reward = (w0 * tracking + w1 * heading + w2 * cross + w3 * coverage + w4 * progress
-              + w5 * effort + w6 * smoothness + w7 * energy + w8 * terminal + w9 * completion)
+              + w5 * effort + w6 * smoothness + w7 * energy + w8 * terminal + w9 * completion
+              + w10 * alignment)
     return reward, terms
 
 

@@ -34,18 +34,22 @@ class StepState:
         action: this step's clipped action, float32 values as floats [-].
         prev_action: the previous step's [-].
         reason: the termination reason, or None (set once the checks have run).
+        alignment_error: |p_ref's segment heading - yaw| after the direction filter, in
+            [0, pi/2] [rad].
     """
 
     __slots__ = ("state", "ref_x", "ref_y", "tracking_error", "heading_error",
                  "cross_track_error", "twist", "steps", "f_va_measured", "f_ref", "throttle",
-                 "scan", "coverage_gain", "progress_gain", "action", "prev_action", "reason")
+                 "scan", "alignment_error", "coverage_gain", "progress_gain", "action",
+                 "prev_action", "reason")
 
     def __init__(self, state: tuple[float, float, float, float, float, float], ref_x: float,
                  ref_y: float, tracking_error: float, heading_error: float,
                  cross_track_error: float, twist: float, steps: int, f_va_measured: float,
                  f_ref: float, throttle: float, scan: bool = False, coverage_gain: float = 0.0,
                  progress_gain: float = 0.0, action: list[float] | tuple = (),
-                 prev_action: list[float] | tuple = (), reason: str | None = None) -> None:
+                 prev_action: list[float] | tuple = (), reason: str | None = None,
+                 alignment_error: float = 0.0) -> None:
         self.state = state
         self.ref_x = ref_x
         self.ref_y = ref_y
@@ -58,6 +62,7 @@ class StepState:
         self.f_ref = f_ref
         self.throttle = throttle
         self.scan = scan
+        self.alignment_error = alignment_error
         self.coverage_gain = coverage_gain
         self.progress_gain = progress_gain
         self.action = action
