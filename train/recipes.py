@@ -25,7 +25,7 @@ from train.extra_algos import (
     check_extra_hyperparam,
 )
 from train.memory import MEMORY_KEYS, MemorySpec
-from vortex_env.envs.start import START_KINDS
+from vortex_env.envs.start import MAX_YAW_JITTER, START_KINDS
 
 ALGOS = ("ppo", "sac", "residual", *CONTRIB_ALGOS)
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
@@ -34,8 +34,8 @@ EVERY_STEP_HYPERPARAMS = HYPERPARAMS_DIR / "ppo_every_step.yaml"
 #: keys of the YAML files that are not arguments of the SB3 algorithm
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
-                 "freeze_obs_normalization", "rsi_prob", "rsi_start", "action_repeat",
-                 *MEMORY_KEYS)
+                 "freeze_obs_normalization", "rsi_prob", "rsi_start", "rsi_yaw_jitter",
+                 "action_repeat", *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process), SubprocVecEnv
 #: (one process per env), or ``train.vec_envs.GroupedSubprocVecEnv`` (the envs shared among two
 #: worker processes, each stepping its share in turn; the same episodes as ``dummy``)
@@ -50,7 +50,8 @@ INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train
             "gradient_steps", "critic_warmup_steps", "frame_stack", "action_repeat")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
-               "rsi_prob", "memory_ct_integral_s", "fine_cross_track_m", "fine_heading_rad")
+               "rsi_prob", "rsi_yaw_jitter", "memory_ct_integral_s", "fine_cross_track_m",
+               "fine_heading_rad")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -62,7 +63,8 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "tau": (0.0, 1.0, True), "residual_scale": (0.0, 1.0, True), "n_steps": (2, 1e7, False),
     "n_envs": (1, 256, False), "batch_size": (1, 1e7, False), "n_epochs": (1, 1e4, False),
     "learning_starts": (0, 1e9, False), "critic_warmup_steps": (1, 1e9, False),
-    "rsi_prob": (0.0, 1.0, False), "memory_prev_actions": (0, 8, False),
+    "rsi_prob": (0.0, 1.0, False), "rsi_yaw_jitter": (0.0, MAX_YAW_JITTER, False),
+    "memory_prev_actions": (0, 8, False),
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
     "action_repeat": (1, MAX_REPEAT, False),
     "fine_cross_track_m": (0.0, 0.1, False), "fine_heading_rad": (0.0, 0.5, False),
@@ -220,11 +222,14 @@ def hyperparams_section(scenarios: tuple[str, ...]) -> str:
     return env_id(scenarios, mixed="default")
 
 
-def start_mix(hp: dict[str, Any]) -> tuple[float, str] | None:
-    """``(rsi_prob, rsi_start)`` of the hyperparameters, None without ``rsi_prob``."""
+def start_mix(hp: dict[str, Any]) -> tuple[float, str, float | None] | None:
+    """``(rsi_prob, rsi_start, rsi_yaw_jitter)`` of the hyperparameters (the jitter [rad] None
+    when not set: the env's default), None without ``rsi_prob``."""
     if not hp.get("rsi_prob"):
         return None
-    return float(hp["rsi_prob"]), str(hp.get("rsi_start", "random"))
+    jitter = hp.get("rsi_yaw_jitter")
+    return (float(hp["rsi_prob"]), str(hp.get("rsi_start", "random")),
+            None if jitter is None else float(jitter))
 
 
 def action_repeat(hp: dict[str, Any]) -> int:

@@ -55,9 +55,9 @@ def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: segment\n")
     hp = load_hyperparams("ppo", path=f)
-    assert start_mix(hp) == (1.0, "segment")
+    assert start_mix(hp) == (1.0, "segment", None)
     assert start_mix(load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS)) is None  # off there
-    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner")  # the main recipe: before turns
+    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner", None)  # the main recipe
     assert start_mix(load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_no_corner.yaml")) is None
     from vortex_env.envs.start import segment_starts
 
@@ -78,3 +78,32 @@ def test_bad_rsi_arguments_are_named():
     with pytest.raises(ValueError, match="rsi_start='begin'; allowed one of"):
         ScenarioMix(env.env, ("paper-pulse-floor",), start_prob=0.5, start_kind="begin")
     assert np.isfinite(env.reset(seed=0)[0]).all()
+
+
+def test_rsi_yaw_jitter_widens_the_drawn_starts_heading(tmp_path):
+    """With ``rsi_yaw_jitter: 0.5`` the drawn starts face their segment within 0.5 rad, and
+    some further off than the env's default 0.05; the same seed, the same headings."""
+    import math
+
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: corner\n  rsi_yaw_jitter: 0.5\n")
+    start = start_mix(load_hyperparams("ppo", path=f))
+    assert start == (1.0, "corner", 0.5)
+
+    def offsets(seed: int) -> list[float]:
+        env = make_env_fn(("wall-pulse",), start=start)()
+        out = []
+        for k in range(8):
+            _, info = env.reset(seed=seed if k == 0 else None)
+            v = env.unwrapped.task.view
+            out.append((info["yaw"] - v.seg_heading[v.seg[info["start_index"]]] + math.pi)
+                       % (2 * math.pi) - math.pi)
+        return out
+
+    first = offsets(0)
+    assert all(abs(e) <= 0.5 + 1e-9 for e in first)
+    assert max(abs(e) for e in first) > 0.05  # wider than the default jitter
+    assert offsets(0) == first
+    f.write_text("default:\n  rsi_prob: 1.0\n  rsi_yaw_jitter: 0.7\n")
+    with pytest.raises(ValueError, match=r"rsi_yaw_jitter=0.7 is out of range; allowed \[0, 0.5\]"):
+        load_hyperparams("ppo", path=f)
