@@ -39,12 +39,25 @@ def test_facing_up_a_wall_a_spin_hardly_turns_and_slides_down():
     assert up["moved_along_heading_mm"] < 0  # down the wall, against its heading
 
 
+def test_leaning_into_the_turn_lets_a_spin_turn_the_robot_up_a_wall():
+    """Facing straight up the wall a full spin hardly turns the robot; placed 0.47 rad (27 deg)
+    to the left of the vertical, the same spin turns it on to the left, by more than ten times
+    as much."""
+    up = turn_response("wall-pulse", 1400, 0.33, 2.0, 2.0)
+    leaning = turn_response("wall-pulse", 1400, 0.33, 2.0, 2.0, lean=0.47)
+    assert leaning["yaw_change_rad"] > 10 * abs(up["yaw_change_rad"])
+    assert leaning["yaw_change_rad"] > 0.5
+
+
 def test_cli_needs_a_mode_and_checks_ranges(capsys):
     with pytest.raises(SystemExit):
         main([])
     with pytest.raises(SystemExit):
         main(["--turn", "wall-pulse", "--forward", "2"])
     assert "--forward=2.0 is out of range; allowed [-1, 1]" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["--turn", "wall-pulse", "--lean", "2"])
+    assert "--lean=2.0 is out of range; allowed [-1.5, 1.5]" in capsys.readouterr().err
 
 
 def test_an_episode_from_a_trajectory_point_runs_the_rest_of_the_path():

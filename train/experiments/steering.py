@@ -28,7 +28,10 @@ option), driven straight for 0.5 s after the fan's spin-up hold (``edf.spinup_ho
 held at a steering difference ``d`` (the wheels at ``forward -+ d / 2``) for ``--seconds``,
 noise off: its yaw change [rad] and how far it moved
 along its heading [mm], for d from 0.005 to 2 (the full left-back, right-forward spin). A turn
-that only starts past some ``d`` is a dead band that exploration has to cross.
+that only starts past some ``d`` is a dead band that exploration has to cross. ``--lean RAD``
+places the robot that much to the left of its segment's heading first (the probe sets the
+pose itself; the env's ``start_yaw_jitter`` draws such offsets at random): facing up a wall,
+how much a lean into the turn lets the same command turn it.
 """
 
 from __future__ import annotations
@@ -120,8 +123,9 @@ def steering_stats(policy_spec: str, scenario: str, seed: int, noise: bool = Tru
 
 
 def turn_response(scenario: str, start_index: int, forward: float, diff: float,
-                  seconds: float) -> dict[str, float]:
-    """The robot at trajectory point ``start_index`` of ``scenario`` (noise off), driven at
+                  seconds: float, lean: float = 0.0) -> dict[str, float]:
+    """The robot at trajectory point ``start_index`` of ``scenario`` (noise off), its heading
+    turned ``lean`` [rad] to the left (counter-clockwise) of the start's, driven at
     ``forward`` [-] through the fan's spin-up hold and ``STRAIGHT_S`` more, then at
     ``forward -+ diff / 2`` for ``seconds`` [s]: its yaw change [rad] and its displacement
     along its initial heading [mm] in that time."""
@@ -129,6 +133,10 @@ def turn_response(scenario: str, start_index: int, forward: float, diff: float,
 
     env = make_env(scenario, noise=False)
     _, info = env.reset(seed=0, options={"start_index": start_index})
+    if lean:
+        robot = env.unwrapped.world.robot
+        x, y, yaw = robot.state()[:3]
+        robot.place((x, y), yaw + lean)  # at rest, as the reset left it
     cfg = env.unwrapped.physics_cfg
     dt = float(cfg.sim.control_dt)
     straight = np.array([forward, forward], dtype=np.float32)
@@ -163,6 +171,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     p.add_argument("--forward", type=float, default=0.33,
                    help="mean wheel command, a fraction of the max wheel speed (--turn)")
     p.add_argument("--seconds", type=float, default=1.5, help="steering time [s] (--turn)")
+    p.add_argument("--lean", type=float, default=0.0,
+                   help="start heading offset to the left [rad], in [-1.5, 1.5] (--turn)")
     args = p.parse_args(argv)
     if not args.policies and not args.turn:
         p.error("give --policies or --turn")
@@ -170,6 +180,8 @@ def main(argv: Sequence[str] | None = None) -> None:
         p.error(f"--forward={args.forward} is out of range; allowed [-1, 1]")
     if not 0.0 < args.seconds <= 60.0:
         p.error(f"--seconds={args.seconds} is out of range; allowed (0, 60]")
+    if not -1.5 <= args.lean <= 1.5:
+        p.error(f"--lean={args.lean} is out of range; allowed [-1.5, 1.5]")
     if not 1 <= args.hold <= 8:
         p.error(f"--hold={args.hold} is out of range; allowed an integer in [1, 8]")
     if args.policies:
@@ -186,12 +198,13 @@ def main(argv: Sequence[str] | None = None) -> None:
                       f"{_fmt(s['heading_std'], '.4f')} | {_fmt(s['period_s'], '.2f')} | "
                       f"{_fmt(s['ahead_mm'], '.2f')} | {_fmt(s['behind_pct'], '.0f')} |")
     if args.turn:
-        print(f"\n{args.turn}, from trajectory point {args.start_index}, wheels at "
-              f"{args.forward:g} -+ d/2 for {args.seconds:g} s (noise off):\n")
+        print(f"\n{args.turn}, from trajectory point {args.start_index}, leaning {args.lean:g} "
+              f"rad, wheels at {args.forward:g} -+ d/2 for {args.seconds:g} s (noise off):\n")
         print("| d [-] | yaw change [rad] | moved along the heading [mm] |")
         print("|---|---|---|")
         for d in TURN_DIFFS:
-            t = turn_response(args.turn, args.start_index, args.forward, d, args.seconds)
+            t = turn_response(args.turn, args.start_index, args.forward, d, args.seconds,
+                              args.lean)
             print(f"| {d:g} | {t['yaw_change_rad']:.3f} | {t['moved_along_heading_mm']:.0f} |")
 
 
