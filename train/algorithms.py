@@ -133,6 +133,18 @@ class ScenarioMix(gym.Wrapper):
         return self.env.reset(seed=seed, options=options)
 
 
+class SuccessInfo(gym.Wrapper):
+    """Adds ``info["is_success"]`` at an episode's end: whether it ended ``completed`` (the
+    key SB3's ``EvalCallback`` reads: the periodic evaluation then logs ``eval/success_rate``
+    and ``evaluations.npz`` has ``successes``, one flag per episode)."""
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if terminated or truncated:
+            info = {**info, "is_success": info.get("termination_reason") == "completed"}
+        return obs, reward, terminated, truncated, info
+
+
 class ResidualWrapper(gym.Wrapper):
     """The agent's action is a correction in [-1, 1] added (times ``scale``) to the PID's."""
 
@@ -176,8 +188,8 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
 
         env = gym.make(f"vortex_env:{mix_id}", scenario=scenarios[0], **(env_kwargs or {}))
         overrides = {k: v for k, v in (env_kwargs or {}).items() if k in SCENARIO_FIELDS}
-        env = ScenarioMix(env, scenarios, cycle, area_scale, overrides, episode_seed,
-                          *(start or (0.0, "random")))
+        env = ScenarioMix(SuccessInfo(env), scenarios, cycle, area_scale, overrides,
+                          episode_seed, *(start or (0.0, "random")))
         if residual:
             env = ResidualWrapper(env, residual_scale)
         if repeat > 1:

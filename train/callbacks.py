@@ -136,9 +136,12 @@ class ProgressLines(BaseCallback):
             return ""
         if not ev.evaluations_timesteps:
             return "; no evaluation yet"
+        done = getattr(ev, "evaluations_successes", None)  # with info["is_success"]
+        completed = (f", completed {sum(done[-1])}/{len(done[-1])}"
+                     if done and len(done) == len(ev.evaluations_timesteps) else "")
         return (f"; evaluation at {ev.evaluations_timesteps[-1]:,} steps: mean return "
                 f"{float(sum(ev.evaluations_results[-1]) / len(ev.evaluations_results[-1])):.1f}"
-                f" (best {ev.best_mean_reward:.1f})")
+                f" (best {ev.best_mean_reward:.1f}){completed}")
 
     def _write(self, now: float, fraction: float, final: bool = False) -> None:
         elapsed = now - self.t0

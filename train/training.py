@@ -163,6 +163,9 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
                 evaluation.evaluations_timesteps = [int(t) for t in e["timesteps"]]
                 evaluation.evaluations_results = [list(r) for r in e["results"]]
                 evaluation.evaluations_length = [list(n) for n in e["ep_lengths"]]
+                if "successes" in e:  # info["is_success"], from 2026-12-24 on
+                    evaluation.evaluations_successes = [[bool(x) for x in s]
+                                                        for s in e["successes"]]
         cbs.append(evaluation)
     if progress_lines:  # after the evaluation: a line at its step reports it
         cbs.append(ProgressLines(evaluation))

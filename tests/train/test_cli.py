@@ -206,7 +206,9 @@ def test_resume_continues_the_timestep_count(resumed):
 
 @pytest.mark.slow
 def test_resume_extends_the_learning_curve(resumed):
-    assert list(np.load(resumed[0] / "evaluations.npz")["timesteps"]) == [64, 128, 192, 256]
+    log = np.load(resumed[0] / "evaluations.npz")
+    assert list(log["timesteps"]) == [64, 128, 192, 256]
+    assert log["successes"].shape == log["results"].shape  # a completion flag per episode
 
 
 @pytest.mark.slow

@@ -49,6 +49,16 @@ def test_a_line_every_fraction_or_interval_with_the_latest_evaluation():
     ]
 
 
+def test_the_evaluations_completions_follow_its_return():
+    out = io.StringIO()
+    evaluation = SimpleNamespace(evaluations_timesteps=[500], evaluations_results=[[10.0, 20.0]],
+                                 best_mean_reward=15.0,
+                                 evaluations_successes=[[True, False, True]])
+    cb = ProgressLines(evaluation, every=1.0, clock=FakeClock(), stream=out)
+    assert cb._evaluation_text() == ("; evaluation at 500 steps: mean return 15.0 (best 15.0), "
+                                     "completed 2/3")
+
+
 def test_a_resumed_session_counts_its_own_steps_and_time():
     clock, out = FakeClock(), io.StringIO()
     cb = ProgressLines(every=0.5, clock=clock, stream=out)  # no evaluation: none reported
@@ -97,9 +107,11 @@ def test_the_last_line_reports_the_last_and_best_evaluation(not_a_terminal):
     run, lines, _ = not_a_terminal
     log = np.load(run / "evaluations.npz")  # the periodic evaluations at 320 and 640 steps
     assert list(log["timesteps"]) == [320, 640]
+    done = log["successes"][-1]  # info["is_success"] of each evaluation episode
     assert lines[-1].endswith(f"; evaluation at 640 steps: mean return "
                               f"{log['results'][-1].mean():.1f} (best "
-                              f"{log['results'].mean(axis=1).max():.1f})")
+                              f"{log['results'].mean(axis=1).max():.1f}), completed "
+                              f"{int(done.sum())}/{len(done)}")
 
 
 @pytest.mark.slow

@@ -107,3 +107,27 @@ def test_rsi_yaw_jitter_widens_the_drawn_starts_heading(tmp_path):
     f.write_text("default:\n  rsi_prob: 1.0\n  rsi_yaw_jitter: 0.7\n")
     with pytest.raises(ValueError, match=r"rsi_yaw_jitter=0.7 is out of range; allowed \[0, 0.5\]"):
         load_hyperparams("ppo", path=f)
+
+
+def test_the_training_envs_say_at_an_episodes_end_whether_it_was_completed():
+    """``info["is_success"]`` (SB3's ``EvalCallback`` reads it): True at a completed path's
+    last step, False at a lost one's, absent before the end."""
+    from baselines import PIDPolicy
+
+    env = make_env_fn(("paper-sawtooth-ceiling",), env_kwargs={"area_length": 0.05})()
+    pid = PIDPolicy(env)
+    obs, _ = env.reset(seed=0)
+    infos = []
+    while True:
+        obs, _, terminated, truncated, info = env.step(pid.predict(obs, deterministic=True)[0])
+        infos.append(info)
+        if terminated or truncated:
+            break
+    assert info["termination_reason"] == "completed" and info["is_success"] is True
+    assert all("is_success" not in i for i in infos[:-1])
+    env.reset(seed=0)
+    while True:  # driving straight on: the path turns away and is lost
+        *_, terminated, truncated, info = env.step(np.array([0.5, 0.5], dtype=np.float32))
+        if terminated or truncated:
+            break
+    assert info["termination_reason"] != "completed" and info["is_success"] is False
