@@ -163,7 +163,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
                 evaluation.evaluations_timesteps = [int(t) for t in e["timesteps"]]
                 evaluation.evaluations_results = [list(r) for r in e["results"]]
                 evaluation.evaluations_length = [list(n) for n in e["ep_lengths"]]
-                if "successes" in e:  # info["is_success"], from 2026-12-24 on
+                if "successes" in e:  # absent in runs made before info["is_success"]
                     evaluation.evaluations_successes = [[bool(x) for x in s]
                                                         for s in e["successes"]]
         cbs.append(evaluation)

@@ -1,6 +1,5 @@
-# ppo_wall_pulse_lean.yaml with 80 % of the training resets at a turn instead of half: the
-# lean starts' policy turns one way at the top of a climb, and from a turn on to the top line
-# does not back along it; more of its experience is there. A lever for the moonshot
+# ppo_wall_pulse_lean.yaml with 80 % of the training resets at a turn instead of half: more of
+# the policy's experience where the wall pulse is lost, at the turns. A lever for the moonshot
 # (docs/TRAINING.md, "Wall pulse from reward alone"). Train with --scenario wall-pulse.
 base: ppo_wall_pulse_lean.yaml
 default:

@@ -44,22 +44,27 @@ _empty = np.empty
 _hypot = math.hypot
 
 
-def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
-    """True e_delta of a robot at ``(x, y)``, ``yaw`` towards p_ref ``(rx, ry)`` at ``dist``,
-    after the direction filter, in [-pi/2, pi/2] [rad]."""
-    if dist < 1e-9:
-        return 0.0
-    e = (math.atan2(ry - y, rx - x) - yaw + math.pi) % _TWO_PI - math.pi  # observation.wrap
+def direction_filtered(angle: float) -> float:
+    """``angle`` [rad] wrapped (``observation.wrap``), then folded by the direction filter: an
+    error of more than pi/2 is one of less than pi/2 driving backwards; in [-pi/2, pi/2]."""
+    e = (angle + math.pi) % _TWO_PI - math.pi
     if abs(e) > 0.5 * math.pi:
         e -= math.copysign(math.pi, e)
     return e
 
 
+def heading_error(x: float, y: float, yaw: float, rx: float, ry: float, dist: float) -> float:
+    """True e_delta of a robot at ``(x, y)``, ``yaw`` towards p_ref ``(rx, ry)`` at ``dist``,
+    after the direction filter, in [-pi/2, pi/2] [rad]."""
+    if dist < 1e-9:
+        return 0.0
+    return direction_filtered(math.atan2(ry - y, rx - x) - yaw)
+
+
 def alignment_error(task: CoverageTask, yaw: float) -> float:
     """How far ``yaw`` [rad] is from the direction of p_ref's segment, driving forwards or
     backwards along it (the direction filter), in [0, pi/2] [rad]."""
-    e = abs((task.view.seg_heading[task.view.seg[task.idx]] - yaw + math.pi) % _TWO_PI - math.pi)
-    return math.pi - e if e > 0.5 * math.pi else e
+    return abs(direction_filtered(task.view.seg_heading[task.view.seg[task.idx]] - yaw))
 
 
 def speed_limit(max_wheel_speed: float, gravity: float,
