@@ -28,7 +28,7 @@ from train.extra_algos import (  # noqa: F401  (OFF_POLICY, model_class: train.t
 from train.memory import MemoryObservation, MemorySpec
 from train.policies import RESIDUAL_SCALE, ResidualComposer
 from train.recipes import PPO_KEYS, SAC_KEYS
-from vortex_env.envs.start import START_KINDS
+from vortex_env.envs.start import MAX_YAW_JITTER, START_KINDS
 from vortex_env.scenarios import ScenarioConfig, resolve_scenario
 
 #: the gymnasium.make kwargs that are scenario fields (the rest: physics, reward, render_mode ...)
@@ -131,6 +131,15 @@ class ScenarioMix(gym.Wrapper):
             if self.start_yaw_jitter is not None:
                 options["start_yaw_jitter"] = self.start_yaw_jitter
         return self.env.reset(seed=seed, options=options)
+
+    def set_start_yaw_jitter(self, value: float) -> None:
+        """Set the drawn starts' heading jitter [rad] from the next reset on (a lean curriculum:
+        ``train.callbacks.YawJitterSchedule`` calls it through the vector env's
+        ``env_method``); a ``ValueError`` outside [0, ``MAX_YAW_JITTER``]."""
+        if isinstance(value, bool) or not 0.0 <= float(value) <= MAX_YAW_JITTER:
+            raise ValueError(f"start_yaw_jitter={value!r} is out of range; allowed "
+                             f"[0, {MAX_YAW_JITTER:g}] rad")
+        self.start_yaw_jitter = float(value)
 
 
 class SuccessInfo(gym.Wrapper):

@@ -35,6 +35,27 @@ class AtomicCheckpoint(BaseCallback):
         return not self.stop_requested
 
 
+class YawJitterSchedule(BaseCallback):
+    """A lean curriculum: at each rollout's start, the training envs' drawn starts get the
+    heading jitter [rad] ``start + (end - start) * min(1, t / steps)``, ``t`` the run's
+    decisions so far (``num_timesteps``: a resumed run picks up where it was), through
+    ``ScenarioMix.set_start_yaw_jitter`` (``train.recipes.yaw_jitter_schedule``)."""
+
+    def __init__(self, start: float, end: float, steps: int) -> None:
+        super().__init__()
+        self.start, self.end, self.steps = float(start), float(end), int(steps)
+
+    def value(self, t: int) -> float:
+        """The jitter [rad] after ``t`` decisions."""
+        return self.start + (self.end - self.start) * min(1.0, t / self.steps)
+
+    def _on_rollout_start(self) -> None:
+        self.training_env.env_method("set_start_yaw_jitter", self.value(self.num_timesteps))
+
+    def _on_step(self) -> bool:
+        return True
+
+
 class WallClockLimit(BaseCallback):
     """Ends training once ``seconds`` of wall-clock time have passed since training started
     (``--max-minutes``: the same budget for algorithms of different speeds); ``reached`` says

@@ -35,7 +35,7 @@ EVERY_STEP_HYPERPARAMS = HYPERPARAMS_DIR / "ppo_every_step.yaml"
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
                  "freeze_obs_normalization", "rsi_prob", "rsi_start", "rsi_yaw_jitter",
-                 "action_repeat", *MEMORY_KEYS)
+                 "rsi_yaw_jitter_end", "rsi_yaw_anneal_steps", "action_repeat", *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process), SubprocVecEnv
 #: (one process per env), or ``train.vec_envs.GroupedSubprocVecEnv`` (the envs shared among two
 #: worker processes, each stepping its share in turn; the same episodes as ``dummy``)
@@ -47,11 +47,12 @@ SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "ta
 
 #: keys whose value is an integer >= 1, and keys whose value is a number
 INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
-            "gradient_steps", "critic_warmup_steps", "frame_stack", "action_repeat")
+            "gradient_steps", "critic_warmup_steps", "frame_stack", "action_repeat",
+            "rsi_yaw_anneal_steps")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
-               "rsi_prob", "rsi_yaw_jitter", "memory_ct_integral_s", "fine_cross_track_m",
-               "fine_heading_rad")
+               "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "memory_ct_integral_s",
+               "fine_cross_track_m", "fine_heading_rad")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -64,6 +65,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "n_envs": (1, 256, False), "batch_size": (1, 1e7, False), "n_epochs": (1, 1e4, False),
     "learning_starts": (0, 1e9, False), "critic_warmup_steps": (1, 1e9, False),
     "rsi_prob": (0.0, 1.0, False), "rsi_yaw_jitter": (0.0, MAX_YAW_JITTER, False),
+    "rsi_yaw_jitter_end": (0.0, MAX_YAW_JITTER, False), "rsi_yaw_anneal_steps": (1, 1e10, False),
     "memory_prev_actions": (0, 8, False),
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
     "action_repeat": (1, MAX_REPEAT, False),
@@ -211,6 +213,10 @@ def load_hyperparams(algo: str, section: str = "default", path: str | Path | Non
         raise ValueError(f"{path}: the memory keys ({', '.join(MEMORY_KEYS)}) are not for "
                          "residual (its PID acts on the env's own observation)")
     check_algo_hyperparams(str(path), algo, hp)
+    try:
+        yaw_jitter_schedule(hp)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
     if hp.get("vec_env", "dummy") not in VEC_ENVS:
         raise ValueError(f"{path}: vec_env={hp['vec_env']!r} must be one of {list(VEC_ENVS)}")
     return hp
@@ -240,3 +246,23 @@ def action_repeat(hp: dict[str, Any]) -> int:
 def memory_spec(hp: dict[str, Any]) -> MemorySpec:
     """The memory entries the hyperparameters ask for (``train.memory``)."""
     return MemorySpec.from_mapping(hp)
+
+
+def yaw_jitter_schedule(hp: dict[str, Any]) -> tuple[float, float, int] | None:
+    """``(start [rad], end [rad], decisions)`` of a narrowing heading jitter of the drawn starts
+    (a lean curriculum), None without ``rsi_yaw_jitter_end``: the jitter goes linearly from
+    ``rsi_yaw_jitter`` to ``rsi_yaw_jitter_end`` over the first ``rsi_yaw_anneal_steps``
+    decisions of the run (all envs together: SB3's ``num_timesteps``), then stays there
+    (``train.callbacks.YawJitterSchedule``). A ``ValueError`` names the key a schedule lacks."""
+    if "rsi_yaw_jitter_end" not in hp and "rsi_yaw_anneal_steps" not in hp:
+        return None
+    missing = [k for k in ("rsi_yaw_jitter", "rsi_yaw_jitter_end", "rsi_yaw_anneal_steps")
+               if k not in hp]
+    if not hp.get("rsi_prob"):
+        missing.insert(0, "rsi_prob")
+    if missing:
+        raise ValueError(f"a narrowing start jitter (rsi_yaw_jitter -> rsi_yaw_jitter_end over "
+                         f"rsi_yaw_anneal_steps) needs {', '.join(missing)} set too (rsi_prob "
+                         f"> 0: the drawn starts it applies to)")
+    return (float(hp["rsi_yaw_jitter"]), float(hp["rsi_yaw_jitter_end"]),
+            int(hp["rsi_yaw_anneal_steps"]))

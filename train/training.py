@@ -38,6 +38,7 @@ from train.recipes import (
     load_hyperparams,
     memory_spec,
     start_mix,
+    yaw_jitter_schedule,
 )
 from train.run_folder import (
     BEST_NAME,
@@ -123,7 +124,13 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from train.callbacks import AtomicCheckpoint, ProgressLines, SaveBestSidecars, WallClockLimit
+    from train.callbacks import (
+        AtomicCheckpoint,
+        ProgressLines,
+        SaveBestSidecars,
+        WallClockLimit,
+        YawJitterSchedule,
+    )
     from train.experiments.fine_tune import fine_tune_callbacks
 
     def record(model) -> dict[str, Any]:
@@ -133,6 +140,9 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
                             lambda model: save_checkpoint(model, run, record(model)))
     first, later = fine_tune_callbacks(hp, venv_norm)  # --init-from from an imitation
     cbs = [*first, ckpt, *later]
+    schedule = yaw_jitter_schedule(hp)
+    if schedule is not None:  # a lean curriculum of the drawn starts
+        cbs.append(YawJitterSchedule(*schedule))
     limit = None
     if args.max_minutes is not None:
         limit = WallClockLimit(60.0 * args.max_minutes)
