@@ -131,3 +131,75 @@ def test_the_training_envs_say_at_an_episodes_end_whether_it_was_completed():
         if terminated or truncated:
             break
     assert info["termination_reason"] != "completed" and info["is_success"] is False
+
+
+def test_a_narrowing_jitter_goes_linearly_from_its_start_to_its_end():
+    """``YawJitterSchedule``: 0.5 -> 0.05 rad over 1,000 decisions is 0.275 at 500 (half-way:
+    0.5 - 0.45 / 2), 0.05 at 1,000 and stays there."""
+    from train.callbacks import YawJitterSchedule
+
+    s = YawJitterSchedule(0.5, 0.05, 1000)
+    assert s.value(0) == 0.5
+    assert s.value(500) == pytest.approx(0.275, abs=1e-12)
+    assert s.value(1000) == pytest.approx(0.05, abs=1e-12)
+    assert s.value(10_000) == pytest.approx(0.05, abs=1e-12)
+
+
+def test_a_narrowing_jitter_needs_its_keys_and_ranges(tmp_path):
+    from train.recipes import yaw_jitter_schedule
+
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  rsi_prob: 0.5\n  rsi_yaw_jitter: 0.5\n  rsi_yaw_jitter_end: 0.1\n"
+                 "  rsi_yaw_anneal_steps: 2000\n")
+    assert yaw_jitter_schedule(load_hyperparams("ppo", path=f)) == (0.5, 0.1, 2000)
+    f.write_text("default:\n  rsi_prob: 0.5\n  rsi_yaw_jitter_end: 0.1\n")
+    with pytest.raises(ValueError, match="needs rsi_yaw_jitter, rsi_yaw_anneal_steps set too"):
+        load_hyperparams("ppo", path=f)
+    f.write_text("default:\n  rsi_yaw_jitter: 0.5\n  rsi_yaw_jitter_end: 0.1\n"
+                 "  rsi_yaw_anneal_steps: 10\n")
+    with pytest.raises(ValueError, match="needs rsi_prob set too"):
+        load_hyperparams("ppo", path=f)
+    f.write_text("default:\n  rsi_prob: 0.5\n  rsi_yaw_jitter: 0.5\n  rsi_yaw_jitter_end: 0.6\n"
+                 "  rsi_yaw_anneal_steps: 10\n")
+    with pytest.raises(ValueError, match=r"rsi_yaw_jitter_end=0.6 is out of range; allowed "
+                                         r"\[0, 0.5\]"):
+        load_hyperparams("ppo", path=f)
+    f.write_text("default:\n  rsi_prob: 0.5\n  rsi_yaw_jitter: 0.5\n  rsi_yaw_jitter_end: 0.1\n"
+                 "  rsi_yaw_anneal_steps: 0\n")
+    with pytest.raises(ValueError, match="rsi_yaw_anneal_steps=0 must be an integer >= 1"):
+        load_hyperparams("ppo", path=f)
+    assert yaw_jitter_schedule({"rsi_prob": 0.5, "rsi_yaw_jitter": 0.5}) is None
+
+
+def test_the_mix_takes_a_new_jitter_from_the_next_reset_on():
+    """``set_start_yaw_jitter(0)``: the next drawn start faces its segment exactly (the default
+    0.05 rad jitter gives a non-zero offset on this seed); out of range: an error, and the jitter
+    it had stays."""
+    env = make_env_fn(("wall-pulse",), start=(1.0, "corner", 0.5))()
+    mix = env.get_wrapper_attr("set_start_yaw_jitter").__self__
+    _, info = env.reset(seed=3)
+    v = env.unwrapped.task.view
+    assert abs(info["yaw"] - v.seg_heading[v.seg[info["start_index"]]]) > 1e-3
+    env.get_wrapper_attr("set_start_yaw_jitter")(0.0)
+    _, info = env.reset()
+    assert info["yaw"] == pytest.approx(v.seg_heading[v.seg[info["start_index"]]], abs=1e-12)
+    with pytest.raises(ValueError, match=r"start_yaw_jitter=0.7 is out of range; allowed "
+                                         r"\[0, 0.5\] rad"):
+        mix.set_start_yaw_jitter(0.7)
+    assert mix.start_yaw_jitter == 0.0
+
+
+@pytest.mark.slow
+def test_the_schedule_reaches_the_training_envs_at_each_rollout():
+    """A PPO of 2 envs x 32 decisions per rollout with 0.5 -> 0.1 rad over 128 decisions:
+    rollouts start at 0 and 64 decisions, so after learning 128 the envs hold 0.3 rad."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from train.callbacks import YawJitterSchedule
+
+    fn = make_env_fn(("wall-pulse",), start=(1.0, "corner", 0.5), repeat=4)
+    venv = make_vec_env(fn, n_envs=2, seed=0)
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    model.learn(128, callback=YawJitterSchedule(0.5, 0.1, 128))
+    assert venv.get_attr("start_yaw_jitter") == pytest.approx([0.3, 0.3], abs=1e-12)
