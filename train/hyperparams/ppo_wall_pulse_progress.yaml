@@ -1,11 +1,13 @@
-# ppo_wall_pulse_lean_corners.yaml with a training reward that pays for getting along the path
-# rather than for standing near p_ref: the progress term at weight 5000 (about 1.6 per step
-# while p_ref keeps pace) and the tracking term's reach back at the env's 0.05 m. On the wall
-# pulse p_ref waits for the robot (it advances only within task.reach_radius, 2 cm), and with
-# the reach widened to 0.25 m a robot standing 5-8 cm from p_ref earned 0.7 per step; here
-# standing earns nothing, and completing ranks above failing (pursuit 5,005 against
-# ppo_default's 4,027 under this reward). A lever for the moonshot (docs/TRAINING.md, "Wall
-# pulse from reward alone"). Train with --scenario wall-pulse.
+# ppo_wall_pulse_lean_corners.yaml with a training reward that ranks lasting to the path's end
+# above everything else, and pays nothing for stopping short of it: the progress term at weight
+# 5000 and the tracking term's reach back at the env's 0.05 m. The wall pulse's p_ref runs on
+# time (one trajectory point per step), so the progress term pays 5000 / 2754 = 1.8 per step
+# while the episode lasts, until p_ref reaches the path's end; there it stops, and so does the
+# term. With the reach widened to 0.25 m, ppo_wall_pulse_lean_corners earned 0.7 per step
+# standing 7-8 cm short of the end, outside the 3 cm that completes the path (which pays +20
+# once). Under this reward pursuit, which completes, scores 5,005 and ppo_default, which is
+# lost at the top of the climb, 4,027. A lever for the moonshot (docs/TRAINING.md, "Wall pulse
+# from reward alone"). Train with --scenario wall-pulse.
 base: ppo_wall_pulse_lean_corners.yaml
 default:
   train_env:
