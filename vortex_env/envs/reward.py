@@ -6,7 +6,12 @@ ending an episode early loses reward. It is not so far from p_ref: beyond ``trac
 (5 cm) the tracking term is 0 and a scan step costs up to ``heading + cross_track`` (0.8), so
 a policy that falls 5-25 cm behind (the fast corner of ``wall-pulse``) earns less by going on
 than by ending at ``lost_path`` (-``terminal``) once enough such steps lie ahead; a larger
-``tracking_scale`` (e.g. 0.3 m, the ``lost_distance``) keeps going on worth it there.
+``tracking_scale`` (e.g. 0.3 m, the ``lost_distance``) keeps going on worth it there. At the
+path's end p_ref stops, and a robot within ``tracking_scale`` of it but outside
+``task.finish_radius`` (3 cm) keeps earning the tracking term every step until the time limit,
+where arriving pays ``completion`` once: with the default 5 cm this is a 2 cm band, with a
+widened scale it pays for stopping short of the end (a policy trained at 0.25 m stood 7-8 cm
+short: docs/TRAINING.md, "Wall pulse from reward alone").
 
 The terms, their formulas, ranges and default weights are the table of the env's docstring
 (:class:`~vortex_env.envs.climb_env.VortexClimbEnv`, "Rewards"). :data:`TERMS` is their one list:
