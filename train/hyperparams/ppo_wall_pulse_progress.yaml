@@ -5,8 +5,9 @@
 # while the episode lasts, until p_ref reaches the path's end; there it stops, and so does the
 # term. With the reach widened to 0.25 m, ppo_wall_pulse_lean_corners earned 0.7 per step
 # standing 7-8 cm short of the end, outside the 3 cm that completes the path (which pays +20
-# once). Under this reward pursuit, which completes, scores 5,005 and ppo_default, which is
-# lost at the top of the climb, 4,027. A lever for the moonshot (docs/TRAINING.md, "Wall pulse
+# once). Under this file's training reward (with the alignment term of its base) pursuit,
+# which completes, scores 4,595 and ppo_default, which is lost at the top of the climb, 3,880
+# (the default reward: 10 and 1,116). A lever for the moonshot (docs/TRAINING.md, "Wall pulse
 # from reward alone"). Train with --scenario wall-pulse.
 base: ppo_wall_pulse_lean_corners.yaml
 default:
