@@ -172,9 +172,9 @@ def test_a_narrowing_jitter_needs_its_keys_and_ranges(tmp_path):
 
 
 def test_the_mix_takes_a_new_jitter_from_the_next_reset_on():
-    """``set_start_yaw_jitter(0)``: the next drawn start faces its segment exactly (the default
-    0.05 rad jitter gives a non-zero offset on this seed); out of range: an error, and the jitter
-    it had stays."""
+    """``set_start_yaw_jitter(0)``: the next drawn start faces its segment exactly (the 0.5 rad
+    jitter the mix was made with gives a non-zero offset on this seed); out of range: an
+    error, and the jitter it had stays."""
     env = make_env_fn(("wall-pulse",), start=(1.0, "corner", 0.5))()
     mix = env.get_wrapper_attr("set_start_yaw_jitter").__self__
     _, info = env.reset(seed=3)
