@@ -72,13 +72,17 @@ class ScenarioMix(gym.Wrapper):
     ``start_yaw_jitter``: the half-width [rad] of those starts' heading offset (the env's
     ``start_yaw_jitter`` option; None: its default, 0.05 rad): a wide one starts the robot
     part-way into a turn, e.g. leaning off the vertical at the top of a climb.
+    ``start_lag``: the largest distance [m] those starts put the robot behind p_ref (the env's
+    ``start_lag`` option; None: its default, 0): a robot that arrives late, as one does after
+    sliding at a corner.
     """
 
     def __init__(self, env: gym.Env, scenarios: tuple[str, ...], cycle: bool = False,
                  area_scale: tuple[float, float] | None = None,
                  overrides: dict[str, Any] | None = None,
                  episode_seed: int | None = None, start_prob: float = 0.0,
-                 start_kind: str = "random", start_yaw_jitter: float | None = None) -> None:
+                 start_kind: str = "random", start_yaw_jitter: float | None = None,
+                 start_lag: float | None = None) -> None:
         super().__init__(env)
         if not scenarios:
             raise ValueError("scenarios must name at least one preset")
@@ -88,6 +92,7 @@ class ScenarioMix(gym.Wrapper):
             raise ValueError(f"rsi_start={start_kind!r}; allowed one of {list(START_KINDS[1:])}")
         self.start_prob, self.start_kind = float(start_prob), start_kind
         self.start_yaw_jitter = start_yaw_jitter  # checked by the env at each drawn start
+        self.start_lag = start_lag  # likewise
         if area_scale is not None:
             if not isinstance(area_scale, (list, tuple)) or len(area_scale) != 2:
                 raise ValueError(f"area_scale={area_scale!r} must be a pair [lo, hi]; "
@@ -130,6 +135,8 @@ class ScenarioMix(gym.Wrapper):
             options["start"] = self.start_kind
             if self.start_yaw_jitter is not None:
                 options["start_yaw_jitter"] = self.start_yaw_jitter
+            if self.start_lag is not None:
+                options["start_lag"] = self.start_lag
         return self.env.reset(seed=seed, options=options)
 
     def set_start_yaw_jitter(self, value: float) -> None:
@@ -182,11 +189,12 @@ def make_env_fn(scenarios: tuple[str, ...], *, residual: bool = False,
                 residual_scale: float | None = None, env_kwargs: dict | None = None,
                 cycle: bool = False, area_scale: tuple[float, float] | None = None,
                 episode_seed: int | None = None, memory: MemorySpec | None = None,
-                start: tuple[float, str, float | None] | None = None, repeat: int = 1):
+                start: tuple[float, str, float | None, float | None] | None = None,
+                repeat: int = 1):
     """A picklable env factory for SB3's ``make_vec_env``. The env's id is the one the mix's
     presets share (``train.env_ids.env_id``; ``VortexSawtooth-v0`` for a mixed one).
     ``memory``: the observation's memory entries (``train.memory``); ``start``:
-    ``(rsi_prob, rsi_start, rsi_yaw_jitter)``; ``repeat``: control steps per decision
+    ``(rsi_prob, rsi_start, rsi_yaw_jitter, rsi_lag)``; ``repeat``: control steps per decision
     (``train.action_repeat``)."""
     if residual and residual_scale is None:
         raise ValueError("make_env_fn(residual=True) needs residual_scale")

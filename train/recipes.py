@@ -25,7 +25,7 @@ from train.extra_algos import (
     check_extra_hyperparam,
 )
 from train.memory import MEMORY_KEYS, MemorySpec
-from vortex_env.envs.start import MAX_YAW_JITTER, START_KINDS
+from vortex_env.envs.start import MAX_START_LAG, MAX_YAW_JITTER, START_KINDS
 
 ALGOS = ("ppo", "sac", "residual", *CONTRIB_ALGOS)
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
@@ -35,7 +35,8 @@ EVERY_STEP_HYPERPARAMS = HYPERPARAMS_DIR / "ppo_every_step.yaml"
 NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_arch",
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
                  "freeze_obs_normalization", "rsi_prob", "rsi_start", "rsi_yaw_jitter",
-                 "rsi_yaw_jitter_end", "rsi_yaw_anneal_steps", "action_repeat", *MEMORY_KEYS)
+                 "rsi_yaw_jitter_end", "rsi_yaw_anneal_steps", "rsi_lag", "action_repeat",
+                 *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process), SubprocVecEnv
 #: (one process per env), or ``train.vec_envs.GroupedSubprocVecEnv`` (the envs shared among two
 #: worker processes, each stepping its share in turn; the same episodes as ``dummy``)
@@ -51,7 +52,8 @@ INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train
             "rsi_yaw_anneal_steps")
 NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
-               "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "memory_ct_integral_s",
+               "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "rsi_lag",
+               "memory_ct_integral_s",
                "fine_cross_track_m", "fine_heading_rad")
 
 
@@ -66,6 +68,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "learning_starts": (0, 1e9, False), "critic_warmup_steps": (1, 1e9, False),
     "rsi_prob": (0.0, 1.0, False), "rsi_yaw_jitter": (0.0, MAX_YAW_JITTER, False),
     "rsi_yaw_jitter_end": (0.0, MAX_YAW_JITTER, False), "rsi_yaw_anneal_steps": (1, 1e10, False),
+    "rsi_lag": (0.0, MAX_START_LAG, False),
     "memory_prev_actions": (0, 8, False),
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
     "action_repeat": (1, MAX_REPEAT, False),
@@ -228,14 +231,14 @@ def hyperparams_section(scenarios: tuple[str, ...]) -> str:
     return env_id(scenarios, mixed="default")
 
 
-def start_mix(hp: dict[str, Any]) -> tuple[float, str, float | None] | None:
-    """``(rsi_prob, rsi_start, rsi_yaw_jitter)`` of the hyperparameters (the jitter [rad] None
-    when not set: the env's default), None without ``rsi_prob``."""
+def start_mix(hp: dict[str, Any]) -> tuple[float, str, float | None, float | None] | None:
+    """``(rsi_prob, rsi_start, rsi_yaw_jitter, rsi_lag)`` of the hyperparameters (the jitter
+    [rad] and the lag [m] None when not set: the env's defaults), None without ``rsi_prob``."""
     if not hp.get("rsi_prob"):
         return None
-    jitter = hp.get("rsi_yaw_jitter")
+    jitter, lag = hp.get("rsi_yaw_jitter"), hp.get("rsi_lag")
     return (float(hp["rsi_prob"]), str(hp.get("rsi_start", "random")),
-            None if jitter is None else float(jitter))
+            None if jitter is None else float(jitter), None if lag is None else float(lag))
 
 
 def action_repeat(hp: dict[str, Any]) -> int:

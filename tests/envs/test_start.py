@@ -188,6 +188,56 @@ def test_corner_starts_lie_just_before_a_turn():
         assert info["start_index"] in set(pool.tolist())
 
 
+def test_start_lag_puts_the_robot_behind_p_ref_on_the_path():
+    """``start_lag``: p_ref at the drawn point, the robot on the scan line behind it, by a
+    distance drawn in [0, 0.03] m (the line is straight there: the gap is the distance along
+    the path, to within a point's spacing), facing along the line; the same seed, the same
+    draw."""
+    env, k, _, _ = _start_on_the_first_scan_line()
+    u = env.unwrapped
+    k = int(np.flatnonzero(u.trajectory.scan)[400])  # 400 points (~0.05 m) into the line
+    spacing = float(np.max(np.hypot(*np.diff(u.trajectory.points[k - 60:k + 1], axis=0).T)))
+    gaps = []
+    for s in range(8):
+        _, info = env.reset(seed=s, options={"start_index": k, "start_lag": 0.03, **EXACT})
+        np.testing.assert_array_equal(info["reference"], u.trajectory.points[k])
+        gap = np.asarray(info["reference"]) - np.asarray(info["position"])
+        assert gap[1] == pytest.approx(0.0, abs=1e-9)  # on the line (y of p_ref)
+        assert -spacing <= gap[0] <= 0.03 + spacing  # behind p_ref along +x, within the lag
+        assert info["yaw"] == pytest.approx(0.0, abs=1e-9)
+        gaps.append(gap[0])
+    assert max(gaps) - min(gaps) > 0.01  # drawn, not fixed
+    _, again = env.reset(seed=3, options={"start_index": k, "start_lag": 0.03, **EXACT})
+    np.testing.assert_array_equal(again["position"],
+                                  np.asarray(u.trajectory.points[k]) - [gaps[3], 0.0])
+
+
+def test_start_lag_zero_draws_nothing_the_same_start_as_without_it():
+    env = _sawtooth()
+    _, a = env.reset(seed=5, options={"start": "random"})
+    _, b = env.reset(seed=5, options={"start": "random", "start_lag": 0.0})
+    assert a["start_index"] == b["start_index"]
+    np.testing.assert_array_equal(a["position"], b["position"])
+    assert a["yaw"] == b["yaw"]
+
+
+def test_point_behind_measures_the_distance_along_the_trajectory():
+    """The last point at least the distance before, by the trajectory's length summed here
+    point by point (the pulse's points: pauses, where they repeat, and a corner)."""
+    from vortex_env.envs.start import point_behind
+
+    env = _pulse()
+    env.reset(seed=0)
+    task = env.unwrapped.task
+    pts = np.asarray(env.unwrapped.trajectory.points)
+    assert point_behind(task, 700, 0.0) == 700
+    assert point_behind(task, 5, 10.0) == 0  # a trajectory shorter than the distance
+    d = np.hypot(*np.diff(pts, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(d)])
+    j = point_behind(task, 700, 0.02)
+    assert s[700] - s[j] >= 0.02 > s[700] - s[j + 1]
+
+
 @pytest.mark.parametrize("options, match", [
     ({"start": "middle"}, r"start='middle'; allowed one of \['begin', 'random'"),
     ({"start_index": -1}, r"start_index=-1 must be an int in \[0, n - 2\]"),
@@ -198,6 +248,8 @@ def test_corner_starts_lie_just_before_a_turn():
      r"start_position_jitter=0.2 is out of range; allowed \[0, 0.05\] m"),
     ({"start": "random", "start_yaw_jitter": -0.1},
      r"start_yaw_jitter=-0.1 is out of range; allowed \[0, 0.5\] rad"),
+    ({"start": "random", "start_lag": 0.3},
+     r"start_lag=0.3 is out of range; allowed \[0, 0.2\] m"),
     ({"star_index": 3}, "star_index"),  # a typo: the unknown-key error, which names it
 ])
 def test_bad_start_options_are_errors_naming_the_key(options, match):

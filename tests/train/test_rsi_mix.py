@@ -55,9 +55,9 @@ def test_rsi_hyperparameters_reach_the_training_envs_only(tmp_path):
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: segment\n")
     hp = load_hyperparams("ppo", path=f)
-    assert start_mix(hp) == (1.0, "segment", None)
+    assert start_mix(hp) == (1.0, "segment", None, None)
     assert start_mix(load_hyperparams("ppo", path=EVERY_STEP_HYPERPARAMS)) is None  # off there
-    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner", None)  # the main recipe
+    assert start_mix(load_hyperparams("ppo")) == (0.3, "corner", None, None)  # the main one
     assert start_mix(load_hyperparams("ppo", path=HYPERPARAMS_DIR / "ppo_no_corner.yaml")) is None
     from vortex_env.envs.start import segment_starts
 
@@ -88,7 +88,7 @@ def test_rsi_yaw_jitter_widens_the_drawn_starts_heading(tmp_path):
     f = tmp_path / "hp.yaml"
     f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: corner\n  rsi_yaw_jitter: 0.5\n")
     start = start_mix(load_hyperparams("ppo", path=f))
-    assert start == (1.0, "corner", 0.5)
+    assert start == (1.0, "corner", 0.5, None)
 
     def offsets(seed: int) -> list[float]:
         env = make_env_fn(("wall-pulse",), start=start)()
@@ -171,11 +171,28 @@ def test_a_narrowing_jitter_needs_its_keys_and_ranges(tmp_path):
     assert yaw_jitter_schedule({"rsi_prob": 0.5, "rsi_yaw_jitter": 0.5}) is None
 
 
+def test_rsi_lag_starts_the_training_envs_behind_p_ref(tmp_path):
+    """``rsi_lag: 0.1``: the drawn starts put the robot up to 0.1 m behind p_ref (the tracking
+    error at the reset), some of them more than a centimetre; above the env's 0.2 m: an error
+    naming the key and the range."""
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  rsi_prob: 1.0\n  rsi_start: corner\n  rsi_lag: 0.1\n")
+    start = start_mix(load_hyperparams("ppo", path=f))
+    assert start == (1.0, "corner", None, 0.1)
+    env = make_env_fn(("wall-pulse",), start=start)()
+    errors = [env.reset(seed=s)[1]["tracking_error"] for s in range(6)]
+    assert max(errors) <= 0.1 + 0.005 * 2**0.5  # the lag, and the default 5 mm jitter in x, y
+    assert max(errors) > 0.01
+    f.write_text("default:\n  rsi_prob: 1.0\n  rsi_lag: 0.25\n")
+    with pytest.raises(ValueError, match=r"rsi_lag=0.25 is out of range; allowed \[0, 0.2\]"):
+        load_hyperparams("ppo", path=f)
+
+
 def test_the_mix_takes_a_new_jitter_from_the_next_reset_on():
     """``set_start_yaw_jitter(0)``: the next drawn start faces its segment exactly (the 0.5 rad
     jitter the mix was made with gives a non-zero offset on this seed); out of range: an
     error, and the jitter it had stays."""
-    env = make_env_fn(("wall-pulse",), start=(1.0, "corner", 0.5))()
+    env = make_env_fn(("wall-pulse",), start=(1.0, "corner", 0.5, None))()
     mix = env.get_wrapper_attr("set_start_yaw_jitter").__self__
     _, info = env.reset(seed=3)
     v = env.unwrapped.task.view

@@ -119,7 +119,8 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
     physical parameters and the start pose are sampled (``RandomizationConfig``); the reset
     ``info["randomized"]`` reports the sampled values. ``reset(options={"start": "random"})``
     (or ``"segment"``, ``"corner"``, ``{"start_index": k}``) starts that episode part-way along
-    the trajectory, p_ref there and the robot on it (``vortex_env.envs.start``;
+    the trajectory, p_ref there and the robot on it, or behind it with ``start_lag``
+    (``vortex_env.envs.start``;
     ``info["start_index"]`` says where).
 
     ``reset(seed=s)`` gives the same episode for the same ``s``, bit for bit (sensor noise and

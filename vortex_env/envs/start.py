@@ -13,7 +13,11 @@ Options (each applies to that one reset; the next reset without them starts at t
 - ``start_position_jitter``: [0, 0.05] m, default 0.005: half-width of the uniform offset added
   to x and y of a drawn start;
 - ``start_yaw_jitter``: [0, 0.5] rad, default 0.05: half-width of the uniform offset added to
-  its heading.
+  its heading;
+- ``start_lag``: [0, 0.2] m, default 0: the robot starts behind p_ref, by a distance along the
+  trajectory drawn uniformly in [0, ``start_lag``] (a robot that arrives late, as after a slide
+  at a corner); p_ref's index is the drawn point's, the robot stands on the point that far
+  before it, facing along that point's segment.
 
 At a drawn point ``k`` p_ref's index is ``k``, the robot stands on the point (plus the jitter),
 at rest, facing along the point's segment, or against it on a sawtooth ``return`` (driven
@@ -36,10 +40,13 @@ from vortex_env.envs.task import CoverageTask
 #: the ``start`` option's values
 START_KINDS = ("begin", "random", "segment", "corner")
 #: every reset option this module reads
-START_OPTIONS = ("start", "start_index", "start_position_jitter", "start_yaw_jitter")
+START_OPTIONS = ("start", "start_index", "start_position_jitter", "start_yaw_jitter",
+                 "start_lag")
 #: default and largest jitter of a drawn start: position [m], heading [rad]
 DEFAULT_POSITION_JITTER, MAX_POSITION_JITTER = 0.005, 0.05
 DEFAULT_YAW_JITTER, MAX_YAW_JITTER = 0.05, 0.5
+#: largest ``start_lag`` [m]: well inside the 0.30 m at which p_ref counts as lost
+MAX_START_LAG = 0.2
 #: a change of travel direction above this at a waypoint is a corner [deg]
 CORNER_TURN_DEG = 45.0
 #: ``start="corner"`` draws from this long a stretch before a corner [s]
@@ -56,6 +63,7 @@ class StartSpec:
     index: int | None = None
     position_jitter: float = DEFAULT_POSITION_JITTER  # [m]
     yaw_jitter: float = DEFAULT_YAW_JITTER  # [rad]
+    lag: float = 0.0  # the largest distance the robot starts behind p_ref [m]
 
 
 def split_start_options(options: Mapping[str, Any] | None
@@ -84,7 +92,8 @@ def split_start_options(options: Mapping[str, Any] | None
     jitter = []
     for key, default, top, unit in (
             ("start_position_jitter", DEFAULT_POSITION_JITTER, MAX_POSITION_JITTER, "m"),
-            ("start_yaw_jitter", DEFAULT_YAW_JITTER, MAX_YAW_JITTER, "rad")):
+            ("start_yaw_jitter", DEFAULT_YAW_JITTER, MAX_YAW_JITTER, "rad"),
+            ("start_lag", 0.0, MAX_START_LAG, "m")):
         v = given.get(key, default)
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) \
                 or not 0.0 <= float(v) <= top:
@@ -93,7 +102,7 @@ def split_start_options(options: Mapping[str, Any] | None
         jitter.append(float(v))
     if kind == "begin":
         return None, options  # the jitter keys alone: the normal start, nothing drawn
-    return StartSpec(kind, index, jitter[0], jitter[1]), options
+    return StartSpec(kind, index, *jitter), options
 
 
 def check_start(spec: StartSpec | None, task: CoverageTask) -> None:
@@ -143,10 +152,21 @@ def corner_points(task: CoverageTask, lead_s: float = CORNER_LEAD_S) -> np.ndarr
     return pts[pts <= task.n - 2]
 
 
+def point_behind(task: CoverageTask, k: int, distance: float) -> int:
+    """The last trajectory point at least ``distance`` [m] before point ``k`` along the
+    trajectory (its polyline through the points), or point 0 if the trajectory is shorter."""
+    if distance <= 0.0:
+        return k
+    p = np.column_stack([task.view.px[:k + 1], task.view.py[:k + 1]])
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
+    before = np.flatnonzero(s[k] - s >= distance)
+    return int(before[-1]) if len(before) else 0
+
+
 def draw_start(task: CoverageTask, spec: StartSpec, rng: np.random.Generator
                ) -> tuple[int, tuple[float, float, float]]:
     """``(k, (x [m], y [m], yaw [rad]))``: the trajectory point ``spec`` asks for, drawn with
-    ``rng``, and the robot's pose there (jittered)."""
+    ``rng``, and the robot's pose there (jittered; behind it with a ``lag``)."""
     check_start(spec, task)
     if spec.kind == "index":
         k = int(spec.index)
@@ -155,7 +175,9 @@ def draw_start(task: CoverageTask, spec: StartSpec, rng: np.random.Generator
     else:
         pool = segment_starts(task) if spec.kind == "segment" else corner_points(task)
         k = int(pool[int(rng.integers(len(pool)))])
-    x = task.view.px[k] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
-    y = task.view.py[k] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
-    yaw = facing(task, k) + float(rng.uniform(-spec.yaw_jitter, spec.yaw_jitter))
+    # the robot's point: k, or behind it (no draw without a lag: the same starts as before)
+    j = point_behind(task, k, float(rng.uniform(0.0, spec.lag))) if spec.lag > 0.0 else k
+    x = task.view.px[j] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
+    y = task.view.py[j] + float(rng.uniform(-spec.position_jitter, spec.position_jitter))
+    yaw = facing(task, j) + float(rng.uniform(-spec.yaw_jitter, spec.yaw_jitter))
     return k, (x, y, yaw)
