@@ -58,7 +58,10 @@ class ScenarioConfig:
     pause: float = 1.0  # pause T_p at the sawtooth's A', A'', B', B'' points [s]
     v_scan: float = 0.06  # reference speed on scan segments [m/s]
     v_transit: float = 0.06  # reference speed on the other segments [m/s]
-    k_comp: float = 0.66  # adhesion disturbance-compensator gain K [-] (paper)
+    # adhesion disturbance-compensator gain K [-]; None: the paper's 0.66, raised (up to 1) where
+    # the sliding margin would hold less than 3 standard deviations of the friction field
+    # (near the friction angle, e.g. 0.80 at 45 deg: physics.adhesion.compensator_gain)
+    k_comp: float | None = None
     adhesion: str = "auto"  # "auto": onboard PI sets the throttle; "agent": the action does
     tether: str = "lumped"  # tether model: "none", "lumped", "chain"
     reference: str = "time"  # "time": p_ref advances each step; "progress": as the robot reaches it
@@ -108,7 +111,8 @@ class ScenarioConfig:
         check_range("pause", self.pause, 0.0, 60.0)
         check_range("v_scan", self.v_scan, MIN_SPEED, 1.0)
         check_range("v_transit", self.v_transit, MIN_SPEED, 1.0)
-        check_range("k_comp", self.k_comp, 0.0, 1.0)
+        if self.k_comp is not None:
+            check_range("k_comp", self.k_comp, 0.0, 1.0)
         check_choice("adhesion", self.adhesion, ADHESION_MODES)
         check_choice("tether", self.tether, TETHER_KINDS)
         check_choice("reference", self.reference, REFERENCE_MODES)
@@ -162,11 +166,11 @@ class ScenarioConfig:
 
 _SAWTOOTH_PAPER = dict(
     path="sawtooth", area_length=0.6, area_width=0.1, zeta=0.05, p_offset=0.15, s_offset=0.30,
-    pause=1.0, v_scan=0.06, v_transit=0.06, k_comp=0.66,
+    pause=1.0, v_scan=0.06, v_transit=0.06,
 )
 _PULSE_PAPER = dict(
     path="pulse", area_length=2.0, area_width=0.9, zeta=0.3, p_offset=0.25, s_offset=0.30,
-    pause=0.0, v_scan=0.06, v_transit=0.06, k_comp=0.66,
+    pause=0.0, v_scan=0.06, v_transit=0.06,
 )
 
 #: preset name -> scenario. The paper's Fig. 7 and Fig. 8 experiments, two wall cases and three

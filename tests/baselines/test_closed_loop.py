@@ -91,13 +91,14 @@ def test_pulse_floor_meets_the_paper(seed):
     assert m["max_abs_heading_scan_rad"] <= 0.1
 
 
-@pytest.mark.parametrize(("inclination", "k_comp"), [(45.0, 1.0), (90.0, 0.66), (135.0, 0.66)])
-def test_wall_sawtooth_horizontal_lines(inclination, k_comp):
-    """At 45 deg the paper's K = 0.66 leaves sliding friction 0.82 N above gravity's in-plane
-    pull (``sliding_margin``: 2 % of mu_k N), which the calibrated world's 3 % friction field
-    takes: 4 of 5 seeds complete there (docs/REPRODUCTION.md), all with K = 1."""
-    m, _ = _run("wall-sawtooth", 0, area_length=0.3, inclination_deg=inclination,
-                k_comp=k_comp)
+@pytest.mark.parametrize("inclination", [45.0, 90.0, 135.0])
+def test_wall_sawtooth_horizontal_lines(inclination):
+    """With the default K (``physics.adhesion.compensator_gain``): at 45 deg the paper's
+    K = 0.66 would leave sliding friction 0.82 N above gravity's in-plane pull (2 % of mu_k N),
+    which the calibrated world's 3 % friction field takes (seeds 0-19: 9 of 20 complete,
+    docs/REPRODUCTION.md); the default raises K to 0.80 there (1.52 N: 3 standard deviations),
+    and keeps 0.66 at 90 and 135 deg."""
+    m, _ = _run("wall-sawtooth", 0, area_length=0.3, inclination_deg=inclination)
     assert m["success"], m["termination_reason"]
     # SPEC §6 held <= 4 mm on a vertical wall; creep adds a steady offset: the slip angle
     # m g / (C N) = 21.68 / (20 * 60) = 0.018 rad is steered out over the 0.1 m look-ahead

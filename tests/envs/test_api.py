@@ -181,7 +181,7 @@ def test_reset_options_change_the_scenario():
     # F_ref comes from the noisy IMU angles (sigma 0.002 rad; dF/dalpha = 1.66 m g (cos/mu
     # + sin) = 36 N/rad at 90 deg): within 0.3 N, ~4 sigma
     assert info["adhesion_ref"] == pytest.approx(wall, abs=0.3)
-    _, info = env.reset(seed=0, options={"inclination_deg": 45.0})
+    _, info = env.reset(seed=0, options={"inclination_deg": 45.0, "k_comp": 0.66})
     assert env.unwrapped.scenario.inclination_deg == 45.0
     # 45 deg: (m g / mu sin 45 - m g cos 45) * 1.66 = 21.68 * 0.7071 * (1/0.6 - 1) * 1.66
     #  = 16.965 N; dF/dalpha = 68 N/rad here: 0.6 N is ~4 sigma of the IMU noise
@@ -189,11 +189,20 @@ def test_reset_options_change_the_scenario():
              - 2.21 * 9.81 * math.cos(math.pi / 4)) * 1.66
     assert slope == pytest.approx(16.97, abs=0.01)
     assert info["adhesion_ref"] == pytest.approx(slope, abs=0.6)
+    # the default K at 45 deg keeps 3 sigma of the 3 % friction field in hand: F_c (K + 1)
+    # = m g sin 45 / (mu_k (1 - 3 * 0.03)) - m g cos 45 = 15.330 / 0.455 - 15.330 = 18.362 N
+    # (K = 18.362 / F_c - 1 = 18.362 / 10.220 - 1 = 0.797)
+    held = 2.21 * 9.81 * math.sin(math.pi / 4) / 0.455 - 2.21 * 9.81 * math.cos(math.pi / 4)
+    assert held == pytest.approx(18.36, abs=0.01)
     quiet = gym.make("vortex_env:VortexSawtooth-v0", noise=False)  # exact IMU angles
     _, info = quiet.reset(seed=0, options={"scenario": "wall-sawtooth"})
     assert info["adhesion_ref"] == pytest.approx(wall, abs=1e-6)
-    _, info = quiet.reset(seed=0, options={"inclination_deg": 45.0})
+    assert quiet.unwrapped.k_comp == 0.66 and quiet.unwrapped.scenario.k_comp is None
+    _, info = quiet.reset(seed=0, options={"inclination_deg": 45.0, "k_comp": 0.66})
     assert info["adhesion_ref"] == pytest.approx(slope, abs=1e-6)
+    _, info = quiet.reset(seed=0, options={"inclination_deg": 45.0, "k_comp": None})
+    assert info["adhesion_ref"] == pytest.approx(held, abs=1e-6)
+    assert quiet.unwrapped.k_comp == pytest.approx(held / (slope / 1.66) - 1.0, abs=1e-9)
     _, info = quiet.reset(seed=0, options={"inclination_deg": 0.0})
     assert info["adhesion_ref"] == 0.0  # floor: Eq. 1 negative, clamped to 0 (Eq. 2)
 

@@ -316,10 +316,32 @@ def test_sliding_margin_hand_values():
         0.5 * 1.66 * mg / 0.6 - mg, abs=1e-9)
 
 
+def test_the_default_compensator_gain_hand_values():
+    """K = (m g sin a / (mu_k (1 - 3 s)) - m g cos a) / F_c - 1, within [0.66, 1] (m g =
+    21.68 N, mu 0.6 / 0.5, s = 0.03). 45 deg: F_c = 21.68 * 0.7071 * (1/0.6 - 1) = 10.220 N,
+    (15.330 / 0.455 - 15.330) / 10.220 - 1 = 0.797. 40 deg: F_c = 6.62 N, 1.118: capped at 1;
+    with a uniform surface (s = 0) (13.94 / 0.5 - 16.61) / 6.62 - 1 = 0.701. 30 deg: F_c = 0,
+    F_ref = 0 whatever K: 0.66. 90 deg: the paper's K keeps 8.31 N, above 3 s mu_k F_ref =
+    2.70 N: 0.66."""
+    from vortex_env.physics.adhesion import compensator_gain
+
+    def k(deg, s=0.03):
+        return compensator_gain(2.21, 0.6, 0.5, math.radians(deg), s, G)
+
+    assert k(45) == pytest.approx(0.797, abs=1e-3)
+    assert sliding_margin(2.21, 0.6, 0.5, math.radians(45), k(45)) == pytest.approx(
+        3 * 0.03 * 0.5 * (18.362 + 15.330), abs=2e-3)  # exactly 3 sigma in hand
+    assert k(40) == 1.0
+    assert k(40, 0.0) == pytest.approx(0.701, abs=1e-3)
+    assert k(30) == 0.66 and k(90) == 0.66 and k(135) == 0.66 and k(180) == 0.66
+    assert k(0) == 0.66
+
+
 def test_a_slope_where_turns_slide_warns():
     import gymnasium as gym
 
-    with pytest.warns(UserWarning, match="inclination_deg=30 with k_comp=0.66"):
+    # F_c = 0 at 30 deg: F_ref is 0 for any K, and the warning says so
+    with pytest.warns(UserWarning, match="inclination_deg=30 with k_comp=0.66.*no k_comp helps"):
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=30.0).close()
 
 
@@ -329,7 +351,7 @@ def test_a_slope_with_a_thin_sliding_margin_warns():
     # 45 deg: a margin of 0.82 N, under two standard deviations of the 3 % friction field,
     # 2 * 0.03 * mu_k N = 0.06 * 0.5 * (16.93 + 15.33) = 0.97 N: a thin-margin warning
     with pytest.warns(UserWarning, match=r"holds only 0.82 N .* \(0.97 N"):
-        gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=45.0).close()
+        gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=45.0, k_comp=0.66).close()
 
 
 def test_a_pipe_whose_lowest_line_has_a_thin_margin_warns():

@@ -31,7 +31,7 @@ from vortex_env.envs.episode import (  # noqa: F401  (the constants: importable 
     termination,
 )
 from vortex_env.envs.episode_setup import new_episode
-from vortex_env.envs.layout import plan_layout, warn_if_turns_slide
+from vortex_env.envs.layout import plan_layout, scenario_k_comp, warn_if_turns_slide
 from vortex_env.envs.reward import TERMS as REWARD_TERMS
 from vortex_env.envs.reward import step_reward
 from vortex_env.envs.step_state import StepState
@@ -217,8 +217,11 @@ class VortexClimbEnv(gym.Env[np.ndarray, np.ndarray]):
         physics = self.physics_given.ideal() if sc.fidelity == "ideal" else self.physics_given
         lay = plan_layout(sc, physics, self.task_cfg)
         check_start(start, lay.task)
-        warn_if_turns_slide(sc, physics, lay.path.waypoints)
+        k_comp = scenario_k_comp(sc, physics, lay.path.waypoints)
+        warn_if_turns_slide(sc, physics, lay.path.waypoints, k_comp)
         self.physics_cfg = physics
+        #: the compensator gain K [-] the episodes run with (``scenario.k_comp``, or its default)
+        self.k_comp = k_comp
         self.scenario, self.path, self.trajectory, self.task = (sc, lay.path, lay.trajectory,
                                                                 lay.task)
         self.max_steps, self.panel, self.start_pose = lay.max_steps, lay.panel, lay.start_pose

@@ -69,7 +69,7 @@ def new_episode(env: VortexClimbEnv, start: StartSpec | None,
     world = World(cfg, surface, obstacles=sc.obstacles, tether=tether, rng=rng, panel=env.panel)
     f_ref0 = reference_force(
         critical_force(nominal.robot.mass, nominal.robot.mu_static,
-                       surface.inclination_at(x0, y0), nominal.sim.gravity), sc.k_comp)
+                       surface.inclination_at(x0, y0), nominal.sim.gravity), env.k_comp)
     spinup = cfg.edf.spinup_hold
     # at rest, to be spun up while the robot is held; else spun up before the episode
     throttle0 = 0.0 if spinup > 0.0 else world.edf.throttle_for(f_ref0)
@@ -84,7 +84,7 @@ def new_episode(env: VortexClimbEnv, start: StartSpec | None,
         agent_throttle=sc.adhesion == "agent", alpha=sc.alpha, gravity=cfg.sim.gravity,
         control_dt=cfg.sim.control_dt,
         f_ref_model=(nominal.robot.mass, nominal.robot.mu_static, nominal.sim.gravity,
-                     sc.k_comp),
+                     env.k_comp),
         speed_limit=speed_limit(cfg.robot.max_wheel_speed, cfg.sim.gravity, env.panel),
         hold_steps=world.held_steps,
         # the EDF's electrical power ~ throttle**(curve exponent * power exponent)

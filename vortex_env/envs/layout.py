@@ -12,9 +12,14 @@ import numpy as np
 
 from vortex_env import paths
 from vortex_env.config import PhysicsConfig, TaskConfig
-from vortex_env.envs.surfaces import check_unrolled_panel
+from vortex_env.envs.surfaces import check_unrolled_panel, make_surface
 from vortex_env.envs.task import CoverageTask
-from vortex_env.physics.adhesion import critical_force, reference_force, sliding_margin
+from vortex_env.physics.adhesion import (
+    compensator_gain,
+    critical_force,
+    reference_force,
+    sliding_margin,
+)
 from vortex_env.scenarios import ScenarioConfig
 
 
@@ -73,41 +78,63 @@ def plan_layout(sc: ScenarioConfig, physics: PhysicsConfig, task_cfg: TaskConfig
                   start_pose=(float(wps[0, 0]), float(wps[0, 1]), math.atan2(d0[1], d0[0])))
 
 
+def path_inclinations(sc: ScenarioConfig, g: float, waypoints: np.ndarray | None) -> list[float]:
+    """The inclinations [rad] a robot meets on the path: the flat panel's, or a cylinder's
+    local inclination at each of the path's ``waypoints`` [m] (surface coordinates)."""
+    if sc.surface == "flat" or waypoints is None or not len(waypoints):
+        return [sc.alpha]
+    surface = make_surface(sc, g)
+    return [surface.inclination_at(float(x), float(y)) for x, y in waypoints]
+
+
+def scenario_k_comp(sc: ScenarioConfig, physics: PhysicsConfig,
+                    waypoints: np.ndarray | None = None) -> float:
+    """The compensator gain K [-] the scenario runs with: ``sc.k_comp`` when set, else the
+    default K (``physics.adhesion.compensator_gain``, with the friction field's spread
+    ``physics.contact.mu_variation``) at the least favourable inclination on the path."""
+    if sc.k_comp is not None:
+        return float(sc.k_comp)
+    r, g = physics.robot, physics.sim.gravity
+    return max(compensator_gain(r.mass, r.mu_static, r.mu_kinetic, a,
+                                physics.contact.mu_variation, g)
+               for a in path_inclinations(sc, g, waypoints))
+
+
 def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig,
-                        waypoints: np.ndarray | None = None) -> None:
+                        waypoints: np.ndarray | None = None,
+                        k_comp: float | None = None) -> None:
     """Warn (``UserWarning``) when sliding friction at F_ref cannot hold the robot on this
     inclination: it holds at rest, but every skid-steer turn slides it away down-slope
     (``physics.adhesion.sliding_margin`` < 0). On a cylinder the inclination varies: the
     least margin over the path's ``waypoints`` [m] (surface coordinates) is the one judged.
-    Raising ``k_comp`` is the remedy."""
+    ``k_comp``: the K judged (None: ``scenario_k_comp``'s). Raising it is the remedy, except
+    where F_c is 0 (static friction alone holds the robot at rest: F_ref is 0 for any K)."""
     r, g = physics.robot, physics.sim.gravity
+    k = scenario_k_comp(sc, physics, waypoints) if k_comp is None else k_comp
 
     def margin_at(alpha: float) -> float:
-        return sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, sc.k_comp, g)
+        return sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, k, g)
 
-    alpha = sc.alpha
-    if sc.surface != "flat" and waypoints is not None and len(waypoints):
-        from vortex_env.envs.surfaces import make_surface
-
-        surface = make_surface(sc, g)
-        alpha = min((surface.inclination_at(float(x), float(y)) for x, y in waypoints),
-                    key=margin_at)
+    alpha = min(path_inclinations(sc, g, waypoints), key=margin_at)
     margin = margin_at(alpha)
     # the friction field's two standard deviations of sliding friction at F_ref [N]
-    f_ref = reference_force(critical_force(r.mass, r.mu_static, alpha, g), sc.k_comp)
+    f_ref = reference_force(critical_force(r.mass, r.mu_static, alpha, g), k)
     spread = 2.0 * physics.contact.mu_variation * r.mu_kinetic * (
         f_ref + r.mass * g * math.cos(alpha))
     where = (f"inclination_deg={sc.inclination_deg:g}" if sc.surface == "flat" else
              f"the local inclination {math.degrees(alpha):.4g} deg on the path")
+    remedy = ("raise k_comp" if f_ref > 0.0 else
+              "F_ref = F_c (K + 1) is 0 here (static friction alone holds the robot at rest), "
+              "so no k_comp helps")
     if margin < 0.0:
         warnings.warn(
-            f"{where} with k_comp={sc.k_comp:g}: sliding "
+            f"{where} with k_comp={k:.3g}: sliding "
             f"friction at F_ref falls {-margin:.2f} N short of gravity's in-plane pull, so a "
-            "turning (skidding) robot slides away down-slope; raise k_comp", UserWarning,
+            f"turning (skidding) robot slides away down-slope; {remedy}", UserWarning,
             stacklevel=4)
     elif margin < spread:
         warnings.warn(
-            f"{where} with k_comp={sc.k_comp:g}: sliding friction at F_ref holds only "
+            f"{where} with k_comp={k:.3g}: sliding friction at F_ref holds only "
             f"{margin:.2f} N beyond gravity's in-plane pull, less than two standard deviations "
             f"of the friction field ({spread:.2f} N, contact.mu_variation): a turning robot may "
-            "slide away where the surface grips less; raise k_comp", UserWarning, stacklevel=4)
+            f"slide away where the surface grips less; {remedy}", UserWarning, stacklevel=4)

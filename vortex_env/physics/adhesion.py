@@ -62,6 +62,35 @@ def sliding_margin(mass: float, mu_static: float, mu_kinetic: float, alpha: floa
     return mu_kinetic * (f_ref + mass * g * math.cos(alpha)) - mass * g * math.sin(alpha)
 
 
+#: the paper's disturbance-compensator gain K (chosen on its ceiling) [-]
+PAPER_K_COMP = 0.66
+#: the standard deviations of the friction field's sliding friction that the default K keeps in
+#: hand on every inclination (``compensator_gain``) [-]
+MARGIN_SIGMAS = 3.0
+
+
+def compensator_gain(mass: float, mu_static: float, mu_kinetic: float, alpha: float,
+                     mu_variation: float, g: float = G, k_base: float = PAPER_K_COMP,
+                     n_sigma: float = MARGIN_SIGMAS) -> float:
+    """The default K [-]: ``k_base``, raised (up to 1) where the sliding margin at F_ref would
+    be less than ``n_sigma`` standard deviations of sliding friction over a friction field of
+    relative spread ``mu_variation`` [-] (``sliding_margin``).
+
+    The least such K solves ``mu_k (1 - n_sigma mu_variation) (F_c (K + 1) + m g cos(alpha))
+    = m g sin(alpha)``, as both sides of the margin's inequality are linear in K. Where F_c is 0
+    (static friction alone holds the robot, 0 to 36.9 deg with mu_s 0.6), F_ref is 0 whatever K
+    is: ``k_base``. On the floor, the ceiling and a vertical wall the paper's K already keeps
+    more than that in hand, so K stays 0.66 there; near the friction angle F_c is small and the
+    in-plane pull is not (45 deg: K 0.80 instead of 0.66, 1.57 N of margin instead of 0.82).
+    """
+    f_c = critical_force(mass, mu_static, alpha, g)
+    hold = mu_kinetic * (1.0 - n_sigma * mu_variation)  # friction per newton of load, kept
+    if f_c <= 0.0 or hold <= 0.0:
+        return k_base
+    k = (mass * g * math.sin(alpha) / hold - mass * g * math.cos(alpha)) / f_c - 1.0
+    return min(1.0, max(k_base, k))
+
+
 def load_cell_reading(f_va: float, edf_mass: float, phi: float, theta: float,
                       noise: float = 0.0, g: float = G) -> float:
     """What the two load cells read [N]: ``F_S = F_VA + m' g cos(phi) cos(theta) + noise``.
