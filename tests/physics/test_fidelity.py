@@ -352,6 +352,14 @@ def test_a_slope_with_a_thin_sliding_margin_warns():
     # 2 * 0.03 * mu_k N = 0.06 * 0.5 * (16.93 + 15.33) = 0.97 N: a thin-margin warning
     with pytest.warns(UserWarning, match=r"holds only 0.82 N .* \(0.97 N"):
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=45.0, k_comp=0.66).close()
+    # the default K there (0.797) keeps 3 standard deviations: no warning
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        env = gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=45.0)
+    assert env.unwrapped.k_comp == pytest.approx(0.797, abs=1e-3)
+    env.close()
 
 
 def test_a_pipe_whose_lowest_line_has_a_thin_margin_warns():
