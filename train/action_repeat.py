@@ -1,6 +1,6 @@
 """Action repeat: the agent decides every ``k`` control steps and its action is held for ``k``.
 
-A lever of exploration and horizon (docs/TRAINING.md, "Levers"): an episode of 4,000-7,000
+A lever of exploration and horizon (docs/LEVERS.md): an episode of 4,000-7,000
 control steps becomes one of 1,000-1,750 decisions at ``k = 4``, and each decision costs one
 policy call and one sample of the update instead of ``k``. The env itself is unchanged: its
 control period, physics and reward per step are the same.

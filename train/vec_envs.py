@@ -8,7 +8,7 @@ worker per step. Env order, seeds, auto-reset and infos are those of a ``DummyVe
 the envs, so a training run learns the same weights with it as with a ``DummyVecEnv``; only
 its speed differs. It is the hyperparameter files' ``vec_env: grouped`` (``ppo.yaml``'s):
 on an idle two-core machine the workers step the envs on both cores while the main process
-runs the policy (``benchmarks/ppo_settings.py``, docs/TRAINING.md "Levers"); on a machine
+runs the policy (``benchmarks/ppo_settings.py``, docs/LEVERS.md); on a machine
 whose cores are busy with other jobs the workers wait for a core, and ``dummy`` is faster.
 
 The workers ignore SIGINT: a Ctrl-C reaches the main process (``train.training`` saves a

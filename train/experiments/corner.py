@@ -1,4 +1,4 @@
-"""What a policy does at a path's first turn (docs/TRAINING.md, "Wall pulse from reward alone").
+"""What a policy does at a path's first turn (docs/WALL_PULSE.md).
 
     python -m train.experiments.corner --policies pid ppo_default [--scenario wall-pulse]
                                        [--episodes 3] [--seed 1000]

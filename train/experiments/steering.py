@@ -1,5 +1,5 @@
 """How a policy steers on a scan line, and how the robot answers a steering command
-(docs/TRAINING.md, "The main job, measured" and "Wall pulse from reward alone").
+(docs/TRAINING.md, "The main job, measured", and docs/WALL_PULSE.md).
 
     python -m train.experiments.steering --policies pid ppo_default
                                          [--scenario paper-sawtooth-ceiling] [--seed 1000]

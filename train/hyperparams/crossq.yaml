@@ -1,6 +1,6 @@
 # CrossQ hyperparameters (sb3-contrib names): no target networks, batch-normalised critics;
 # sized for a 2-core CPU like tqc.yaml: ~305 fps here against ~100 with 4 envs, batch 256 and
-# 256x256 critics (docs/TRAINING.md, "Levers").
+# 256x256 critics (docs/LEVERS.md).
 default:
   n_envs: 8            # 8 transitions per gradient step
   vec_env: dummy

@@ -3,7 +3,7 @@
 # Facing up a wall, a turn pays nothing until it is nearly done and costs a slide down the wall
 # at once; the alignment term pays for each radian turned towards p_ref's new segment as it is
 # turned. The catch-up term for the climbs, the alignment term for the turns at their ends. A
-# lever for the moonshot (docs/TRAINING.md, "Wall pulse from reward alone"). Train with
+# lever for the moonshot (docs/WALL_PULSE.md). Train with
 # --scenario wall-pulse.
 base: ppo_wall_pulse_catch_up.yaml
 default:

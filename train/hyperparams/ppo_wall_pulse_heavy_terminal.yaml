@@ -1,6 +1,6 @@
 # ppo_wall_pulse_catch_up_alignment.yaml with a lost path (or any failure) costing 200 instead
 # of 50 in the training envs (evaluation: the env's defaults). A lever for the moonshot
-# (docs/TRAINING.md, "Wall pulse from reward alone"). Train with --scenario wall-pulse.
+# (docs/WALL_PULSE.md). Train with --scenario wall-pulse.
 base: ppo_wall_pulse_catch_up_alignment.yaml
 default:
   train_env:

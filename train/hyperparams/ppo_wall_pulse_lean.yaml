@@ -2,7 +2,7 @@
 # of their segment (the env's default: +-0.05). Facing straight up the wall a 2 s full spin
 # turns the robot 0.05 rad, leaning 27 deg into the turn 1.9 rad (the turn probe's --lean):
 # starts that lean show the policy turns that work, and the alignment term pays for them
-# (docs/TRAINING.md, "Wall pulse from reward alone"). A lever for the moonshot. Train with
+# (docs/WALL_PULSE.md). A lever for the moonshot. Train with
 # --scenario wall-pulse.
 base: ppo_wall_pulse_catch_up_alignment.yaml
 default:

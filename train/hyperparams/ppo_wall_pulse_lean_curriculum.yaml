@@ -2,7 +2,7 @@
 # the env's +-0.05 over the first 4 M decisions: turns are first learnt from starts that lean
 # into them (where a full spin turns the robot 36 times as far as facing straight up the
 # wall), then from starts ever closer to how the robot arrives from its own climb. A lever for
-# the moonshot (docs/TRAINING.md, "Wall pulse from reward alone"). Train with --scenario
+# the moonshot (docs/WALL_PULSE.md). Train with --scenario
 # wall-pulse.
 base: ppo_wall_pulse_progress.yaml
 default:

@@ -7,8 +7,7 @@
 # standing 7-8 cm short of the end, outside the 3 cm that completes the path (which pays +20
 # once). Under this file's training reward (with the alignment term of its base) pursuit,
 # which completes, scores 4,595 and ppo_default, which is lost at the top of the climb, 3,880
-# (the default reward: 10 and 1,116). A lever for the moonshot (docs/TRAINING.md, "Wall pulse
-# from reward alone"). Train with --scenario wall-pulse.
+# (the default reward: 10 and 1,116). A lever for the moonshot (docs/WALL_PULSE.md). Train with --scenario wall-pulse.
 base: ppo_wall_pulse_lean_corners.yaml
 default:
   train_env:

@@ -1,5 +1,5 @@
 # Recurrent PPO hyperparameters (sb3-contrib names): PPO with an LSTM in the actor, the
-# values of ppo.yaml otherwise (docs/TRAINING.md, "Levers", has the fps measured).
+# values of ppo.yaml otherwise (docs/LEVERS.md, has the fps measured).
 default:
   n_envs: 8
   vec_env: dummy

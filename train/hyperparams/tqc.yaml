@@ -1,6 +1,6 @@
 # TQC hyperparameters (sb3-contrib names), sized for a 2-core CPU: small networks, batch 128 and
 # one gradient step per 8 transitions: ~365 fps here against ~105 with 4 envs, batch 256 and
-# 128x128 critics, and ~25 at sb3-contrib's defaults (docs/TRAINING.md, "Levers").
+# 128x128 critics, and ~25 at sb3-contrib's defaults (docs/LEVERS.md).
 default:
   n_envs: 8            # 8 envs stepped in this process: 8 transitions per gradient step
   vec_env: dummy

@@ -11,7 +11,7 @@ path's end p_ref stops, and a robot within ``tracking_scale`` of it but outside
 ``task.finish_radius`` (3 cm) keeps earning the tracking term every step until the time limit,
 where arriving pays ``completion`` once: with the default 5 cm this is a 2 cm band, with a
 widened scale it pays for stopping short of the end (a policy trained at 0.25 m stood 7-8 cm
-short: docs/TRAINING.md, "Wall pulse from reward alone").
+short: docs/WALL_PULSE.md).
 
 The terms, their formulas, ranges and default weights are the table of the env's docstring
 (:class:`~vortex_env.envs.climb_env.VortexClimbEnv`, "Rewards"). :data:`TERMS` is their one list:
