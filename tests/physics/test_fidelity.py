@@ -345,6 +345,19 @@ def test_a_slope_where_turns_slide_warns():
         gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=30.0).close()
 
 
+def test_a_slope_where_no_k_helps_says_so():
+    """33 deg: F_c = 21.68 (sin 33 / 0.6 - cos 33) = 1.496 N; at K = 1 (the default there, the
+    largest) F_ref = 2.99 N and the margin 0.5 (2.99 + 18.18) - 11.81 = -1.22 N: raising K is
+    no remedy, and the warning says so."""
+    import gymnasium as gym
+
+    with pytest.warns(UserWarning, match=r"k_comp=1: .* no k_comp helps \(k_comp=1, the "
+                                         r"largest, leaves -1.22 N\)"):
+        env = gym.make("vortex_env:VortexSawtooth-v0", inclination_deg=33.0)
+    assert env.unwrapped.k_comp == 1.0
+    env.close()
+
+
 def test_a_slope_with_a_thin_sliding_margin_warns():
     import gymnasium as gym
 

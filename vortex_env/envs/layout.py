@@ -108,7 +108,8 @@ def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig,
     (``physics.adhesion.sliding_margin`` < 0). On a cylinder the inclination varies: the
     least margin over the path's ``waypoints`` [m] (surface coordinates) is the one judged.
     ``k_comp``: the K judged (None: ``scenario_k_comp``'s). Raising it is the remedy, except
-    where F_c is 0 (static friction alone holds the robot at rest: F_ref is 0 for any K)."""
+    where even K = 1 falls short (26.6-36.8 deg with the SPEC's mu; up to 31.0 deg F_c is 0,
+    static friction alone holding the robot at rest, and F_ref is 0 for any K)."""
     r, g = physics.robot, physics.sim.gravity
     k = scenario_k_comp(sc, physics, waypoints) if k_comp is None else k_comp
 
@@ -123,9 +124,18 @@ def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig,
         f_ref + r.mass * g * math.cos(alpha))
     where = (f"inclination_deg={sc.inclination_deg:g}" if sc.surface == "flat" else
              f"the local inclination {math.degrees(alpha):.4g} deg on the path")
-    remedy = ("raise k_comp" if f_ref > 0.0 else
-              "F_ref = F_c (K + 1) is 0 here (static friction alone holds the robot at rest), "
-              "so no k_comp helps")
+    # the remedy, unless K = 1 (the largest) would not pass the same bound either
+    f_ref1 = reference_force(critical_force(r.mass, r.mu_static, alpha, g), 1.0)
+    margin1 = sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, 1.0, g)
+    bound1 = 0.0 if margin < 0.0 else 2.0 * physics.contact.mu_variation * r.mu_kinetic * (
+        f_ref1 + r.mass * g * math.cos(alpha))
+    if f_ref1 <= 0.0:
+        remedy = ("F_ref = F_c (K + 1) is 0 here (static friction alone holds the robot at "
+                  "rest), so no k_comp helps")
+    elif margin1 < bound1:
+        remedy = f"no k_comp helps (k_comp=1, the largest, leaves {margin1:.2f} N)"
+    else:
+        remedy = "raise k_comp"
     if margin < 0.0:
         warnings.warn(
             f"{where} with k_comp={k:.3g}: sliding "

@@ -78,10 +78,11 @@ def compensator_gain(mass: float, mu_static: float, mu_kinetic: float, alpha: fl
 
     The least such K solves ``mu_k (1 - n_sigma mu_variation) (F_c (K + 1) + m g cos(alpha))
     = m g sin(alpha)``, as both sides of the margin's inequality are linear in K. Where F_c is 0
-    (static friction alone holds the robot, 0 to 36.9 deg with mu_s 0.6), F_ref is 0 whatever K
-    is: ``k_base``. On the floor, the ceiling and a vertical wall the paper's K already keeps
-    more than that in hand, so K stays 0.66 there; near the friction angle F_c is small and the
-    in-plane pull is not (45 deg: K 0.80 instead of 0.66, 1.57 N of margin instead of 0.82).
+    (static friction alone holds the robot: tan(alpha) <= mu_s, up to 31.0 deg), F_ref is 0
+    whatever K is: ``k_base``. On the floor, the ceiling and a vertical wall the paper's K
+    already keeps more than that in hand, so K stays 0.66 there; near the friction angle F_c is
+    small and the in-plane pull is not (45 deg: K 0.80 instead of 0.66, 1.52 N of margin
+    instead of 0.82).
     """
     f_c = critical_force(mass, mu_static, alpha, g)
     hold = mu_kinetic * (1.0 - n_sigma * mu_variation)  # friction per newton of load, kept
