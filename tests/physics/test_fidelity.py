@@ -314,6 +314,12 @@ def test_sliding_margin_hand_values():
                                                                                     abs=1e-3)
     assert sliding_margin(2.21, 0.6, 0.5, math.pi / 2, 0.66) == pytest.approx(
         0.5 * 1.66 * mg / 0.6 - mg, abs=1e-9)
+    # one standard deviation of sliding friction over a 3 % field at 45 deg, K = 0.66:
+    # 0.03 * 0.5 * (F_ref 16.965 + m g cos 45 15.330) = 0.484 N
+    from vortex_env.physics.adhesion import sliding_friction_sigma
+
+    assert sliding_friction_sigma(2.21, 0.6, 0.5, math.pi / 4, 0.66, 0.03, G) == pytest.approx(
+        0.03 * 0.5 * (16.965 + 15.330), abs=2e-3)
 
 
 def test_the_default_compensator_gain_hand_values():

@@ -17,7 +17,7 @@ from vortex_env.envs.task import CoverageTask
 from vortex_env.physics.adhesion import (
     compensator_gain,
     critical_force,
-    reference_force,
+    sliding_friction_sigma,
     sliding_margin,
 )
 from vortex_env.scenarios import ScenarioConfig
@@ -113,27 +113,25 @@ def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig,
     r, g = physics.robot, physics.sim.gravity
     k = scenario_k_comp(sc, physics, waypoints) if k_comp is None else k_comp
 
-    def margin_at(alpha: float) -> float:
+    def margin_at(alpha: float, k: float = k) -> float:
         return sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, k, g)
 
+    def spread_at(alpha: float, k: float = k) -> float:  # two standard deviations [N]
+        return 2.0 * sliding_friction_sigma(r.mass, r.mu_static, r.mu_kinetic, alpha, k,
+                                            physics.contact.mu_variation, g)
+
     alpha = min(path_inclinations(sc, g, waypoints), key=margin_at)
-    margin = margin_at(alpha)
-    # the friction field's two standard deviations of sliding friction at F_ref [N]
-    f_ref = reference_force(critical_force(r.mass, r.mu_static, alpha, g), k)
-    spread = 2.0 * physics.contact.mu_variation * r.mu_kinetic * (
-        f_ref + r.mass * g * math.cos(alpha))
+    margin, spread = margin_at(alpha), spread_at(alpha)
+    if margin >= spread:
+        return
     where = (f"inclination_deg={sc.inclination_deg:g}" if sc.surface == "flat" else
              f"the local inclination {math.degrees(alpha):.4g} deg on the path")
-    # the remedy, unless K = 1 (the largest) would not pass the same bound either
-    f_ref1 = reference_force(critical_force(r.mass, r.mu_static, alpha, g), 1.0)
-    margin1 = sliding_margin(r.mass, r.mu_static, r.mu_kinetic, alpha, 1.0, g)
-    bound1 = 0.0 if margin < 0.0 else 2.0 * physics.contact.mu_variation * r.mu_kinetic * (
-        f_ref1 + r.mass * g * math.cos(alpha))
-    if f_ref1 <= 0.0:
+    # the remedy, unless K = 1 (the largest) would fall short of the same bound too
+    if critical_force(r.mass, r.mu_static, alpha, g) <= 0.0:
         remedy = ("F_ref = F_c (K + 1) is 0 here (static friction alone holds the robot at "
                   "rest), so no k_comp helps")
-    elif margin1 < bound1:
-        remedy = f"no k_comp helps (k_comp=1, the largest, leaves {margin1:.2f} N)"
+    elif margin_at(alpha, 1.0) < (0.0 if margin < 0.0 else spread_at(alpha, 1.0)):
+        remedy = f"no k_comp helps (k_comp=1, the largest, leaves {margin_at(alpha, 1.0):.2f} N)"
     else:
         remedy = "raise k_comp"
     if margin < 0.0:
@@ -142,7 +140,7 @@ def warn_if_turns_slide(sc: ScenarioConfig, physics: PhysicsConfig,
             f"friction at F_ref falls {-margin:.2f} N short of gravity's in-plane pull, so a "
             f"turning (skidding) robot slides away down-slope; {remedy}", UserWarning,
             stacklevel=4)
-    elif margin < spread:
+    else:
         warnings.warn(
             f"{where} with k_comp={k:.3g}: sliding friction at F_ref holds only "
             f"{margin:.2f} N beyond gravity's in-plane pull, less than two standard deviations "

@@ -62,6 +62,14 @@ def sliding_margin(mass: float, mu_static: float, mu_kinetic: float, alpha: floa
     return mu_kinetic * (f_ref + mass * g * math.cos(alpha)) - mass * g * math.sin(alpha)
 
 
+def sliding_friction_sigma(mass: float, mu_static: float, mu_kinetic: float, alpha: float,
+                           k_comp: float, mu_variation: float, g: float = G) -> float:
+    """One standard deviation [N] of sliding friction at F_ref over a friction field of
+    relative spread ``mu_variation`` [-]: ``mu_variation mu_k (F_ref + m g cos(alpha))``."""
+    f_ref = reference_force(critical_force(mass, mu_static, alpha, g), k_comp)
+    return mu_variation * mu_kinetic * (f_ref + mass * g * math.cos(alpha))
+
+
 #: the paper's disturbance-compensator gain K (chosen on its ceiling) [-]
 PAPER_K_COMP = 0.66
 #: the standard deviations of the friction field's sliding friction that the default K keeps in
