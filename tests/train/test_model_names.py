@@ -14,7 +14,7 @@ from train.training import TrainArgs
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ["distilled_pid_ppo", "imitation_wall_pulse", "ppo_default",
-           "ppo_from_distilled", "ppo_staged_ideal", "residual_default"]
+           "ppo_from_distilled", "ppo_staged_ideal", "residual_default", "sac_wall_pulse"]
 SMALL = ["--scenario", "paper-sawtooth-ceiling", "--episodes", "1", "--env", "area_length=0.3"]
 
 

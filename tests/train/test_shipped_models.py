@@ -57,6 +57,20 @@ def test_shipped_imitation_completes_wall_pulse(tmp_path):
     assert rec["metrics"]["success"] is True  # the PID's is False: lost_path at 28.2 s
 
 
+@pytest.mark.slow
+def test_shipped_sac_from_reward_completes_wall_pulse(tmp_path):
+    record = json.loads((MODELS / "sac_wall_pulse.json").read_text())
+    assert record["algo"] == "sac" and "imitation" not in record  # the env's reward alone
+    assert record["hyperparams"]["train_env"]["reward"]["progress"] == 5000.0
+    main(["evaluate", "--policy", "sac_wall_pulse", "--scenario", "wall-pulse", "--episodes", "1",
+          "--out", str(tmp_path), *_world_of("sac_wall_pulse")])
+    m = json.loads((tmp_path / "results.json").read_text())[0]["metrics"]
+    # the PID and every PPO from reward: lost_path at the top of the first climb (~35 s)
+    assert m["success"] is True and m["termination_reason"] == "completed"
+    assert m["episode_time_s"] < 62.0  # pursuit, the hand-written controller: 62-64 s
+    assert m["coverage"] >= 0.95  # 1.00; loose all the same: 81 mm RMS off the scan lines
+
+
 def test_shipped_distillation_says_which_expert_taught_which_preset():
     record = json.loads((MODELS / "distilled_pid_ppo.json").read_text())
     imitation = record["imitation"]
