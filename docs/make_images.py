@@ -6,7 +6,10 @@
   (``train.plots.paper_figure``) of one PID episode each, seed 0;
 * paths_preview.png: ``CoveragePath.plot`` of the paper's sawtooth and pulse paths and of a
   sawtooth with an obstacle (Bug2 detours);
-* tether_wall.png: a frame of ``wall-sawtooth`` with ``tether="chain"``, the cable's links hanging.
+* tether_wall.png: a frame of ``wall-sawtooth`` with ``tether="chain"``, the cable's links hanging;
+* wall_pulse_paths.png: the robot's path on ``wall-pulse`` (seed 1000) with the shipped SAC from
+  reward (``sac_wall_pulse``), pursuit and the main job's PPO (``ppo_default``), and p_ref's
+  (docs/WALL_PULSE.md).
 
 Deterministic (seeded); takes about half a minute. Each PNG is kept under 300 KB.
 """
@@ -29,6 +32,7 @@ import numpy as np  # noqa: E402
 from baselines import PIDPolicy  # noqa: E402
 from train.evaluate import make_env, rollout  # noqa: E402
 from train.plots import paper_figure  # noqa: E402
+from train.policies import load_policy  # noqa: E402
 from vortex_env import paths  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "img"
@@ -45,6 +49,10 @@ FIGURES = {
     "fig7_sawtooth_ceiling.png": "paper-sawtooth-ceiling",
     "fig8_pulse_floor.png": "paper-pulse-floor",
 }
+#: wall_pulse_paths.png: the policies drawn (name, colour) and the evaluation seed
+WALL_PULSE_POLICIES = (("sac_wall_pulse", "tab:red"), ("pursuit", "tab:blue"),
+                       ("ppo_default", "tab:green"))
+WALL_PULSE_SEED = 1000
 #: size limit of each picture [bytes]
 MAX_BYTES = 300_000
 
@@ -111,6 +119,32 @@ def make_paths_preview() -> Path:
     return path
 
 
+def make_wall_pulse_paths() -> Path:
+    fig, ax = plt.subplots(figsize=(9.0, 4.2), layout="constrained")
+    trace = None
+    for name, colour in WALL_PULSE_POLICIES:
+        env = make_env("wall-pulse")
+        metrics, run = rollout(env, load_policy(name, env), WALL_PULSE_SEED)
+        env.close()
+        if trace is None or len(run.data["time"]) > len(trace.data["time"]):
+            trace = run  # p_ref drawn from the longest episode: the whole path
+        end = metrics["termination_reason"]
+        print(f"  wall-pulse {name}: {end}", file=sys.stderr)
+        ax.plot(run.array("x"), run.array("y"), color=colour, lw=1.2,
+                label=f"{name}: {end} at {metrics['episode_time_s']:.1f} s")
+    ax.plot(trace.array("ref_x"), trace.array("ref_y"), "k:", lw=1.0, label="p_ref")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y, up the wall [m]")
+    ax.set_title(f"wall-pulse, seed {WALL_PULSE_SEED}: scan along +x at y = 0.15 m, climb, "
+                 "scan back along -x at 0.45 m", fontsize=10)
+    ax.legend(fontsize=8, loc="center")
+    path = OUT / "wall_pulse_paths.png"
+    fig.savefig(path, dpi=90, pil_kwargs={"optimize": True})
+    plt.close(fig)
+    return path
+
+
 def main() -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     written = []
@@ -120,6 +154,7 @@ def main() -> int:
     print("paper figures", file=sys.stderr)
     written += make_figures()
     written.append(make_paths_preview())
+    written.append(make_wall_pulse_paths())
     too_big = []
     for p in written:
         size = p.stat().st_size
