@@ -136,8 +136,7 @@ def make_wall_pulse_paths() -> Path:
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y, up the wall [m]")
-    ax.set_title(f"wall-pulse, seed {WALL_PULSE_SEED}: scan along +x at y = 0.15 m, climb, "
-                 "scan back along -x at 0.45 m", fontsize=10)
+    ax.set_title(f"wall-pulse, seed {WALL_PULSE_SEED}", fontsize=10)
     ax.legend(fontsize=8, loc="center")
     path = OUT / "wall_pulse_paths.png"
     fig.savefig(path, dpi=90, pil_kwargs={"optimize": True})

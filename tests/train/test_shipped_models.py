@@ -60,7 +60,9 @@ def test_shipped_imitation_completes_wall_pulse(tmp_path):
 @pytest.mark.slow
 def test_shipped_sac_from_reward_completes_wall_pulse(tmp_path):
     record = json.loads((MODELS / "sac_wall_pulse.json").read_text())
-    assert record["algo"] == "sac" and "imitation" not in record  # the env's reward alone
+    # the env's reward alone: no imitation, no starting weights
+    assert record["algo"] == "sac" and "imitation" not in record
+    assert record["args"]["init_from"] is None and record["args"]["resume"] is None
     assert record["hyperparams"]["train_env"]["reward"]["progress"] == 5000.0
     main(["evaluate", "--policy", "sac_wall_pulse", "--scenario", "wall-pulse", "--episodes", "1",
           "--out", str(tmp_path), *_world_of("sac_wall_pulse")])
