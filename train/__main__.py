@@ -99,7 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command")
     from train.experiments.multi_expert import add_expert_for_argument
     from train.imitation import ImitateArgs
-    from train.training import TrainArgs
+    from train.training import BEST_BY, TrainArgs
 
     T, M = TrainArgs(), ImitateArgs()  # the defaults live in the dataclasses, documented there
 
@@ -134,6 +134,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--name", help="run folder name")
     t.add_argument("--eval-freq", type=at_least("--eval-freq", 0), default=T.eval_freq,
                    help="steps between periodic evaluations (0: none)")
+    t.add_argument("--best-by", choices=BEST_BY, default=T.best_by,
+                   help="what picks best_model.zip among the periodic evaluations: the highest "
+                        "mean return (SB3's), or the highest success rate, ties broken by return")
     t.add_argument("--checkpoint-freq", type=at_least("--checkpoint-freq", 0),
                    default=T.checkpoint_freq,
                    help="steps between checkpoints (0: none)")
@@ -366,7 +369,8 @@ def main(argv: list[str] | None = None) -> int:
         args = TrainArgs(algo=a.algo, timesteps=a.timesteps, max_minutes=a.max_minutes,
                          scenarios=tuple(a.scenarios), n_envs=a.n_envs, seed=a.seed,
                          hyperparams=a.hyperparams, out=a.out,
-                         name=a.name, eval_freq=a.eval_freq, checkpoint_freq=a.checkpoint_freq,
+                         name=a.name, eval_freq=a.eval_freq, best_by=a.best_by,
+                         checkpoint_freq=a.checkpoint_freq,
                          tensorboard=a.tensorboard, progress_bar=not a.no_progress,
                          resume=a.resume, init_from=a.init_from, env_kwargs=dict(a.env))
         _start_run(p, train, args, argv, "train")

@@ -15,9 +15,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
-from train.run_folder import save_model_files
+from train.run_folder import BEST_NAME, save_model_files
 
 
 class AtomicCheckpoint(BaseCallback):
@@ -77,8 +77,8 @@ class WallClockLimit(BaseCallback):
 
 class SaveBestSidecars(BaseCallback):
     """On a new best evaluation (after ``EvalCallback`` wrote ``<stem>.zip``): its VecNormalize
-    statistics and a record (``record(model)`` plus the best mean return), so that the best
-    model loads like the final one."""
+    statistics and a record (``record(model)`` plus the best mean return, and with ``--best-by
+    success`` the best success rate), so that the best model loads like the final one."""
 
     def __init__(self, stem: Path, record: Callable[[Any], dict[str, Any]]) -> None:
         super().__init__()
@@ -87,8 +87,42 @@ class SaveBestSidecars(BaseCallback):
     def _on_step(self) -> bool:
         record = {**self.record(self.model),
                   "best_mean_reward": float(self.parent.best_mean_reward)}
+        if isinstance(self.parent, SuccessFirstEval):
+            record["best_success_rate"] = float(self.parent.best_success_rate)
         save_model_files(self.stem, None, self.model.get_env(), record)
         return True
+
+
+class SuccessFirstEval(EvalCallback):
+    """SB3's ``EvalCallback`` whose best model is the evaluation with the highest success rate
+    (``info["is_success"]``: the episode ended ``completed``), ties broken by the mean return
+    (``--best-by success``). SB3's own picks the highest mean return alone, which on the wall
+    pulse can be a model that completes nothing (docs/WALL_PULSE.md). ``best_success_rate`` is
+    the best model's rate (-inf before the first evaluation); ``best_mean_reward`` its return.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.best_success_rate = -math.inf
+
+    def _on_step(self) -> bool:
+        if not (self.eval_freq > 0 and self.n_calls % self.eval_freq == 0):
+            return super()._on_step()  # no evaluation at this step
+        best = self.best_mean_reward
+        self.best_mean_reward = math.inf  # SB3's test for a new best fails: this one decides
+        try:
+            go = super()._on_step()
+        finally:
+            self.best_mean_reward = best
+        done = self._is_success_buffer  # this evaluation's flags (empty: no is_success key)
+        rate = sum(done) / len(done) if done else 0.0
+        if (rate, self.last_mean_reward) > (self.best_success_rate, self.best_mean_reward):
+            self.best_success_rate, self.best_mean_reward = rate, self.last_mean_reward
+            if self.best_model_save_path is not None:
+                self.model.save(str(Path(self.best_model_save_path) / BEST_NAME))
+            if self.callback_on_new_best is not None:
+                go = self.callback_on_new_best.on_step() and go
+        return go
 
 
 def progress_bar_draws() -> bool:

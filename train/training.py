@@ -4,8 +4,9 @@ The files are written by ``train.run_folder``. A run folder holds ``config.json`
 arguments and hyperparameters, package versions and hardware), ``command.txt``, ``monitor/``
 (episode logs), ``checkpoints/``, ``evaluations.npz`` (SB3's ``EvalCallback`` log),
 ``best_model.zip`` with ``best_model.vecnormalize.pkl`` and ``best_model.json`` (the model at the
-periodic evaluation with the highest mean return: one episode per preset on the eval env's own
-seeds, 10,000 + seed, never those of ``python -m train evaluate``'s default set), and at the end
+periodic evaluation with the highest mean return, or with ``--best-by success`` the highest
+success rate and then return: one episode per preset on the eval env's own seeds, 10,000 +
+seed, never those of ``python -m train evaluate``'s default set), and at the end
 ``model.zip`` with ``model.vecnormalize.pkl`` and ``model.json`` (the run record) beside it. Each
 of the two is a loadable model (``--policy runs/<name>/best_model.zip``).
 """
@@ -13,6 +14,7 @@ of the two is a loadable model (``--policy runs/<name>/best_model.zip``).
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import signal
 import time
@@ -57,6 +59,10 @@ from train.run_folder import (
 #: the periodic evaluation's episode seed is this plus the run's seed: every evaluation round
 #: replays the same episode per scenario (disjoint from the training envs' seeds 0..n_envs-1)
 EVAL_ENV_SEED = 10_000
+#: what picks a run's best model among its periodic evaluations: the highest mean return (SB3's
+#: ``EvalCallback``), or the highest success rate, ties broken by mean return
+BEST_BY = ("return", "success")
+
 #: the largest --max-minutes [min] (a week)
 MAX_MINUTES = 7 * 24 * 60.0
 
@@ -76,6 +82,7 @@ class TrainArgs:
     name: str | None = None  # run folder name (default: <algo>-<seed>-<time>)
     eval_freq: int = 20_000  # steps between periodic evaluations (0: off)
     eval_episodes: int = 1  # episodes per scenario at each periodic evaluation
+    best_by: str = "return"  # what picks best_model: one of BEST_BY ("return": SB3's)
     checkpoint_freq: int = 20_000  # steps between checkpoints (0: off)
     tensorboard: bool = False  # also write TensorBoard logs
     progress_bar: bool = True  # SB3's progress bar on a terminal, else lines on stderr
@@ -102,6 +109,8 @@ class TrainArgs:
                             ("--checkpoint-freq", self.checkpoint_freq)):
             if value < 0:
                 raise ValueError(f"{flag}={value} is out of range; allowed >= 0")
+        if self.best_by not in BEST_BY:
+            raise ValueError(f"--best-by {self.best_by!r} is not one of {list(BEST_BY)}")
         lo, hi, _ = HP_RANGES["n_envs"]  # the same range as the hyperparameter file's
         if self.n_envs is not None and not lo <= self.n_envs <= hi:
             raise ValueError(f"--n-envs={self.n_envs} is out of range; allowed [{lo}, {hi}]")
@@ -128,6 +137,7 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
         AtomicCheckpoint,
         ProgressLines,
         SaveBestSidecars,
+        SuccessFirstEval,
         WallClockLimit,
         YawJitterSchedule,
     )
@@ -158,15 +168,18 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
             eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
             eval_env.obs_rms = venv_norm.obs_rms
         n_envs = venv_norm.num_envs if venv_norm is not None else 1
-        evaluation = EvalCallback(eval_env,
-                                  n_eval_episodes=args.eval_episodes * len(args.scenarios),
-                                  eval_freq=max(1, args.eval_freq // n_envs), log_path=str(run),
-                                  best_model_save_path=str(run),
-                                  callback_on_new_best=SaveBestSidecars(run / BEST_NAME, record),
-                                  deterministic=True, verbose=0)
+        cls = SuccessFirstEval if args.best_by == "success" else EvalCallback
+        evaluation = cls(eval_env, n_eval_episodes=args.eval_episodes * len(args.scenarios),
+                         eval_freq=max(1, args.eval_freq // n_envs), log_path=str(run),
+                         best_model_save_path=str(run),
+                         callback_on_new_best=SaveBestSidecars(run / BEST_NAME, record),
+                         deterministic=True, verbose=0)
         best = run / f"{BEST_NAME}.json"
         if args.resume and best.is_file():  # a resumed run keeps its best so far
-            evaluation.best_mean_reward = json.loads(best.read_text())["best_mean_reward"]
+            kept = json.loads(best.read_text())
+            evaluation.best_mean_reward = kept["best_mean_reward"]
+            if isinstance(evaluation, SuccessFirstEval):  # -inf: kept by --best-by return
+                evaluation.best_success_rate = kept.get("best_success_rate", -math.inf)
         earlier = run / "evaluations.npz"
         if args.resume and earlier.is_file():  # ... and its learning curve, extended
             with np.load(earlier) as e:

@@ -417,6 +417,27 @@ def test_the_best_model_is_the_first_evaluation_with_the_highest_mean_return(bes
 
 
 @pytest.mark.slow
+def test_best_by_success_picks_the_most_completions_then_the_return(tmp_path, tiny_hp_text):
+    from train.training import TrainArgs, train
+
+    hp = tmp_path / "residual.yaml"
+    hp.write_text(tiny_hp_text["ppo"])
+    run = train(TrainArgs(algo="residual", timesteps=192, scenarios=("paper-sawtooth-ceiling",),
+                          hyperparams=str(hp), out=str(tmp_path), name="run", eval_freq=64,
+                          best_by="success", checkpoint_freq=0, progress_bar=False,
+                          env_kwargs={"area_length": 0.1}))
+    evaluations = np.load(run / "evaluations.npz")
+    best = json.loads((run / "best_model.json").read_text())
+    rates = evaluations["successes"].mean(axis=1)
+    means = evaluations["results"].mean(axis=1)
+    keys = list(zip(rates, means, strict=True))
+    first = max(range(len(keys)), key=lambda i: (keys[i], -i))  # the first of the best keys
+    assert best["timesteps"] == int(evaluations["timesteps"][first])
+    assert best["best_success_rate"] == pytest.approx(float(rates[first]))
+    assert best["best_mean_reward"] == pytest.approx(float(means[first]))
+
+
+@pytest.mark.slow
 def test_the_best_model_loads_like_the_final_one(best_run):
     best = json.loads((best_run / "best_model.json").read_text())
     assert best["residual"] is True and (best_run / "best_model.vecnormalize.pkl").is_file()
