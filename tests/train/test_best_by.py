@@ -2,7 +2,7 @@
 broken by mean return (``train.callbacks.SuccessFirstEval``), against SB3's highest return.
 
 A one-step toy env whose reward and ``is_success`` are the action's, and a scripted model
-whose action changes from one evaluation to the next: the outcomes of four evaluations are
+whose action changes from one evaluation to the next: the outcomes of five evaluations are
 known by hand, so is which of them each rule picks.
 """
 
