@@ -22,6 +22,7 @@ from train.env_ids import env_id
 from train.extra_algos import (  # noqa: F401  (OFF_POLICY, model_class: train.training's)
     CONTRIB_ALGOS,
     OFF_POLICY,
+    algo_kwargs,
     build_contrib_model,
     model_class,
 )
@@ -230,10 +231,10 @@ def build_model(algo: str, venv: Any, hp: dict[str, Any], seed: int,
     if "log_std_init" in hp:
         policy_kwargs["log_std_init"] = float(hp["log_std_init"])
     if algo == "sac":
-        kwargs = {k: hp[k] for k in SAC_KEYS if k in hp}
+        kwargs = algo_kwargs(SAC_KEYS, hp)
         policy_kwargs.pop("log_std_init", None)
         return SAC(hp.get("policy", "MlpPolicy"), venv, seed=seed, device="cpu", verbose=0,
                    policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, **kwargs)
-    kwargs = {k: hp[k] for k in PPO_KEYS if k in hp}
+    kwargs = algo_kwargs(PPO_KEYS, hp)
     return PPO(hp.get("policy", "MlpPolicy"), venv, seed=seed, device="cpu", verbose=0,
                policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, **kwargs)

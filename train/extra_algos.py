@@ -36,6 +36,20 @@ INT_KEYS = {"n_quantiles": 1, "n_critics": 1, "top_quantiles_to_drop_per_net": 0
 BOOL_KEYS = ("shared_lstm", "enable_critic_lstm")
 
 
+def algo_kwargs(keys: tuple[str, ...], hp: dict[str, Any]) -> dict[str, Any]:
+    """The constructor's keyword arguments among ``keys`` in ``hp``; with ``learning_rate_final``
+    the learning rate is SB3's ``LinearSchedule`` from ``learning_rate`` (default SB3's 3e-4)
+    down to it over the run's ``--timesteps`` (a run that ``--max-minutes`` stops early ends
+    above it; a resumed run goes on along the schedule it was saved with)."""
+    kwargs = {k: hp[k] for k in keys if k in hp}
+    if "learning_rate_final" in hp:
+        from stable_baselines3.common.utils import LinearSchedule
+
+        kwargs["learning_rate"] = LinearSchedule(float(hp.get("learning_rate", 3e-4)),
+                                                 float(hp["learning_rate_final"]), 1.0)
+    return kwargs
+
+
 def check_extra_hyperparam(where: str, key: str, value: Any) -> None:
     """The type and range of a key of this module (``where`` names the file); others pass."""
     if key in INT_KEYS:
@@ -99,7 +113,7 @@ def build_contrib_model(algo: str, venv: Any, hp: dict[str, Any], seed: int,
     for key in POLICY_KEYS[algo]:
         if key in hp and key != "qf_net_arch":
             policy_kwargs[key] = hp[key]
-    kwargs = {k: hp[k] for k in ALGO_KEYS[algo] if k in hp}
+    kwargs = algo_kwargs(ALGO_KEYS[algo], hp)
     return model_class(algo)(hp.get("policy", DEFAULT_POLICY[algo]), venv, seed=seed,
                              device="cpu", verbose=0, policy_kwargs=policy_kwargs,
                              tensorboard_log=tensorboard_log, **kwargs)

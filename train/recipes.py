@@ -36,6 +36,7 @@ NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
                  "freeze_obs_normalization", "rsi_prob", "rsi_start", "rsi_yaw_jitter",
                  "rsi_yaw_jitter_end", "rsi_yaw_anneal_steps", "rsi_lag", "action_repeat",
+                 "learning_rate_final",
                  *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process), SubprocVecEnv
 #: (one process per env), or ``train.vec_envs.GroupedSubprocVecEnv`` (the envs shared among two
@@ -50,7 +51,8 @@ SAC_KEYS = ("learning_rate", "buffer_size", "learning_starts", "batch_size", "ta
 INT_KEYS = ("n_envs", "n_steps", "batch_size", "n_epochs", "buffer_size", "train_freq",
             "gradient_steps", "critic_warmup_steps", "frame_stack", "action_repeat",
             "rsi_yaw_anneal_steps")
-NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef", "vf_coef",
+NUMBER_KEYS = ("learning_rate", "learning_rate_final", "gamma", "gae_lambda", "clip_range",
+               "ent_coef", "vf_coef",
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
                "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "rsi_lag",
                "memory_ct_integral_s",
@@ -60,7 +62,8 @@ NUMBER_KEYS = ("learning_rate", "gamma", "gae_lambda", "clip_range", "ent_coef",
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
 #: reject with an error that names neither the key nor the file
 RANGES: dict[str, tuple[float, float, bool]] = {
-    "learning_rate": (0.0, 1.0, True), "gamma": (0.0, 1.0, True), "gae_lambda": (0.0, 1.0, False),
+    "learning_rate": (0.0, 1.0, True), "learning_rate_final": (0.0, 1.0, False),
+    "gamma": (0.0, 1.0, True), "gae_lambda": (0.0, 1.0, False),
     "clip_range": (0.0, 1.0, True), "ent_coef": (0.0, 1.0, False), "vf_coef": (0.0, 10.0, False),
     "max_grad_norm": (0.0, 1e3, True), "log_std_init": (-20.0, 2.0, False),
     "tau": (0.0, 1.0, True), "residual_scale": (0.0, 1.0, True), "n_steps": (2, 1e7, False),
