@@ -42,7 +42,8 @@ def _policy_help(files: str = "or a model .zip") -> str:
     """The help text of a policy argument: the named policies, the shipped models' names."""
     from train.policies import shipped_models
 
-    return f"{_NAMED}, a shipped model ({', '.join(shipped_models())}) {files}"
+    return (f"{_NAMED}, a shipped model ({', '.join(shipped_models())}) {files}; a model with "
+            "@N decides every N control steps (ppo_default@1: on each)")
 
 
 def _env_kwarg(text: str) -> tuple[str, object]:
@@ -226,14 +227,19 @@ def _env_kwargs_for(spec: str, a: argparse.Namespace) -> dict:
 def policy_names(policies: list[str]) -> list[tuple[str, object]]:
     """``(name, factory)`` per policy spec; model files of the same name (every run's final model
     is ``model.zip``) are told apart by their folder, then by their whole path."""
+    from train.action_repeat import split_decision_rate
     from train.policies import make_policy_factory
 
     made = [make_policy_factory(spec) for spec in policies]
     first = [n for n, _ in made]
     names = [f"{Path(spec).parent.name}/{n}" if first.count(n) > 1 else n
              for spec, n in zip(policies, first)]
-    names = [str(Path(spec).with_suffix("")) if names.count(n) > 1 else n
-             for spec, n in zip(policies, names)]
+
+    def whole(spec: str) -> str:  # the path without its suffix, with the @N of the spec
+        base, every = split_decision_rate(spec)
+        return str(Path(base).with_suffix("")) + ("" if every is None else f"@{every}")
+
+    names = [whole(spec) if names.count(n) > 1 else n for spec, n in zip(policies, names)]
     return [(n, f) for n, (_, f) in zip(names, made)]
 
 

@@ -10,10 +10,13 @@ Hyperparameter key ``action_repeat``: an integer in [1, 8] (1: off). In training
 rewards; SB3's ``timesteps`` then count decisions, ``k`` env steps each). A model trained so
 records it (``"action_repeat"`` in its ``.json``), and :class:`RepeatPolicy` holds its actions
 the same way when ``evaluate``/``compare`` step the env one control step at a time.
+``MODEL@N`` as a policy spec (:func:`split_decision_rate`) runs a model deciding every N control
+steps instead, e.g. ``ppo_default@1`` at the control rate (its memory entries, if any, follow).
 """
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import gymnasium as gym
@@ -21,6 +24,8 @@ import numpy as np
 
 #: allowed range of ``action_repeat`` [control steps per decision]
 MAX_REPEAT = 8
+#: a model spec ``MODEL@N`` decides every N control steps instead of its record's repeat
+_RATE = re.compile(r"^(.+)@([0-9]+)$")
 
 
 def check_repeat(value: Any, name: str = "action_repeat") -> int:
@@ -29,6 +34,14 @@ def check_repeat(value: Any, name: str = "action_repeat") -> int:
         raise ValueError(f"{name}={value!r} is out of range; allowed an integer in "
                          f"[1, {MAX_REPEAT}]")
     return value
+
+
+def split_decision_rate(spec: str) -> tuple[str, int | None]:
+    """``"MODEL@N"`` -> ``("MODEL", N)``; a spec without an ``@`` and digits at its end ->
+    ``(spec, None)`` (so a path with an ``@`` inside it stays a path). N is not checked here:
+    ``check_repeat`` does, where the spec is used."""
+    match = _RATE.match(str(spec))
+    return (match.group(1), int(match.group(2))) if match else (str(spec), None)
 
 
 class ActionRepeat(gym.Wrapper):

@@ -80,9 +80,19 @@ def resolve_model(spec: str | Path, flag: str = "--policy") -> Path:
 
 def check_policy(spec: str, flag: str = "--policy") -> None:
     """A ``ValueError`` (naming ``flag``) unless ``spec`` is a named policy, a shipped model's
-    name or a model file."""
-    if spec not in BUILTIN_POLICIES:
-        resolve_model(spec, flag)
+    name or a model file, the last two optionally with ``@N``: deciding every N control steps
+    (``train.action_repeat.split_decision_rate``)."""
+    from train.action_repeat import check_repeat, split_decision_rate
+
+    if spec in BUILTIN_POLICIES:
+        return
+    base, every = split_decision_rate(spec)
+    if every is not None:
+        if base in BUILTIN_POLICIES:
+            raise ValueError(f"{flag} {spec!r}: @N sets a learned model's decision rate; "
+                             f"{base!r} decides on every control step")
+        check_repeat(every, f"{flag} {spec!r}: N")
+    resolve_model(base, flag)
 
 
 class ResidualComposer:
@@ -143,7 +153,9 @@ class LearnedPolicy:
 def trained_env_kwargs(spec: str) -> dict[str, Any]:
     """The ``gymnasium.make`` kwargs a model was trained with (``train --env``, recorded in its
     ``.json``), so that it is evaluated on the env it acts in; ``{}`` for the PID or no record."""
-    path = None if spec in BUILTIN_POLICIES else find_model(spec)
+    from train.action_repeat import split_decision_rate
+
+    path = None if spec in BUILTIN_POLICIES else find_model(split_decision_rate(spec)[0])
     if path is None:
         return {}
     return dict(read_record(sidecars(path)[1]).get("env_kwargs") or {})
@@ -187,9 +199,11 @@ def model_algorithm(path: Path, record: dict[str, Any]) -> tuple[str, bool]:
     return str(algo), bool(record.get("residual", algo == "residual"))
 
 
-def load_model(path: str | Path, env: Any) -> LearnedPolicy:
+def load_model(path: str | Path, env: Any, decide_every: int | None = None) -> LearnedPolicy:
     """Load a trained model (a file, or a shipped model's name) for ``env``; a clear
-    ``ValueError`` if there is no such model, or it is corrupt or mismatched."""
+    ``ValueError`` if there is no such model, or it is corrupt or mismatched. It decides every
+    ``decide_every`` control steps if given, else as it was trained (its record's
+    ``action_repeat``)."""
     from train.action_repeat import RepeatPolicy, check_repeat
     from train.extra_algos import model_class
     from train.memory import MemoryObservation, MemoryPolicy, MemorySpec
@@ -204,6 +218,8 @@ def load_model(path: str | Path, env: Any) -> LearnedPolicy:
         repeat = check_repeat(record.get("action_repeat", 1))
     except ValueError as exc:
         raise ValueError(f"run record {str(record_path)!r}: {exc}") from None
+    if decide_every is not None:
+        repeat = check_repeat(decide_every, "decide_every")
     if memory.active:  # the model sees the observation with its memory entries
         env = MemoryObservation(env, memory)
     try:
@@ -248,8 +264,10 @@ def make_policy_factory(spec: str) -> tuple[str, Callable[[Any], Any]]:
 
     ``spec`` is one of :data:`BUILTIN_POLICIES`, a shipped model's name or a model file (its
     name is the file's stem; the factory loads it for the env, see :func:`load_model`, and
-    raises a ``ValueError`` that lists the names if ``spec`` is none of them).
+    raises a ``ValueError`` that lists the names if ``spec`` is none of them). ``MODEL@N``: the
+    model deciding every N control steps (its name ``stem@N``).
     """
+    from train.action_repeat import split_decision_rate
     if spec == "pid":
         return "pid", lambda env: PIDPolicy(env)
     if spec == "pid-paper":
@@ -259,6 +277,9 @@ def make_policy_factory(spec: str) -> tuple[str, Callable[[Any], Any]]:
         return "pursuit", lambda env: PursuitPolicy(env)
     if spec in EXPERIMENT_POLICIES:  # e.g. pid+pursuit (train.experiments.pid_pursuit)
         return spec, EXPERIMENT_POLICIES[spec]
+    base, every = split_decision_rate(spec)
+    if every is not None and base not in BUILTIN_POLICIES:
+        return f"{Path(base).stem}@{every}", lambda env: load_model(base, env, every)
     return Path(spec).stem, lambda env: load_model(spec, env)
 
 

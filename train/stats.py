@@ -165,6 +165,8 @@ def recipe_table(records: Sequence[dict]) -> str:
 
 def check_recipe_models(entries: Sequence[tuple[str, str | None]]) -> None:
     """Every model of a recipe is a file (checked before any episode runs)."""
+    from train.action_repeat import split_decision_rate
+
     for spec, recipe in entries:
-        if recipe is not None and not Path(spec).is_file():
+        if recipe is not None and not Path(split_decision_rate(spec)[0]).is_file():
             raise ValueError(f"--policies {recipe}=...: {spec!r} is not a model file")

@@ -1,16 +1,18 @@
 """Action repeat (``train.action_repeat``): the training wrapper applies an action for k control
 steps and sums their rewards; the policy side holds a model's action for the same k steps, so
-that a model acts in ``evaluate`` as it did in training; the key is checked and recorded."""
+that a model acts in ``evaluate`` as it did in training; the key is checked and recorded; a spec
+``MODEL@N`` runs a model deciding every N control steps instead."""
 
 import json
 
 import numpy as np
 import pytest
 
-from train.__main__ import main
-from train.action_repeat import ActionRepeat, RepeatPolicy
+from train.__main__ import main, policy_names
+from train.action_repeat import ActionRepeat, RepeatPolicy, split_decision_rate
 from train.evaluate import make_env, rollout
-from train.policies import load_model
+from train.memory import MemoryPolicy
+from train.policies import check_policy, load_model, make_policy_factory
 from train.recipes import load_hyperparams
 
 
@@ -111,3 +113,64 @@ def test_model_trained_with_repeat_records_it_and_holds_its_actions(tmp_path, ti
         np.testing.assert_array_equal(wheels[k:k + 3], np.repeat(wheels[k:k + 1], 3, axis=0))
     assert not np.array_equal(wheels[0], wheels[3])  # and a new one after them
 
+
+
+@pytest.mark.parametrize("spec, split", [
+    ("ppo_default@1", ("ppo_default", 1)),
+    ("runs/a/model.zip@12", ("runs/a/model.zip", 12)),
+    ("runs/a@b/model.zip", ("runs/a@b/model.zip", None)),  # an @ inside a path: a path
+    ("ppo_default@", ("ppo_default@", None)),
+    ("pid", ("pid", None)),
+])
+def test_a_spec_splits_into_the_model_and_its_decision_rate(spec, split):
+    assert split_decision_rate(spec) == split
+
+
+def test_a_shipped_model_decides_as_its_spec_says():
+    """``ppo_default`` was trained deciding every 4th control step: as it is, it holds its
+    actions for 4 steps; ``@2`` for 2; ``@1`` asks the model on every step."""
+    env = make_env("paper-sawtooth-ceiling", max_episode_steps=20)
+    made = {spec: make_policy_factory(spec) for spec in
+            ("ppo_default", "ppo_default@2", "ppo_default@1")}
+    assert [name for name, _ in made.values()] == ["ppo_default", "ppo_default@2",
+                                                   "ppo_default@1"]
+    policies = {spec: factory(env) for spec, (_, factory) in made.items()}
+    assert policies["ppo_default"].repeat == 4
+    assert policies["ppo_default@2"].repeat == 2
+    assert not isinstance(policies["ppo_default@1"], RepeatPolicy)
+    assert [n for n, _ in policy_names(["ppo_default", "ppo_default@1"])] == [
+        "ppo_default", "ppo_default@1"]
+
+
+@pytest.mark.parametrize("spec, match", [
+    ("pid@4", "--policy 'pid@4': @N sets a learned model's decision rate; 'pid' decides on "
+              "every control step"),
+    ("ppo_default@0", r"--policy 'ppo_default@0': N=0 is out of range; allowed an integer in "
+                      r"\[1, 8\]"),
+    ("ppo_default@9", r"N=9 is out of range"),
+    ("no_such_model@1", "no such model file, nor a shipped model's name"),
+])
+def test_a_bad_decision_rate_is_named(spec, match):
+    with pytest.raises(ValueError, match=match):
+        check_policy(spec)
+
+
+@pytest.mark.slow
+def test_a_memory_model_at_another_rate_integrates_over_its_own_decision_period(tmp_path,
+                                                                                tiny_hp):
+    """The cross-track integral of a model trained at 3 control steps per decision, run at
+    ``@1``, adds up over one control step per decision (0.02 s), not three."""
+    hp = tmp_path / "mem.yaml"
+    hp.write_text(open(tiny_hp("ppo")).read() + "  action_repeat: 3\n  memory_ct_integral_s: 3\n")
+    main(["train", "--algo", "ppo", "--timesteps", "128", "--hyperparams", str(hp), "--out",
+          str(tmp_path), "--name", "mem", "--eval-freq", "0", "--checkpoint-freq", "0",
+          "--no-progress", "--scenario", "paper-sawtooth-ceiling"])
+    env = make_env("paper-sawtooth-ceiling")
+    control_dt = env.unwrapped.physics_cfg.sim.control_dt
+    model = str(tmp_path / "mem" / "model.zip")
+    as_trained = load_model(model, env)
+    assert isinstance(as_trained, RepeatPolicy) and as_trained.repeat == 3
+    assert as_trained.inner.features.dt == pytest.approx(3 * control_dt)
+    every_step = make_policy_factory(model + "@1")[1](env)
+    assert isinstance(every_step, MemoryPolicy)
+    assert every_step.features.dt == pytest.approx(control_dt)
