@@ -38,14 +38,15 @@ BOOL_KEYS = ("shared_lstm", "enable_critic_lstm")
 
 def algo_kwargs(keys: tuple[str, ...], hp: dict[str, Any]) -> dict[str, Any]:
     """The constructor's keyword arguments among ``keys`` in ``hp``; with ``learning_rate_final``
-    the learning rate is SB3's ``LinearSchedule`` from ``learning_rate`` (default SB3's 3e-4)
-    down to it over the run's ``--timesteps`` (a run that ``--max-minutes`` stops early ends
-    above it; a resumed run goes on along the schedule it was saved with)."""
+    the learning rate is SB3's ``LinearSchedule`` from ``learning_rate`` (which the file must
+    then set: ``check_algo_hyperparams``) down to it over the run's ``--timesteps`` (a run
+    that ``--max-minutes`` stops early ends above it; a resumed run goes on along the schedule
+    it was saved with)."""
     kwargs = {k: hp[k] for k in keys if k in hp}
     if "learning_rate_final" in hp:
         from stable_baselines3.common.utils import LinearSchedule
 
-        kwargs["learning_rate"] = LinearSchedule(float(hp.get("learning_rate", 3e-4)),
+        kwargs["learning_rate"] = LinearSchedule(float(hp["learning_rate"]),
                                                  float(hp["learning_rate_final"]), 1.0)
     return kwargs
 
@@ -64,7 +65,11 @@ def check_extra_hyperparam(where: str, key: str, value: Any) -> None:
 
 
 def check_algo_hyperparams(where: str, algo: str, hp: dict[str, Any]) -> None:
-    """Combinations one key alone does not show: TQC's dropped quantiles must leave some."""
+    """Combinations one key alone does not show: TQC's dropped quantiles must leave some; a
+    final learning rate needs the rate it starts from (the algorithms' defaults differ)."""
+    if "learning_rate_final" in hp and "learning_rate" not in hp:
+        raise ValueError(f"{where}: learning_rate_final needs learning_rate, the rate the "
+                         "schedule starts from")
     if algo == "tqc":
         n_q = int(hp.get("n_quantiles", 25))
         drop = int(hp.get("top_quantiles_to_drop_per_net", 2))

@@ -268,6 +268,7 @@ def make_policy_factory(spec: str) -> tuple[str, Callable[[Any], Any]]:
     model deciding every N control steps (its name ``stem@N``).
     """
     from train.action_repeat import split_decision_rate
+
     if spec == "pid":
         return "pid", lambda env: PIDPolicy(env)
     if spec == "pid-paper":
@@ -278,7 +279,8 @@ def make_policy_factory(spec: str) -> tuple[str, Callable[[Any], Any]]:
     if spec in EXPERIMENT_POLICIES:  # e.g. pid+pursuit (train.experiments.pid_pursuit)
         return spec, EXPERIMENT_POLICIES[spec]
     base, every = split_decision_rate(spec)
-    if every is not None and base not in BUILTIN_POLICIES:
+    if every is not None:
+        check_policy(spec, "policy")  # pid@4, a rate out of range: an error that names the spec
         return f"{Path(base).stem}@{every}", lambda env: load_model(base, env, every)
     return Path(spec).stem, lambda env: load_model(spec, env)
 

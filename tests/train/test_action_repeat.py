@@ -153,6 +153,8 @@ def test_a_shipped_model_decides_as_its_spec_says():
 def test_a_bad_decision_rate_is_named(spec, match):
     with pytest.raises(ValueError, match=match):
         check_policy(spec)
+    with pytest.raises(ValueError, match=match.replace("--policy", "policy")):
+        make_policy_factory(spec)  # the Python API's path: the same message
 
 
 @pytest.mark.slow

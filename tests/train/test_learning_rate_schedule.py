@@ -55,3 +55,11 @@ def test_a_bad_final_learning_rate_is_named(tmp_path, value, match):
     f.write_text(f"default:\n  learning_rate_final: {value}\n")
     with pytest.raises(ValueError, match=match):
         load_hyperparams("ppo", path=f)
+
+
+def test_a_final_learning_rate_needs_the_one_it_starts_from(tmp_path):
+    """CrossQ's default rate is not PPO's: the schedule does not guess where it starts."""
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  learning_rate_final: 0.0\n")
+    with pytest.raises(ValueError, match="learning_rate_final needs learning_rate"):
+        load_hyperparams("crossq", path=f)
