@@ -236,5 +236,12 @@ def build_model(algo: str, venv: Any, hp: dict[str, Any], seed: int,
         return SAC(hp.get("policy", "MlpPolicy"), venv, seed=seed, device="cpu", verbose=0,
                    policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, **kwargs)
     kwargs = algo_kwargs(PPO_KEYS, hp)
-    return PPO(hp.get("policy", "MlpPolicy"), venv, seed=seed, device="cpu", verbose=0,
+    policy: Any = hp.get("policy", "MlpPolicy")
+    if hp.get("symmetric_policy"):  # the MLP actor-critic, mirror-symmetric (train.symmetry)
+        from train.symmetry import SymmetricPolicy, symmetric_policy_kwargs
+
+        policy = SymmetricPolicy
+        policy_kwargs.update(symmetric_policy_kwargs(MemorySpec.from_mapping(hp),
+                                                     int(venv.action_space.shape[0])))
+    return PPO(policy, venv, seed=seed, device="cpu", verbose=0,
                policy_kwargs=policy_kwargs, tensorboard_log=tensorboard_log, **kwargs)

@@ -36,7 +36,7 @@ NON_ALGO_KEYS = ("n_envs", "vec_env", "train_env", "area_scale", "policy", "net_
                  "log_std_init", "normalize_reward", "residual_scale", "critic_warmup_steps",
                  "freeze_obs_normalization", "rsi_prob", "rsi_start", "rsi_yaw_jitter",
                  "rsi_yaw_jitter_end", "rsi_yaw_anneal_steps", "rsi_lag", "action_repeat",
-                 "learning_rate_final",
+                 "learning_rate_final", "symmetric_policy",
                  *MEMORY_KEYS)
 #: ``vec_env`` values: SB3's DummyVecEnv (envs stepped in turn, in this process), SubprocVecEnv
 #: (one process per env), or ``train.vec_envs.GroupedSubprocVecEnv`` (the envs shared among two
@@ -113,7 +113,8 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
     if key == "area_scale" and value is not None and not (
             isinstance(value, list) and len(value) == 2 and all(number(v) for v in value)):
         raise ValueError(f"{where}: area_scale={value!r} must be a pair [lo, hi] of numbers")
-    if key in ("normalize_reward", "freeze_obs_normalization", "use_sde") and not isinstance(
+    if key in ("normalize_reward", "freeze_obs_normalization", "use_sde",
+               "symmetric_policy") and not isinstance(
             value, bool):
         raise ValueError(f"{where}: {key}={value!r} must be true or false")
     if key == "train_env" and not isinstance(value, dict):
@@ -212,6 +213,11 @@ def load_hyperparams(algo: str, section: str = "default", path: str | Path | Non
     if algo not in ("ppo", "residual") and "critic_warmup_steps" in hp:
         raise ValueError(f"{path}: critic_warmup_steps is for ppo and residual (on-policy "
                          f"actor-critic with an MLP), not {algo}")
+    if hp.get("symmetric_policy") and (algo != "ppo" or hp.get("use_sde")
+                                       or hp.get("policy", "MlpPolicy") != "MlpPolicy"):
+        raise ValueError(f"{path}: symmetric_policy is for --algo ppo with its MlpPolicy and "
+                         f"without gSDE (use_sde: false), not {algo}"
+                         + (" with use_sde" if hp.get("use_sde") else ""))
     if algo == "residual" and action_repeat(hp) != 1:
         raise ValueError(f"{path}: action_repeat is not for residual (its PID acts on every "
                          "control step)")

@@ -195,6 +195,21 @@ def _callbacks(args: TrainArgs, run: Path, hp: dict, venv_norm, progress_lines: 
     return CallbackList(cbs), ckpt, limit
 
 
+def _mirror_statistics(model: Any, venv: Any, hp: dict, adopt: bool) -> None:
+    """A symmetric policy's VecNormalize statistics (``train.symmetry``): new ones, or with
+    ``adopt`` those of ``--init-from``'s model made symmetric, its first layers changed to
+    match."""
+    from train.symmetry import MirrorRunningMeanStd, adopt_statistics, mirror_map
+
+    signs, perm = mirror_map(memory_spec(hp), int(venv.action_space.shape[0]))
+    if adopt:
+        old = venv.obs_rms
+        venv.obs_rms = MirrorRunningMeanStd.from_stats(old, signs, perm)
+        adopt_statistics(model.policy, old, venv.obs_rms, venv.epsilon)
+    else:
+        venv.obs_rms = MirrorRunningMeanStd(signs, perm, shape=venv.observation_space.shape)
+
+
 def residual_scale(hp: dict) -> float:
     """The residual correction's bound from the hyperparameters (default ``RESIDUAL_SCALE``)."""
     return float(hp.get("residual_scale", RESIDUAL_SCALE))
@@ -296,6 +311,8 @@ def _train_in(args: TrainArgs, argv: list[str] | None, run: Path, resume: Path |
             except (ValueError, RuntimeError, KeyError) as exc:
                 raise ValueError(f"--init-from {args.init_from!r} does not fit this run's "
                                  f"observation/action spaces or network: {exc}") from exc
+    if hp.get("symmetric_policy") and resume is None:  # statistics of the mirror images too
+        _mirror_statistics(model, venv, hp, adopt=init_model is not None)
     commands = write_commands(run, command_line(argv), resumed=resume is not None)
     record = {"args": {**asdict(args), "scenarios": list(args.scenarios)}, "hyperparams": hp,
               "n_envs": n_envs, "versions": versions()}

@@ -65,6 +65,16 @@ PROGRESS = 25
 SEGMENT_DIR = slice(26, 28)
 SIZE = 28
 
+#: the observation of the robot's mirror image in its body x axis (left and right swapped): each
+#: entry times its sign here. Lateral coordinates (body y), signed angles, the yaw rate and the
+#: signed offset change sign; distances ahead, speeds, forces and flags do not. On a floor or a
+#: ceiling the mirrored robot on the mirrored path is as physical as the original (the robot is
+#: left-right symmetric; on a wall its gravity is mirrored with it): a policy may be asked to
+#: answer a mirrored observation with the mirrored action (``train.symmetry``).
+MIRROR_SIGNS = tuple(-1.0 if i in (1, 3, 5, 7, HEADING_ERROR, SEGMENT_HEADING, CROSS_TRACK,
+                                   YAW_RATE, DOWNSLOPE.stop - 1, TETHER.stop - 1,
+                                   SEGMENT_DIR.stop - 1) else 1.0 for i in range(SIZE))
+
 N_LOOKAHEAD = 3
 
 
