@@ -216,8 +216,8 @@ def load_hyperparams(algo: str, section: str = "default", path: str | Path | Non
     if hp.get("symmetric_policy") and (algo != "ppo" or hp.get("use_sde")
                                        or hp.get("policy", "MlpPolicy") != "MlpPolicy"):
         raise ValueError(f"{path}: symmetric_policy is for --algo ppo with its MlpPolicy and "
-                         f"without gSDE (use_sde: false), not {algo}"
-                         + (" with use_sde" if hp.get("use_sde") else ""))
+                         f"without gSDE (use_sde: false); this file: --algo {algo}, policy "
+                         f"{hp.get('policy', 'MlpPolicy')}, use_sde {bool(hp.get('use_sde'))}")
     if algo == "residual" and action_repeat(hp) != 1:
         raise ValueError(f"{path}: action_repeat is not for residual (its PID acts on every "
                          "control step)")

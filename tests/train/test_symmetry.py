@@ -43,6 +43,33 @@ def test_the_observation_mirror_by_hand():
     assert mirror_map(MemorySpec(prev_actions=1), 3)[1][28:] == [29, 28, 30]
 
 
+def test_the_memory_entries_of_a_mirrored_history_are_the_mirrored_entries():
+    """``train.memory`` builds the entries of the mirrored observations and actions: they are
+    ``mirror_map``'s image of the original's (so the map follows the wrapper's layout)."""
+    from gymnasium import spaces
+
+    from train.memory import MemoryFeatures
+
+    spec = MemorySpec(prev_actions=2, ct_integral_s=3.0, fine_cross_track_m=5e-4,
+                      fine_heading_rad=5e-3, frame_stack=2)
+    space = spaces.Box(-np.inf, np.inf, (28,), dtype=np.float32)
+    rng = np.random.default_rng(4)
+    obs = rng.normal(0.0, 1e-3, size=(3, 1, 28)).astype(np.float32)
+    acts = rng.uniform(-1, 1, size=(2, 1, 2)).astype(np.float32)
+    mirror_obs = obs * np.asarray(O.MIRROR_SIGNS, dtype=np.float32)
+    built = []
+    for o, a in ((obs, acts), (mirror_obs, acts[..., [1, 0]])):
+        f = MemoryFeatures(spec, space, n_act=2, dt=0.08)
+        f.reset(o[0])
+        for k in range(2):
+            f.step(a[k], o[k + 1])
+        built.append(f.observation()[0])
+    signs, perm = mirror_map(spec, 2)
+    assert len(signs) == built[0].size == 2 * 28 + 4 + 4
+    assert np.abs(built[0][56:]).max() > 1e-3  # the memory entries are not all zero
+    assert np.allclose(built[1], np.asarray(signs) * built[0][perm], atol=1e-6)
+
+
 def test_the_env_sees_an_offset_to_the_left_and_to_the_right_as_mirror_images():
     """The robot put 2 mm left, then 2 mm right of its first segment's line, turned 0.05 rad
     the same way, on the floor without noise: the local entries are each other's mirror (the
