@@ -21,6 +21,9 @@ Hyperparameter keys (all off by default):
   of the integral's mean ``I / tau`` (the cross-track averaged over ~tau) [-];
 - ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
   newest sine of the heading relative to the segment (entry 27) [-];
+- ``lookahead_direction_m``: 0 (off) or a radius ``r0`` in (0, 0.1] m: the first look-ahead
+  point's body position (entries 2-3, p_ref 0.5 s on) divided by ``max(|r|, r0)`` [-], two
+  entries: its direction where it is farther than ``r0``, linear in its position nearer;
 - ``hide_entries``: a list of distinct entry indices in [0, 27] (empty: off) that the policy
   sees as 0, in every frame (the observation keeps its size, so a model trained without the
   key can start a run with it: ``--init-from``).
@@ -32,13 +35,21 @@ pays it to, sees it swing by radians for a tenth of a millimetre sideways, and j
 limit cycle of ~0.4 mm. p_ref's body coordinates (entries 0-1) carry the same information
 linearly. The PID keeps p_ref ~4 mm ahead, where the bearing is well-behaved.
 
+Why the look-ahead direction: with entry 8 hidden a policy still has p_ref's and the look-ahead
+points' body positions, but the turn a corner asks for is their bearing, a division the network
+has to learn; the recipes that hide entry 8 turn at the floor pulse's first corner at a quarter
+of the wheels' range and lose p_ref there. The look-ahead point's direction is that bearing as
+a unit vector, continuous where the bearing wraps at +-pi (a robot driving backwards) and, by
+``r0``, where the point comes to the robot (a pause).
+
 Why the fine entries: VecNormalize divides each entry by its spread over training, and the
 cross-track entry's is centimetres (a run's failures and its walls), so a 0.1 mm offset is
 ~0.003 of a unit of the network's input; ``asinh(ct / s)`` is linear below ``s`` and
 logarithmic above, so sub-millimetre offsets stay visible next to the spread of the large ones.
 
 Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1) |
-fine cross-track (1) | fine integral (1) | fine heading (1)`` (each part only when on).
+fine cross-track (1) | fine integral (1) | fine heading (1) | look-ahead direction (2)`` (each
+part only when on).
 """
 
 from __future__ import annotations
@@ -54,11 +65,11 @@ from gymnasium import spaces
 from vortex_env.envs import observation as O
 
 MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
-               "fine_cross_track_m", "fine_heading_rad", "hide_entries")
+               "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m", "hide_entries")
 #: allowed ranges of the keys: previous actions [-], time constant [s], frames [-], the fine
-#: entries' scales [m], [rad]
+#: entries' scales [m], [rad], the look-ahead direction's radius [m]
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
-MAX_FINE_CT_M, MAX_FINE_HEADING_RAD = 0.1, 0.5
+MAX_FINE_CT_M, MAX_FINE_HEADING_RAD, MAX_LOOKAHEAD_R0_M = 0.1, 0.5, 0.1
 
 
 @dataclass(frozen=True)
@@ -70,6 +81,7 @@ class MemorySpec:
     frame_stack: int = 1
     fine_cross_track_m: float = 0.0  # scale of asinh(ct / s) [m]; 0: no such entry
     fine_heading_rad: float = 0.0  # scale of asinh(sin(heading) / h) [rad]; 0: no such entry
+    lookahead_direction_m: float = 0.0  # radius r0 of the look-ahead direction [m]; 0: none
     hide_entries: tuple[int, ...] = ()  # env entries the policy sees as 0 (indices)
 
     def __post_init__(self) -> None:
@@ -88,7 +100,9 @@ class MemorySpec:
                                      ("fine_cross_track_m", self.fine_cross_track_m,
                                       MAX_FINE_CT_M, "m"),
                                      ("fine_heading_rad", self.fine_heading_rad,
-                                      MAX_FINE_HEADING_RAD, "rad")):
+                                      MAX_FINE_HEADING_RAD, "rad"),
+                                     ("lookahead_direction_m", self.lookahead_direction_m,
+                                      MAX_LOOKAHEAD_R0_M, "m")):
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
                     value == 0 or 0 < value <= hi):
                 raise ValueError(f"{key}={value!r} is out of range; allowed 0 (off) or "
@@ -99,7 +113,7 @@ class MemorySpec:
         """Whether the wrapper changes the observation (an entry added or hidden)."""
         return (self.prev_actions > 0 or self.ct_integral_s > 0 or self.frame_stack > 1
                 or self.fine_cross_track_m > 0 or self.fine_heading_rad > 0
-                or len(self.hide_entries) > 0)
+                or self.lookahead_direction_m > 0 or len(self.hide_entries) > 0)
 
     @classmethod
     def from_mapping(cls, hp: dict[str, Any] | None) -> MemorySpec:
@@ -110,6 +124,7 @@ class MemorySpec:
                    frame_stack=hp.get("frame_stack", 1),
                    fine_cross_track_m=hp.get("fine_cross_track_m", 0.0),
                    fine_heading_rad=hp.get("fine_heading_rad", 0.0),
+                   lookahead_direction_m=hp.get("lookahead_direction_m", 0.0),
                    hide_entries=_entries(hp.get("hide_entries", ())))
 
     def record(self) -> dict[str, Any]:
@@ -118,7 +133,7 @@ class MemorySpec:
         d = asdict(self)
         out = {"memory_prev_actions": d["prev_actions"],
                "memory_ct_integral_s": d["ct_integral_s"], "frame_stack": d["frame_stack"]}
-        for key in ("fine_cross_track_m", "fine_heading_rad"):
+        for key in ("fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m"):
             if d[key] > 0:
                 out[key] = d[key]
         if self.hide_entries:
@@ -161,6 +176,9 @@ class MemoryFeatures:
                 bound = math.asinh(float(entry_bound) / scale)
                 lo.append(np.array([-bound], dtype=np.float32))
                 hi.append(np.array([bound], dtype=np.float32))
+        if spec.lookahead_direction_m > 0:  # |r| / max(|r|, r0) <= 1 per axis
+            lo.append(-np.ones(2, dtype=np.float32))
+            hi.append(np.ones(2, dtype=np.float32))
         self.space = spaces.Box(np.concatenate(lo).astype(np.float32),
                                 np.concatenate(hi).astype(np.float32), dtype=np.float32)
         self.frames = self.actions = self.integral = None
@@ -223,6 +241,10 @@ class MemoryFeatures:
         if self.spec.fine_heading_rad > 0:  # entry 27: the sine of the heading to the segment
             sin = newest[:, O.SEGMENT_DIR.stop - 1:O.SEGMENT_DIR.stop].astype(np.float64)
             parts.append(np.arcsinh(sin / self.spec.fine_heading_rad))
+        r0 = self.spec.lookahead_direction_m
+        if r0 > 0:  # the first look-ahead point (entries 2-3) over max(|r|, r0) [-]
+            r = newest[:, O.LOOKAHEAD.start:O.LOOKAHEAD.start + 2].astype(np.float64)
+            parts.append(r / np.maximum(np.hypot(r[:, :1], r[:, 1:]), r0))
         return np.concatenate(parts, axis=1).astype(np.float32)
 
 

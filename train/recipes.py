@@ -56,7 +56,7 @@ NUMBER_KEYS = ("learning_rate", "learning_rate_final", "gamma", "gae_lambda", "c
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
                "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "rsi_lag",
                "memory_ct_integral_s",
-               "fine_cross_track_m", "fine_heading_rad")
+               "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -76,6 +76,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
     "action_repeat": (1, MAX_REPEAT, False),
     "fine_cross_track_m": (0.0, 0.1, False), "fine_heading_rad": (0.0, 0.5, False),
+    "lookahead_direction_m": (0.0, 0.1, False),
 }
 
 

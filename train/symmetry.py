@@ -38,7 +38,8 @@ def mirror_map(spec: MemorySpec, n_act: int) -> tuple[list[float], list[int]]:
     """``(signs, perm)`` of the policy's observation (the env's entries with ``spec``'s memory
     entries, ``train.memory``'s layout): its mirror image is ``signs * obs[perm]``. The frames
     mirror as the env's observation (``O.MIRROR_SIGNS``), the previous actions swap their wheel
-    commands, the integral and the fine entries (signed offsets and a sine) change sign."""
+    commands, the integral and the fine entries (signed offsets and a sine) change sign, and of
+    the look-ahead direction (body x, y) the y entry."""
     signs: list[float] = list(O.MIRROR_SIGNS) * spec.frame_stack
     perm: list[int] = list(range(O.SIZE * spec.frame_stack))
     wheels = action_perm(n_act)
@@ -51,6 +52,9 @@ def mirror_map(spec: MemorySpec, n_act: int) -> tuple[list[float], list[int]]:
              + int(spec.fine_heading_rad > 0))
     perm.extend(range(len(perm), len(perm) + n_odd))
     signs.extend([-1.0] * n_odd)
+    if spec.lookahead_direction_m > 0:
+        perm.extend(range(len(perm), len(perm) + 2))
+        signs.extend([1.0, -1.0])
     return signs, perm
 
 

@@ -64,6 +64,24 @@ def test_fine_entries_by_hand():
     assert f.observation()[0][29] == 0.0  # the newest observation's, not a memory
 
 
+def test_lookahead_direction_by_hand():
+    space = spaces.Box(-1.0, 1.0, (28,), np.float32)
+    f = MemoryFeatures(MemorySpec(fine_cross_track_m=0.001, lookahead_direction_m=0.01),
+                       space, 2, DT)
+    assert f.space.shape == (28 + 1 + 2,)  # after the fine cross-track
+    np.testing.assert_array_equal(f.space.high[-2:], [1.0, 1.0])
+    o = np.zeros(28, dtype=np.float32)
+    o[2:4] = [0.03, 0.04]  # the first look-ahead point 50 mm away: its direction (0.6, 0.8)
+    f.reset(o)
+    np.testing.assert_allclose(f.observation()[0][-2:], [0.6, 0.8], rtol=1e-6)
+    o[2:4] = [-0.003, 0.004]  # 5 mm away, inside r0 = 10 mm: its position / 10 mm
+    f.step(np.zeros((1, 2)), o)
+    np.testing.assert_allclose(f.observation()[0][-2:], [-0.3, 0.4], rtol=1e-5)
+    o[2:4] = [-0.05, 1e-4]  # behind the robot (driving backwards), 0.1 mm left: no wrap
+    f.step(np.zeros((1, 2)), o)
+    np.testing.assert_allclose(f.observation()[0][-2:], [-1.0, 0.002], rtol=1e-3)
+
+
 def test_wrapper_observation_holds_the_actions_taken_and_the_integral():
     env = MemoryObservation(make_env("paper-sawtooth-ceiling"),
                             MemorySpec(prev_actions=1, ct_integral_s=2.0))
@@ -172,6 +190,8 @@ def test_memory_keys_are_checked(tmp_path):
                         ("fine_cross_track_m: 0.5",
                          r"fine_cross_track_m=0.5 is out of range; allowed \[0, 0.1\]"),
                         ("fine_heading_rad: 1.0", r"fine_heading_rad=1.0 is out of range"),
+                        ("lookahead_direction_m: 0.2",
+                         r"lookahead_direction_m=0.2 is out of range; allowed \[0, 0.1\]"),
                         ("hide_entries: [28]", r"hide_entries=\(28,\) is out of range; "
                          r"allowed a list of distinct entry indices in \[0, 27\]"),
                         ("hide_entries: [8, 8]", r"hide_entries=\(8, 8\) is out of range"),

@@ -39,6 +39,9 @@ def test_the_observation_mirror_by_hand():
     signs, perm = mirror_map(spec, 2)
     assert perm[28:] == [29, 28, 31, 30, 32, 33, 34, 35]
     assert signs[28:] == [1, 1, 1, 1, -1, -1, -1, -1]
+    # the look-ahead direction's body x stays, its y changes sign (entries 36-37)
+    signs, perm = mirror_map(MemorySpec(**{**spec.__dict__, "lookahead_direction_m": 0.01}), 2)
+    assert perm[36:] == [36, 37] and signs[36:] == [1, -1]
     # with the throttle: the wheels swap, the throttle stays
     assert mirror_map(MemorySpec(prev_actions=1), 3)[1][28:] == [29, 28, 30]
 
@@ -51,7 +54,7 @@ def test_the_memory_entries_of_a_mirrored_history_are_the_mirrored_entries():
     from train.memory import MemoryFeatures
 
     spec = MemorySpec(prev_actions=2, ct_integral_s=3.0, fine_cross_track_m=5e-4,
-                      fine_heading_rad=5e-3, frame_stack=2)
+                      fine_heading_rad=5e-3, lookahead_direction_m=2e-3, frame_stack=2)
     space = spaces.Box(-np.inf, np.inf, (28,), dtype=np.float32)
     rng = np.random.default_rng(4)
     obs = rng.normal(0.0, 1e-3, size=(3, 1, 28)).astype(np.float32)
@@ -65,7 +68,7 @@ def test_the_memory_entries_of_a_mirrored_history_are_the_mirrored_entries():
             f.step(a[k], o[k + 1])
         built.append(f.observation()[0])
     signs, perm = mirror_map(spec, 2)
-    assert len(signs) == built[0].size == 2 * 28 + 4 + 4
+    assert len(signs) == built[0].size == 2 * 28 + 4 + 4 + 2
     assert np.abs(built[0][56:]).max() > 1e-3  # the memory entries are not all zero
     assert np.allclose(built[1], np.asarray(signs) * built[0][perm], atol=1e-6)
 
