@@ -136,7 +136,8 @@ def test_hidden_entries_are_zero_in_every_frame_and_the_input_is_kept():
 
 def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
     spec = MemorySpec(prev_actions=2, ct_integral_s=1.0, frame_stack=3,
-                      fine_cross_track_m=0.0005, fine_heading_rad=0.005, hide_entries=(8,))
+                      fine_cross_track_m=0.0005, fine_heading_rad=0.005,
+                      lookahead_direction_m=0.01, hide_entries=(8,))
     rng = np.random.default_rng(0)
     actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(25)]
     wrapped = MemoryObservation(make_env("paper-sawtooth-ceiling"), spec)
