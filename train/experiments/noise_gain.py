@@ -52,6 +52,28 @@ class _Recorder:
         return self.model.predict(observation, **kwargs)
 
 
+class _Decisions:
+    """``policy`` as ``rollout`` drives it, noting at each of its decisions (a call on which the
+    model was asked: ``recorder`` grew) whether the observation was on a scan line and the
+    steering chosen (right minus left wheel command, clipped to the action range [-])."""
+
+    def __init__(self, policy: Any, recorder: _Recorder) -> None:
+        self.policy, self.recorder, self.scan, self.steer = policy, recorder, [], []
+
+    def reset(self) -> None:
+        if hasattr(self.policy, "reset"):
+            self.policy.reset()
+
+    def predict(self, observation: np.ndarray, **kwargs: Any) -> Any:
+        before = len(self.recorder.inputs)
+        action, state = self.policy.predict(observation, **kwargs)
+        if len(self.recorder.inputs) > before:
+            a = np.clip(np.asarray(action, dtype=float).reshape(-1), -1.0, 1.0)
+            self.scan.append(bool(np.asarray(observation).reshape(-1)[O.IS_SCAN] > 0.5))
+            self.steer.append(a[1] - a[0])
+        return action, state
+
+
 def learned_core(policy: Any) -> Any:
     """The ``train.policies.LearnedPolicy`` inside a loaded model's wrappers (the decision rate's,
     the memory's: each keeps it as ``inner``); a ``ValueError`` for a policy that has none (the
@@ -105,7 +127,7 @@ def noise_gain(policy_spec: str, scenario: str, seed: int,
     """One episode of the model ``policy_spec`` on ``scenario`` (seed ``seed``, the sensors'
     noise on): per input entry its noise, gain and contribution (the module docstring), their
     root sum of squares and the steering's measured spread on the scan decisions [-]."""
-    from train.evaluate import make_env
+    from train.evaluate import make_env, rollout
     from train.policies import load_policy
 
     if points < 1:
@@ -115,23 +137,13 @@ def noise_gain(policy_spec: str, scenario: str, seed: int,
     core = learned_core(policy)
     recorder = _Recorder(core.model)
     core.model = recorder
-    if hasattr(policy, "reset"):
-        policy.reset()
-    obs, info = env.reset(seed=seed)
-    start, state, scan, steer = np.ones((1,), dtype=bool), None, [], []
-    while True:
-        before = len(recorder.inputs)
-        action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
-        start = np.zeros((1,), dtype=bool)
-        if len(recorder.inputs) > before:  # a new decision, on this observation
-            a = np.clip(np.asarray(action, dtype=float).reshape(-1), -1.0, 1.0)
-            scan.append(bool(obs[O.IS_SCAN] > 0.5))
-            steer.append(a[1] - a[0])
-        obs, _, terminated, truncated, info = env.step(action)
-        if terminated or truncated:
-            break
-    core.model = recorder.model
-    inputs, scan = np.array(recorder.inputs), np.array(scan)
+    decisions = _Decisions(policy, recorder)
+    try:
+        metrics, _ = rollout(env, decisions, seed)
+    finally:
+        core.model = recorder.model
+    scan, steer = np.array(decisions.scan), np.array(decisions.steer)
+    inputs = np.array(recorder.inputs)
     try:
         noise = entry_noise(inputs, scan)
     except ValueError as exc:
@@ -142,10 +154,10 @@ def noise_gain(policy_spec: str, scenario: str, seed: int,
     contrib = gain * noise
     order = np.argsort(-contrib)
     return {"policy": policy_spec, "scenario": scenario, "seed": seed,
-            "end": info["termination_reason"] or "truncated",
+            "end": metrics["termination_reason"],
             "decisions_on_scan": int(scan.sum()),
             "predicted_steer_std": float(np.sqrt(np.sum(contrib ** 2))),
-            "measured_steer_std": float(np.std(np.array(steer)[scan])),
+            "measured_steer_std": float(np.std(steer[scan])),
             "entries": [{"entry": int(i), "noise": float(noise[i]), "gain": float(gain[i]),
                          "contribution": float(contrib[i])} for i in order]}
 
