@@ -21,6 +21,14 @@ Hyperparameter keys (all off by default):
   of the integral's mean ``I / tau`` (the cross-track averaged over ~tau) [-];
 - ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
   newest sine of the heading relative to the segment (entry 27) [-];
+- ``cross_track_observer_s``: 0 (off) or a time constant ``tau`` in (0, 10] s, with
+  ``fine_cross_track_m`` on: the fine cross-track entry is that of an estimate ``c`` of the
+  offset instead of the newest reading ``ct``, an alpha-beta filter driven by the offset's own
+  motion: ``c <- c - dt (v sin(seg - yaw) - d)`` (the last observation's speed and segment
+  direction, entries 11 and 27; ``d`` the robot's sideways drift beyond its heading, a crab
+  angle's [m/s]), then with the innovation ``e = ct - c``: ``c <- c + a e``, ``d <- d + b e /
+  dt``, ``a = 1 - exp(-dt / tau)``, ``b = a^2 / (2 - a)``; at a reset, or where ``|e|`` exceeds
+  ``OBSERVER_GATE_M`` (a new segment's line), ``c <- ct`` and ``d <- 0``;
 - ``lookahead_direction_m``: 0 (off) or a radius ``r0`` in (0, 0.1] m: the first look-ahead
   point's body position (entries 2-3, p_ref 0.5 s on) divided by ``max(|r|, r0)`` [-], two
   entries: its direction where it is farther than ``r0``, linear in its position nearer;
@@ -47,6 +55,11 @@ cross-track entry's is centimetres (a run's failures and its walls), so a 0.1 mm
 ~0.003 of a unit of the network's input; ``asinh(ct / s)`` is linear below ``s`` and
 logarithmic above, so sub-millimetre offsets stay visible next to the spread of the large ones.
 
+Why the observer: the motion capture's 0.3 mm of position noise reaches the steering through
+the fine cross-track entry, which a policy that pays for the last tenth of a millimetre weights
+heavily (``python -m train.experiments.noise_gain``); the estimate averages the readings over
+~tau while following the offset's own motion (the heading times the speed), so it lags little.
+
 Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1) |
 fine cross-track (1) | fine integral (1) | fine heading (1) | look-ahead direction (2)`` (each
 part only when on).
@@ -65,11 +78,16 @@ from gymnasium import spaces
 from vortex_env.envs import observation as O
 
 MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
-               "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m", "hide_entries")
+               "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m",
+               "cross_track_observer_s", "hide_entries")
 #: allowed ranges of the keys: previous actions [-], time constant [s], frames [-], the fine
 #: entries' scales [m], [rad], the look-ahead direction's radius [m]
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
 MAX_FINE_CT_M, MAX_FINE_HEADING_RAD, MAX_LOOKAHEAD_R0_M = 0.1, 0.5, 0.1
+MAX_OBSERVER_TAU_S = 10.0  # the cross-track observer's time constant [s]
+#: a reading farther than this from the observer's prediction restarts it there [m] (a new
+#: segment's line moves the offset by centimetres; the position noise is 0.3 mm per axis)
+OBSERVER_GATE_M = 0.002
 
 
 @dataclass(frozen=True)
@@ -82,6 +100,7 @@ class MemorySpec:
     fine_cross_track_m: float = 0.0  # scale of asinh(ct / s) [m]; 0: no such entry
     fine_heading_rad: float = 0.0  # scale of asinh(sin(heading) / h) [rad]; 0: no such entry
     lookahead_direction_m: float = 0.0  # radius r0 of the look-ahead direction [m]; 0: none
+    cross_track_observer_s: float = 0.0  # the fine cross-track's observer tau [s]; 0: reading
     hide_entries: tuple[int, ...] = ()  # env entries the policy sees as 0 (indices)
 
     def __post_init__(self) -> None:
@@ -102,11 +121,16 @@ class MemorySpec:
                                      ("fine_heading_rad", self.fine_heading_rad,
                                       MAX_FINE_HEADING_RAD, "rad"),
                                      ("lookahead_direction_m", self.lookahead_direction_m,
-                                      MAX_LOOKAHEAD_R0_M, "m")):
+                                      MAX_LOOKAHEAD_R0_M, "m"),
+                                     ("cross_track_observer_s", self.cross_track_observer_s,
+                                      MAX_OBSERVER_TAU_S, "s")):
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
                     value == 0 or 0 < value <= hi):
                 raise ValueError(f"{key}={value!r} is out of range; allowed 0 (off) or "
                                  f"(0, {hi:g}] {unit}")
+        if self.cross_track_observer_s > 0 and not self.fine_cross_track_m > 0:
+            raise ValueError(f"cross_track_observer_s={self.cross_track_observer_s!r} needs "
+                             "fine_cross_track_m > 0 (the entry it estimates)")
 
     @property
     def active(self) -> bool:
@@ -125,6 +149,7 @@ class MemorySpec:
                    fine_cross_track_m=hp.get("fine_cross_track_m", 0.0),
                    fine_heading_rad=hp.get("fine_heading_rad", 0.0),
                    lookahead_direction_m=hp.get("lookahead_direction_m", 0.0),
+                   cross_track_observer_s=hp.get("cross_track_observer_s", 0.0),
                    hide_entries=_entries(hp.get("hide_entries", ())))
 
     def record(self) -> dict[str, Any]:
@@ -133,7 +158,8 @@ class MemorySpec:
         d = asdict(self)
         out = {"memory_prev_actions": d["prev_actions"],
                "memory_ct_integral_s": d["ct_integral_s"], "frame_stack": d["frame_stack"]}
-        for key in ("fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m"):
+        for key in ("fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m",
+                    "cross_track_observer_s"):
             if d[key] > 0:
                 out[key] = d[key]
         if self.hide_entries:
@@ -182,6 +208,8 @@ class MemoryFeatures:
         self.space = spaces.Box(np.concatenate(lo).astype(np.float32),
                                 np.concatenate(hi).astype(np.float32), dtype=np.float32)
         self.frames = self.actions = self.integral = None
+        self.estimate = None  # the observer's cross-track estimate [m], (n,)
+        self.drift = None  # the observer's sideways drift beyond the heading [m/s], (n,)
 
     def reset(self, obs: np.ndarray, rows: np.ndarray | None = None) -> None:
         """Start the episodes of ``rows`` (all: None) at observations ``obs`` ``(n, 28)``."""
@@ -192,16 +220,22 @@ class MemoryFeatures:
             self.frames = np.zeros((n, s.frame_stack, self.obs_size), dtype=np.float32)
             self.actions = np.zeros((n, s.prev_actions, self.n_act), dtype=np.float32)
             self.integral = np.zeros(n, dtype=np.float64)
+            self.estimate = np.zeros(n, dtype=np.float64)
+            self.drift = np.zeros(n, dtype=np.float64)
         rows = np.ones(n, dtype=bool) if rows is None else np.asarray(rows, dtype=bool)
         self.frames[rows] = 0.0
         self.frames[rows, -1] = obs[rows]
         self.actions[rows] = 0.0
         self.integral[rows] = 0.0
+        self.estimate[rows] = obs[rows, O.CROSS_TRACK]
+        self.drift[rows] = 0.0
         self._integrate(obs, rows)
 
     def step(self, action: np.ndarray, obs: np.ndarray) -> None:
         """Record ``action`` ``(n, n_act)`` (clipped to [-1, 1]) and the observation it led to."""
         obs = self._hide(obs)
+        if self.spec.cross_track_observer_s > 0:
+            self._observe(self.frames[:, -1], obs)  # before the frames move on
         action = np.clip(np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1), -1, 1)
         if self.spec.frame_stack > 1:
             self.frames[:, :-1] = self.frames[:, 1:]
@@ -225,6 +259,20 @@ class MemoryFeatures:
             i = self.integral[rows]
             self.integral[rows] = i + self.dt * (obs[rows, O.CROSS_TRACK] - i / tau)
 
+    def _observe(self, last: np.ndarray, obs: np.ndarray) -> None:
+        """The observer's step from the last observation ``last`` to ``obs`` (module doc)."""
+        dt, tau = self.dt, self.spec.cross_track_observer_s
+        a = 1.0 - math.exp(-dt / tau)
+        b = a * a / (2.0 - a)
+        sin = last[:, O.SEGMENT_DIR.stop - 1].astype(np.float64)  # sin(seg - yaw)
+        rate = self.drift - last[:, O.SPEED].astype(np.float64) * sin  # d(offset)/dt [m/s]
+        predicted = self.estimate + dt * rate
+        reading = obs[:, O.CROSS_TRACK].astype(np.float64)
+        e = reading - predicted
+        jump = np.abs(e) > OBSERVER_GATE_M
+        self.estimate = np.where(jump, reading, predicted + a * e)
+        self.drift = np.where(jump, 0.0, self.drift + b * e / dt)
+
     def observation(self) -> np.ndarray:
         """The augmented observations ``(n, size)`` (float32)."""
         n = self.frames.shape[0]
@@ -234,7 +282,8 @@ class MemoryFeatures:
         newest = self.frames[:, -1]  # the latest observation (n, 28), float32
         s, tau = self.spec.fine_cross_track_m, self.spec.ct_integral_s
         if s > 0:
-            ct = newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1].astype(np.float64)
+            ct = (self.estimate[:, None] if self.spec.cross_track_observer_s > 0
+                  else newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1].astype(np.float64))
             parts.append(np.arcsinh(ct / s))
             if tau > 0:  # the integral's mean I / tau [m], scaled as the cross-track
                 parts.append(np.arcsinh(self.integral[:, None] / (tau * s)))

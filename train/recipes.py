@@ -56,7 +56,8 @@ NUMBER_KEYS = ("learning_rate", "learning_rate_final", "gamma", "gae_lambda", "c
                "max_grad_norm", "log_std_init", "residual_scale", "tau", "learning_starts",
                "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "rsi_lag",
                "memory_ct_integral_s",
-               "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m")
+               "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m",
+               "cross_track_observer_s")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -76,7 +77,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "memory_ct_integral_s": (0.0, 60.0, False), "frame_stack": (1, 8, False),
     "action_repeat": (1, MAX_REPEAT, False),
     "fine_cross_track_m": (0.0, 0.1, False), "fine_heading_rad": (0.0, 0.5, False),
-    "lookahead_direction_m": (0.0, 0.1, False),
+    "lookahead_direction_m": (0.0, 0.1, False), "cross_track_observer_s": (0.0, 10.0, False),
 }
 
 
@@ -222,7 +223,11 @@ def load_hyperparams(algo: str, section: str = "default", path: str | Path | Non
     if algo == "residual" and action_repeat(hp) != 1:
         raise ValueError(f"{path}: action_repeat is not for residual (its PID acts on every "
                          "control step)")
-    if algo == "residual" and MemorySpec.from_mapping(hp).active:
+    try:  # the memory keys together (one needs another: cross_track_observer_s)
+        memory = MemorySpec.from_mapping(hp)
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    if algo == "residual" and memory.active:
         raise ValueError(f"{path}: the memory keys ({', '.join(MEMORY_KEYS)}) are not for "
                          "residual (its PID acts on the env's own observation)")
     check_algo_hyperparams(str(path), algo, hp)

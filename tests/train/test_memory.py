@@ -134,10 +134,12 @@ def test_hidden_entries_are_zero_in_every_frame_and_the_input_is_kept():
     assert "hide_entries" not in MemorySpec().record()  # records without it are as before
 
 
-def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes():
+@pytest.mark.parametrize("observer_s", [0.0, 0.5])  # the observer's state across episodes too
+def test_policy_side_rebuilds_what_the_wrapper_showed_across_episodes(observer_s):
     spec = MemorySpec(prev_actions=2, ct_integral_s=1.0, frame_stack=3,
                       fine_cross_track_m=0.0005, fine_heading_rad=0.005,
-                      lookahead_direction_m=0.01, hide_entries=(8,))
+                      lookahead_direction_m=0.01, cross_track_observer_s=observer_s,
+                      hide_entries=(8,))
     rng = np.random.default_rng(0)
     actions = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(25)]
     wrapped = MemoryObservation(make_env("paper-sawtooth-ceiling"), spec)
@@ -230,3 +232,78 @@ def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path)
     m1, _ = rollout(env, policy, seed=0)
     m2, _ = rollout(env, load_model(run / "model.zip", env), seed=0)
     assert m1 == m2 and m1["steps"] > 0
+
+
+def test_cross_track_observer_by_hand():
+    space = spaces.Box(-1.0, 1.0, (28,), np.float32)
+    tau, s = 0.5, 1e-3
+    f = MemoryFeatures(MemorySpec(fine_cross_track_m=s, cross_track_observer_s=tau), space, 2, DT)
+    assert f.space.shape == (28 + 1,)  # the fine cross-track entry, now the estimate's
+    o = np.zeros(28, dtype=np.float32)
+    o[O.CROSS_TRACK], o[O.SPEED], o[O.SEGMENT_DIR.stop - 1] = 1e-3, 0.05, 0.02
+    f.reset(o)
+    assert f.estimate[0] == pytest.approx(1e-3) and f.drift[0] == 0.0  # starts at the reading
+    a = 1 - np.exp(-DT / tau)  # 0.0392
+    b = a * a / (2 - a)
+    # heading 0.02 rad to the right of the line at 50 mm/s: the offset falls by 20 um a step
+    predicted = 1e-3 - DT * 0.05 * 0.02
+    o2 = o.copy()
+    o2[O.CROSS_TRACK] = 1.3e-3  # a reading 0.32 mm above the prediction (noise)
+    f.step(np.zeros((1, 2)), o2)
+    e = 1.3e-3 - predicted
+    assert f.estimate[0] == pytest.approx(predicted + a * e, rel=1e-6)  # 0.9925 mm
+    assert f.drift[0] == pytest.approx(b * e / DT, rel=1e-6)
+    assert f.observation()[0][-1] == pytest.approx(np.arcsinh(f.estimate[0] / s), rel=1e-6)
+    # the next prediction moves by the drift too
+    c, d = f.estimate[0], f.drift[0]
+    f.step(np.zeros((1, 2)), o2)
+    predicted = c + DT * (d - 0.05 * 0.02)
+    assert f.estimate[0] == pytest.approx(predicted + a * (1.3e-3 - predicted), rel=1e-6)
+    o3 = o2.copy()
+    o3[O.CROSS_TRACK] = -0.02  # a new segment's line, 2 cm away: restart there
+    f.step(np.zeros((1, 2)), o3)
+    assert f.estimate[0] == pytest.approx(-0.02) and f.drift[0] == 0.0
+
+
+def test_cross_track_observer_follows_the_true_offset_through_the_noise():
+    """With the PID on the ceiling sawtooth, the estimate is nearer the true offset than the
+    reading (the motion capture's 0.3 mm), and not biased by the robot's crab angle."""
+    from baselines.tracking import PIDPolicy
+
+    env = make_env("paper-sawtooth-ceiling")
+    u, policy = env.unwrapped, PIDPolicy(env)
+    f = MemoryFeatures(MemorySpec(fine_cross_track_m=1e-3, cross_track_observer_s=0.5),
+                       env.observation_space, 2, DT)
+    obs, _ = env.reset(seed=1000)
+    f.reset(obs)
+    raw, est, true = [], [], []
+    for _ in range(1500):
+        a, _ = policy.predict(obs, deterministic=True)
+        obs, *_ = env.step(a)
+        f.step(a, obs)
+        x, y, *_ = u.world.robot.state()
+        view = u.task.view
+        j = view.seg[u.task.idx]
+        (ux, uy), (ax, ay) = view.seg_u[j], view.seg_a[j]
+        if obs[O.IS_SCAN] > 0.5:
+            true.append(ux * (y - ay) - uy * (x - ax))
+            raw.append(float(obs[O.CROSS_TRACK]))
+            est.append(f.estimate[0])
+    raw, est, true = map(np.asarray, (raw, est, true))
+    rms_raw, rms_est = np.sqrt(np.mean((raw - true) ** 2)), np.sqrt(np.mean((est - true) ** 2))
+    assert 0.2e-3 < rms_raw < 0.4e-3  # the reading's error: the 0.3 mm noise
+    assert rms_est < rms_raw / 3
+    assert abs(np.mean(est - true)) < 0.03e-3
+
+
+def test_cross_track_observer_needs_the_fine_entry(tmp_path):
+    with pytest.raises(ValueError, match="cross_track_observer_s=0.5 needs fine_cross_track_m"):
+        MemorySpec(cross_track_observer_s=0.5)
+    with pytest.raises(ValueError, match=r"cross_track_observer_s=20.0 is out of range"):
+        MemorySpec(fine_cross_track_m=1e-3, cross_track_observer_s=20.0)
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  cross_track_observer_s: 0.5\n")
+    with pytest.raises(ValueError, match=r"hp.yaml: cross_track_observer_s=0.5 needs"):
+        load_hyperparams("ppo", path=f)
+    f.write_text("default:\n  cross_track_observer_s: 0.5\n  fine_cross_track_m: 0.0005\n")
+    assert load_hyperparams("ppo", path=f)["cross_track_observer_s"] == 0.5
