@@ -28,7 +28,9 @@ Hyperparameter keys (all off by default):
   direction, entries 11 and 27; ``d`` the robot's sideways drift beyond its heading, a crab
   angle's [m/s]), then with the innovation ``e = ct - c``: ``c <- c + a e``, ``d <- d + b e /
   dt``, ``a = 1 - exp(-dt / tau)``, ``b = a^2 / (2 - a)``; at a reset, or where ``|e|`` exceeds
-  ``OBSERVER_GATE_M`` (a new segment's line), ``c <- ct`` and ``d <- 0``;
+  ``OBSERVER_GATE_M`` (a new segment's line), ``c <- ct`` and ``d <- 0``. It reads the env's
+  entries as the env gives them, hidden or not: ``hide_entries: [11]`` keeps the speed's
+  noise (a differenced position) from the network and still drives the observer with it;
 - ``lookahead_direction_m``: 0 (off) or a radius ``r0`` in (0, 0.1] m: the first look-ahead
   point's body position (entries 2-3, p_ref 0.5 s on) divided by ``max(|r|, r0)`` [-], two
   entries: its direction where it is farther than ``r0``, linear in its position nearer;
@@ -207,13 +209,14 @@ class MemoryFeatures:
             hi.append(np.ones(2, dtype=np.float32))
         self.space = spaces.Box(np.concatenate(lo).astype(np.float32),
                                 np.concatenate(hi).astype(np.float32), dtype=np.float32)
-        self.frames = self.actions = self.integral = None
+        self.frames = self.actions = self.integral = self.last_raw = None
         self.estimate = None  # the observer's cross-track estimate [m], (n,)
         self.drift = None  # the observer's sideways drift beyond the heading [m/s], (n,)
 
     def reset(self, obs: np.ndarray, rows: np.ndarray | None = None) -> None:
         """Start the episodes of ``rows`` (all: None) at observations ``obs`` ``(n, 28)``."""
-        obs = self._hide(obs)
+        raw = np.atleast_2d(np.asarray(obs, dtype=np.float32))
+        obs = self._hide(raw)
         n = obs.shape[0]
         if self.frames is None or self.frames.shape[0] != n:
             s = self.spec
@@ -222,20 +225,24 @@ class MemoryFeatures:
             self.integral = np.zeros(n, dtype=np.float64)
             self.estimate = np.zeros(n, dtype=np.float64)
             self.drift = np.zeros(n, dtype=np.float64)
+            self.last_raw = np.zeros((n, self.obs_size), dtype=np.float32)
         rows = np.ones(n, dtype=bool) if rows is None else np.asarray(rows, dtype=bool)
         self.frames[rows] = 0.0
         self.frames[rows, -1] = obs[rows]
         self.actions[rows] = 0.0
         self.integral[rows] = 0.0
-        self.estimate[rows] = obs[rows, O.CROSS_TRACK]
+        self.estimate[rows] = raw[rows, O.CROSS_TRACK]
         self.drift[rows] = 0.0
+        self.last_raw[rows] = raw[rows]
         self._integrate(obs, rows)
 
     def step(self, action: np.ndarray, obs: np.ndarray) -> None:
         """Record ``action`` ``(n, n_act)`` (clipped to [-1, 1]) and the observation it led to."""
-        obs = self._hide(obs)
+        raw = np.atleast_2d(np.asarray(obs, dtype=np.float32))
         if self.spec.cross_track_observer_s > 0:
-            self._observe(self.frames[:, -1], obs)  # before the frames move on
+            self._observe(self.last_raw, raw)
+        self.last_raw = raw.copy()
+        obs = self._hide(raw)
         action = np.clip(np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1), -1, 1)
         if self.spec.frame_stack > 1:
             self.frames[:, :-1] = self.frames[:, 1:]

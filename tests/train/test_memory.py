@@ -234,10 +234,12 @@ def test_ppo_with_memory_trains_saves_and_acts_on_the_envs_observation(tmp_path)
     assert m1 == m2 and m1["steps"] > 0
 
 
-def test_cross_track_observer_by_hand():
+@pytest.mark.parametrize("hide", [(), (O.SPEED,)])  # the speed hidden from the network only
+def test_cross_track_observer_by_hand(hide):
     space = spaces.Box(-1.0, 1.0, (28,), np.float32)
     tau, s = 0.5, 1e-3
-    f = MemoryFeatures(MemorySpec(fine_cross_track_m=s, cross_track_observer_s=tau), space, 2, DT)
+    f = MemoryFeatures(MemorySpec(fine_cross_track_m=s, cross_track_observer_s=tau,
+                                  hide_entries=hide), space, 2, DT)
     assert f.space.shape == (28 + 1,)  # the fine cross-track entry, now the estimate's
     o = np.zeros(28, dtype=np.float32)
     o[O.CROSS_TRACK], o[O.SPEED], o[O.SEGMENT_DIR.stop - 1] = 1e-3, 0.05, 0.02
@@ -254,6 +256,7 @@ def test_cross_track_observer_by_hand():
     assert f.estimate[0] == pytest.approx(predicted + a * e, rel=1e-6)  # 0.9925 mm
     assert f.drift[0] == pytest.approx(b * e / DT, rel=1e-6)
     assert f.observation()[0][-1] == pytest.approx(np.arcsinh(f.estimate[0] / s), rel=1e-6)
+    assert f.observation()[0][O.SPEED] == (0.0 if hide else np.float32(0.05))
     # the next prediction moves by the drift too
     c, d = f.estimate[0], f.drift[0]
     f.step(np.zeros((1, 2)), o2)
