@@ -14,6 +14,10 @@ Hyperparameter keys (all off by default):
   a reset);
 - ``memory_ct_integral_s``: 0 (off) or a time constant ``tau`` in (0, 60] s: the leaky integral
   of the cross-track entry, ``I += dt * (ct - I / tau)`` [m s];
+- ``memory_ct_integral_reset``: ``true`` (with the integral on): the integral restarts at 0 on
+  a new segment (entry 9, the segment's heading relative to the robot, jumping by more than
+  ``NEW_SEGMENT_JUMP_RAD`` between two decisions), as the PID's cross-track integral does: an
+  offset integrated on the last line says nothing of the next, which may run the other way;
 - ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
   before the reset), as SB3's ``VecFrameStack`` stacks them;
 - ``fine_cross_track_m``: 0 (off) or a scale ``s`` in (0, 0.1] m: ``asinh(ct / s)`` of the
@@ -81,7 +85,7 @@ from vortex_env.envs import observation as O
 
 MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
                "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m",
-               "cross_track_observer_s", "hide_entries")
+               "cross_track_observer_s", "memory_ct_integral_reset", "hide_entries")
 #: allowed ranges of the keys: previous actions [-], time constant [s], frames [-], the fine
 #: entries' scales [m], [rad], the look-ahead direction's radius [m]
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
@@ -90,6 +94,9 @@ MAX_OBSERVER_TAU_S = 10.0  # the cross-track observer's time constant [s]
 #: a reading farther than this from the observer's prediction restarts it there [m] (a new
 #: segment's line moves the offset by centimetres; the position noise is 0.3 mm per axis)
 OBSERVER_GATE_M = 0.002
+#: a jump of entry 9 beyond this between two decisions is a new segment [rad] (the robot turns
+#: at most ~0.1 rad in a decision; the paths' corners are 0.5 rad and more)
+NEW_SEGMENT_JUMP_RAD = 0.3
 
 
 @dataclass(frozen=True)
@@ -103,6 +110,7 @@ class MemorySpec:
     fine_heading_rad: float = 0.0  # scale of asinh(sin(heading) / h) [rad]; 0: no such entry
     lookahead_direction_m: float = 0.0  # radius r0 of the look-ahead direction [m]; 0: none
     cross_track_observer_s: float = 0.0  # the fine cross-track's observer tau [s]; 0: reading
+    ct_integral_reset: bool = False  # restart the integral on a new segment
     hide_entries: tuple[int, ...] = ()  # env entries the policy sees as 0 (indices)
 
     def __post_init__(self) -> None:
@@ -130,6 +138,12 @@ class MemorySpec:
                     value == 0 or 0 < value <= hi):
                 raise ValueError(f"{key}={value!r} is out of range; allowed 0 (off) or "
                                  f"(0, {hi:g}] {unit}")
+        if not isinstance(self.ct_integral_reset, bool):
+            raise ValueError(f"memory_ct_integral_reset={self.ct_integral_reset!r} must be true "
+                             "or false")
+        if self.ct_integral_reset and not self.ct_integral_s > 0:
+            raise ValueError("memory_ct_integral_reset=True needs memory_ct_integral_s > 0 (the "
+                             "integral it restarts)")
         if self.cross_track_observer_s > 0 and not self.fine_cross_track_m > 0:
             raise ValueError(f"cross_track_observer_s={self.cross_track_observer_s!r} needs "
                              "fine_cross_track_m > 0 (the entry it estimates)")
@@ -152,6 +166,7 @@ class MemorySpec:
                    fine_heading_rad=hp.get("fine_heading_rad", 0.0),
                    lookahead_direction_m=hp.get("lookahead_direction_m", 0.0),
                    cross_track_observer_s=hp.get("cross_track_observer_s", 0.0),
+                   ct_integral_reset=hp.get("memory_ct_integral_reset", False),
                    hide_entries=_entries(hp.get("hide_entries", ())))
 
     def record(self) -> dict[str, Any]:
@@ -164,6 +179,8 @@ class MemorySpec:
                     "cross_track_observer_s"):
             if d[key] > 0:
                 out[key] = d[key]
+        if self.ct_integral_reset:
+            out["memory_ct_integral_reset"] = True
         if self.hide_entries:
             out["hide_entries"] = list(self.hide_entries)
         return out
@@ -241,6 +258,11 @@ class MemoryFeatures:
         raw = np.atleast_2d(np.asarray(obs, dtype=np.float32))
         if self.spec.cross_track_observer_s > 0:
             self._observe(self.last_raw, raw)
+        if self.spec.ct_integral_reset:  # a new segment: entry 9 jumps
+            seg = O.SEGMENT_HEADING
+            turn = raw[:, seg].astype(np.float64) - self.last_raw[:, seg]
+            turn = (turn + math.pi) % (2 * math.pi) - math.pi
+            self.integral[np.abs(turn) > NEW_SEGMENT_JUMP_RAD] = 0.0
         self.last_raw = raw.copy()
         obs = self._hide(raw)
         action = np.clip(np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1), -1, 1)

@@ -116,7 +116,7 @@ def check_hyperparam(where: str, key: str, value: Any) -> None:
             isinstance(value, list) and len(value) == 2 and all(number(v) for v in value)):
         raise ValueError(f"{where}: area_scale={value!r} must be a pair [lo, hi] of numbers")
     if key in ("normalize_reward", "freeze_obs_normalization", "use_sde",
-               "symmetric_policy") and not isinstance(
+               "symmetric_policy", "memory_ct_integral_reset") and not isinstance(
             value, bool):
         raise ValueError(f"{where}: {key}={value!r} must be true or false")
     if key == "train_env" and not isinstance(value, dict):

@@ -310,3 +310,29 @@ def test_cross_track_observer_needs_the_fine_entry(tmp_path):
         load_hyperparams("ppo", path=f)
     f.write_text("default:\n  cross_track_observer_s: 0.5\n  fine_cross_track_m: 0.0005\n")
     assert load_hyperparams("ppo", path=f)["cross_track_observer_s"] == 0.5
+
+
+def test_integral_restarts_on_a_new_segment_by_hand(tmp_path):
+    space = spaces.Box(-5.0, 5.0, (28,), np.float32)
+    f = MemoryFeatures(MemorySpec(ct_integral_s=30.0, ct_integral_reset=True), space, 2, DT)
+    o = np.zeros(28, dtype=np.float32)
+    o[O.CROSS_TRACK], o[O.SEGMENT_HEADING] = 1e-3, 3.1
+    f.reset(o)
+    o2 = o.copy()
+    o2[O.SEGMENT_HEADING] = -3.1  # 0.08 rad across the wrap at +-pi: the same segment
+    f.step(np.zeros((1, 2)), o2)
+    assert f.integral[0] == pytest.approx(DT * 1e-3 + DT * (1e-3 - DT * 1e-3 / 30), rel=1e-6)
+    o3 = o2.copy()
+    o3[O.SEGMENT_HEADING], o3[O.CROSS_TRACK] = -2.5, -2e-3  # 0.6 rad: a new segment
+    f.step(np.zeros((1, 2)), o3)
+    assert f.integral[0] == pytest.approx(DT * -2e-3, rel=1e-6)  # restarted, then this step's
+    assert MemorySpec.from_mapping(
+        {"memory_ct_integral_s": 3.0, "memory_ct_integral_reset": True}).record()[
+        "memory_ct_integral_reset"] is True
+    assert "memory_ct_integral_reset" not in MemorySpec(ct_integral_s=3.0).record()
+    with pytest.raises(ValueError, match="memory_ct_integral_reset=True needs memory_ct_integ"):
+        MemorySpec(ct_integral_reset=True)
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  memory_ct_integral_s: 3.0\n  memory_ct_integral_reset: 1\n")
+    with pytest.raises(ValueError, match="memory_ct_integral_reset=1 must be true or false"):
+        load_hyperparams("ppo", path=f)
