@@ -26,15 +26,12 @@ Hyperparameter keys (all off by default):
 - ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
   newest sine of the heading relative to the segment (entry 27) [-];
 - ``cross_track_observer_s``: 0 (off) or a time constant ``tau`` in (0, 10] s, with
-  ``fine_cross_track_m`` on: the fine cross-track entry is that of an estimate ``c`` of the
-  offset instead of the newest reading ``ct``, an alpha-beta filter driven by the offset's own
-  motion: ``c <- c - dt (v sin(seg - yaw) - d)`` (the last observation's speed and segment
-  direction, entries 11 and 27; ``d`` the robot's sideways drift beyond its heading, a crab
-  angle's [m/s]), then with the innovation ``e = ct - c``: ``c <- c + a e``, ``d <- d + b e /
-  dt``, ``a = 1 - exp(-dt / tau)``, ``b = a^2 / (2 - a)``; at a reset, or where ``|e|`` exceeds
-  ``OBSERVER_GATE_M`` (a new segment's line), ``c <- ct`` and ``d <- 0``. It reads the env's
-  entries as the env gives them, hidden or not: ``hide_entries: [11]`` keeps the speed's
-  noise (a differenced position) from the network and still drives the observer with it;
+  ``fine_cross_track_m`` on: the fine cross-track entry is that of an alpha-beta observer's
+  estimate of the offset (``train.cross_track_observer``: the readings averaged over ~tau while
+  following the heading's motion and the robot's sideways drift) instead of the newest
+  reading. It reads the env's entries as the env gives them, hidden or not: ``hide_entries:
+  [11]`` keeps the speed's noise (a differenced position) from the network and still drives
+  the observer with it;
 - ``lookahead_direction_m``: 0 (off) or a radius ``r0`` in (0, 0.1] m: the first look-ahead
   point's body position (entries 2-3, p_ref 0.5 s on) divided by ``max(|r|, r0)`` [-], two
   entries: its direction where it is farther than ``r0``, linear in its position nearer;
@@ -81,6 +78,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from train.cross_track_observer import observe
 from vortex_env.envs import observation as O
 
 MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
@@ -91,9 +89,6 @@ MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
 MAX_FINE_CT_M, MAX_FINE_HEADING_RAD, MAX_LOOKAHEAD_R0_M = 0.1, 0.5, 0.1
 MAX_OBSERVER_TAU_S = 10.0  # the cross-track observer's time constant [s]
-#: a reading farther than this from the observer's prediction restarts it there [m] (a new
-#: segment's line moves the offset by centimetres; the position noise is 0.3 mm per axis)
-OBSERVER_GATE_M = 0.002
 #: a jump of entry 9 beyond this between two decisions is a new segment [rad] (the robot turns
 #: at most ~0.1 rad in a decision; the paths' corners are 0.5 rad and more)
 NEW_SEGMENT_JUMP_RAD = 0.3
@@ -257,7 +252,8 @@ class MemoryFeatures:
         """Record ``action`` ``(n, n_act)`` (clipped to [-1, 1]) and the observation it led to."""
         raw = np.atleast_2d(np.asarray(obs, dtype=np.float32))
         if self.spec.cross_track_observer_s > 0:
-            self._observe(self.last_raw, raw)
+            self.estimate, self.drift = observe(self.estimate, self.drift, self.last_raw, raw,
+                                                self.dt, self.spec.cross_track_observer_s)
         if self.spec.ct_integral_reset:  # a new segment: entry 9 jumps
             seg = O.SEGMENT_HEADING
             turn = raw[:, seg].astype(np.float64) - self.last_raw[:, seg]
@@ -287,20 +283,6 @@ class MemoryFeatures:
         if tau > 0:  # I += dt * (ct - I / tau) [m s]
             i = self.integral[rows]
             self.integral[rows] = i + self.dt * (obs[rows, O.CROSS_TRACK] - i / tau)
-
-    def _observe(self, last: np.ndarray, obs: np.ndarray) -> None:
-        """The observer's step from the last observation ``last`` to ``obs`` (module doc)."""
-        dt, tau = self.dt, self.spec.cross_track_observer_s
-        a = 1.0 - math.exp(-dt / tau)
-        b = a * a / (2.0 - a)
-        sin = last[:, O.SEGMENT_DIR.stop - 1].astype(np.float64)  # sin(seg - yaw)
-        rate = self.drift - last[:, O.SPEED].astype(np.float64) * sin  # d(offset)/dt [m/s]
-        predicted = self.estimate + dt * rate
-        reading = obs[:, O.CROSS_TRACK].astype(np.float64)
-        e = reading - predicted
-        jump = np.abs(e) > OBSERVER_GATE_M
-        self.estimate = np.where(jump, reading, predicted + a * e)
-        self.drift = np.where(jump, 0.0, self.drift + b * e / dt)
 
     def observation(self) -> np.ndarray:
         """The augmented observations ``(n, size)`` (float32)."""
