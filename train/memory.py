@@ -16,7 +16,8 @@ Hyperparameter keys (all off by default):
   of the cross-track entry, ``I += dt * (ct - I / tau)`` [m s];
 - ``memory_ct_integral_reset``: ``true`` (with the integral on): the integral restarts at 0 on
   a new segment (entry 9, the segment's heading relative to the robot, jumping by more than
-  ``NEW_SEGMENT_JUMP_RAD`` between two decisions), as the PID's cross-track integral does: an
+  the PID's ``NEW_SEGMENT_JUMP`` between two decisions: 0.3 rad, ~4 rad/s over the longest
+  decision, 80 ms, where the robot turns at < 1 rad/s), as the PID's cross-track integral does: an
   offset integrated on the last line says nothing of the next, which may run the other way;
 - ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
   before the reset), as SB3's ``VecFrameStack`` stacks them;
@@ -78,6 +79,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from baselines.tracking import NEW_SEGMENT_JUMP
 from train.cross_track_observer import observe
 from vortex_env.envs import observation as O
 
@@ -89,9 +91,6 @@ MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
 MAX_FINE_CT_M, MAX_FINE_HEADING_RAD, MAX_LOOKAHEAD_R0_M = 0.1, 0.5, 0.1
 MAX_OBSERVER_TAU_S = 10.0  # the cross-track observer's time constant [s]
-#: a jump of entry 9 beyond this between two decisions is a new segment [rad] (the robot turns
-#: at most ~0.1 rad in a decision; the paths' corners are 0.5 rad and more)
-NEW_SEGMENT_JUMP_RAD = 0.3
 
 
 @dataclass(frozen=True)
@@ -222,6 +221,8 @@ class MemoryFeatures:
         self.space = spaces.Box(np.concatenate(lo).astype(np.float32),
                                 np.concatenate(hi).astype(np.float32), dtype=np.float32)
         self.frames = self.actions = self.integral = self.last_raw = None
+        #: the observer and the integral's restart compare each observation with the last
+        self._keeps_last = spec.cross_track_observer_s > 0 or spec.ct_integral_reset
         self.estimate = None  # the observer's cross-track estimate [m], (n,)
         self.drift = None  # the observer's sideways drift beyond the heading [m/s], (n,)
 
@@ -258,8 +259,9 @@ class MemoryFeatures:
             seg = O.SEGMENT_HEADING
             turn = raw[:, seg].astype(np.float64) - self.last_raw[:, seg]
             turn = (turn + math.pi) % (2 * math.pi) - math.pi
-            self.integral[np.abs(turn) > NEW_SEGMENT_JUMP_RAD] = 0.0
-        self.last_raw = raw.copy()
+            self.integral[np.abs(turn) > NEW_SEGMENT_JUMP] = 0.0
+        if self._keeps_last:
+            self.last_raw = raw.copy()
         obs = self._hide(raw)
         action = np.clip(np.asarray(action, dtype=np.float32).reshape(obs.shape[0], -1), -1, 1)
         if self.spec.frame_stack > 1:
