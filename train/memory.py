@@ -21,9 +21,18 @@ Hyperparameter keys (all off by default):
   offset integrated on the last line says nothing of the next, which may run the other way;
 - ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
   before the reset), as SB3's ``VecFrameStack`` stacks them;
+- ``memory_ct_integral_band_m``: 0 (off) or a band ``b`` in (0, 0.1] m (with the integral on):
+  the integral is held where ``|ct| >= b``, as the PID's is outside its 1 mm band, so that the
+  centimetres of a corner's transient do not fill it;
 - ``fine_cross_track_m``: 0 (off) or a scale ``s`` in (0, 0.1] m: ``asinh(ct / s)`` of the
-  newest cross-track entry (entry 10) [-], and, with the integral on, ``asinh(I / (tau s))``
-  of the integral's mean ``I / tau`` (the cross-track averaged over ~tau) [-];
+  newest cross-track entry (entry 10) [-], and, with the integral on, ``asinh(I / (T s))``
+  [-], by default with ``T = tau``: the integral's mean ``I / tau``, the cross-track averaged
+  over ~tau;
+- ``fine_integral_s``: 0 (off: ``T = tau``) or a time scale ``T`` in (0, 60] s, with the
+  integral and ``fine_cross_track_m`` on: the fine integral entry is ``asinh(I / (T s))``.
+  With ``tau`` long (30 s) against a scan line and ``T`` short (3 s), it is an integrator the
+  network can see: an offset held for ``T`` reads as the offset itself, and grows from there,
+  where ``I / tau`` would read a tenth of it;
 - ``fine_heading_rad``: 0 (off) or a scale ``h`` in (0, 0.5] rad: ``asinh(sin / h)`` of the
   newest sine of the heading relative to the segment (entry 27) [-];
 - ``cross_track_observer_s``: 0 (off) or a time constant ``tau`` in (0, 10] s, with
@@ -64,6 +73,15 @@ the fine cross-track entry, which a policy that pays for the last tenth of a mil
 heavily (``python -m train.experiments.noise_gain``); the estimate averages the readings over
 ~tau while following the offset's own motion (the heading times the speed), so it lags little.
 
+Why an integrator entry (``fine_integral_s``, the band, the restart): the calibrated world's
+steering has a dead zone. Wheel commands are quantised (``servo.speed_quantum``) and the four
+wheels' gains differ, so a small difference of the left and right commands may not turn the
+robot at all: on the ceiling at the wheel command 0.336 (a policy's mean on the scan lines), no
+turn for ``|right - left| <= 0.01`` on evaluation seed 1001, where wheels without the
+mismatch turn at 0.004 rad/s for 0.005 (``python -m train.experiments.dead_zone --speed
+0.336``, docs/LEVERS.md). A policy without integral action holds the offset at which its steering
+reaches the zone's edge; the PID's cross-track integral grows until it crosses it.
+
 Layout of the observation: ``frames (K x 28) | previous actions (N x n_act) | integral (1) |
 fine cross-track (1) | fine integral (1) | fine heading (1) | look-ahead direction (2)`` (each
 part only when on).
@@ -85,7 +103,8 @@ from vortex_env.envs import observation as O
 
 MEMORY_KEYS = ("memory_prev_actions", "memory_ct_integral_s", "frame_stack",
                "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m",
-               "cross_track_observer_s", "memory_ct_integral_reset", "hide_entries")
+               "cross_track_observer_s", "memory_ct_integral_reset", "memory_ct_integral_band_m",
+               "fine_integral_s", "hide_entries")
 #: allowed ranges of the keys: previous actions [-], time constant [s], frames [-], the fine
 #: entries' scales [m], [rad], the look-ahead direction's radius [m]
 MAX_PREV_ACTIONS, MAX_TAU_S, MAX_FRAMES = 8, 60.0, 8
@@ -105,6 +124,8 @@ class MemorySpec:
     lookahead_direction_m: float = 0.0  # radius r0 of the look-ahead direction [m]; 0: none
     cross_track_observer_s: float = 0.0  # the fine cross-track's observer tau [s]; 0: reading
     ct_integral_reset: bool = False  # restart the integral on a new segment
+    ct_integral_band_m: float = 0.0  # integrate only while |ct| < this [m]; 0: always
+    fine_integral_s: float = 0.0  # the fine integral entry's time scale T [s]; 0: tau
     hide_entries: tuple[int, ...] = ()  # env entries the policy sees as 0 (indices)
 
     def __post_init__(self) -> None:
@@ -127,7 +148,10 @@ class MemorySpec:
                                      ("lookahead_direction_m", self.lookahead_direction_m,
                                       MAX_LOOKAHEAD_R0_M, "m"),
                                      ("cross_track_observer_s", self.cross_track_observer_s,
-                                      MAX_OBSERVER_TAU_S, "s")):
+                                      MAX_OBSERVER_TAU_S, "s"),
+                                     ("memory_ct_integral_band_m", self.ct_integral_band_m,
+                                      MAX_FINE_CT_M, "m"),
+                                     ("fine_integral_s", self.fine_integral_s, MAX_TAU_S, "s")):
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
                     value == 0 or 0 < value <= hi):
                 raise ValueError(f"{key}={value!r} is out of range; allowed 0 (off) or "
@@ -138,6 +162,14 @@ class MemorySpec:
         if self.ct_integral_reset and not self.ct_integral_s > 0:
             raise ValueError("memory_ct_integral_reset=True needs memory_ct_integral_s > 0 (the "
                              "integral it restarts)")
+        if self.ct_integral_band_m > 0 and not self.ct_integral_s > 0:
+            raise ValueError(f"memory_ct_integral_band_m={self.ct_integral_band_m!r} needs "
+                             "memory_ct_integral_s > 0 (the integral it gates)")
+        if self.fine_integral_s > 0 and not (self.ct_integral_s > 0
+                                             and self.fine_cross_track_m > 0):
+            raise ValueError(f"fine_integral_s={self.fine_integral_s!r} needs "
+                             "memory_ct_integral_s > 0 and fine_cross_track_m > 0 (the fine "
+                             "integral entry it scales)")
         if self.cross_track_observer_s > 0 and not self.fine_cross_track_m > 0:
             raise ValueError(f"cross_track_observer_s={self.cross_track_observer_s!r} needs "
                              "fine_cross_track_m > 0 (the entry it estimates)")
@@ -161,6 +193,8 @@ class MemorySpec:
                    lookahead_direction_m=hp.get("lookahead_direction_m", 0.0),
                    cross_track_observer_s=hp.get("cross_track_observer_s", 0.0),
                    ct_integral_reset=hp.get("memory_ct_integral_reset", False),
+                   ct_integral_band_m=hp.get("memory_ct_integral_band_m", 0.0),
+                   fine_integral_s=hp.get("fine_integral_s", 0.0),
                    hide_entries=_entries(hp.get("hide_entries", ())))
 
     def record(self) -> dict[str, Any]:
@@ -175,6 +209,10 @@ class MemorySpec:
                 out[key] = d[key]
         if self.ct_integral_reset:
             out["memory_ct_integral_reset"] = True
+        if self.ct_integral_band_m > 0:
+            out["memory_ct_integral_band_m"] = self.ct_integral_band_m
+        if self.fine_integral_s > 0:
+            out["fine_integral_s"] = self.fine_integral_s
         if self.hide_entries:
             out["hide_entries"] = list(self.hide_entries)
         return out
@@ -209,7 +247,12 @@ class MemoryFeatures:
             hi.append(np.array([bound], dtype=np.float32))
         ct_max = obs_space.high[O.CROSS_TRACK]  # |I / tau| <= max |ct| too
         fine_integral = spec.fine_cross_track_m if spec.ct_integral_s > 0 else 0.0
-        for scale, entry_bound in ((spec.fine_cross_track_m, ct_max), (fine_integral, ct_max),
+        # the fine integral entry shows I / T, T = fine_integral_s (else tau): |I / T| <=
+        # max |ct| * tau / T
+        self._integral_scale = spec.fine_integral_s or spec.ct_integral_s  # T [s]
+        integral_bound = ct_max * spec.ct_integral_s / max(self._integral_scale, 1e-12)
+        for scale, entry_bound in ((spec.fine_cross_track_m, ct_max),
+                                   (fine_integral, integral_bound),
                                    (spec.fine_heading_rad, 1.0)):  # |sin| <= 1
             if scale > 0:
                 bound = math.asinh(float(entry_bound) / scale)
@@ -282,9 +325,12 @@ class MemoryFeatures:
 
     def _integrate(self, obs: np.ndarray, rows: np.ndarray) -> None:
         tau = self.spec.ct_integral_s
-        if tau > 0:  # I += dt * (ct - I / tau) [m s]
+        if tau > 0:  # I += dt * (ct - I / tau) [m s]; with a band, only while |ct| < band
             i = self.integral[rows]
-            self.integral[rows] = i + self.dt * (obs[rows, O.CROSS_TRACK] - i / tau)
+            ct = obs[rows, O.CROSS_TRACK].astype(np.float64)
+            new = i + self.dt * (ct - i / tau)
+            band = self.spec.ct_integral_band_m
+            self.integral[rows] = np.where(np.abs(ct) < band, new, i) if band > 0 else new
 
     def observation(self) -> np.ndarray:
         """The augmented observations ``(n, size)`` (float32)."""
@@ -298,8 +344,8 @@ class MemoryFeatures:
             ct = (self.estimate[:, None] if self.spec.cross_track_observer_s > 0
                   else newest[:, O.CROSS_TRACK:O.CROSS_TRACK + 1].astype(np.float64))
             parts.append(np.arcsinh(ct / s))
-            if tau > 0:  # the integral's mean I / tau [m], scaled as the cross-track
-                parts.append(np.arcsinh(self.integral[:, None] / (tau * s)))
+            if tau > 0:  # I / T [m] (T = tau: the integral's mean), scaled as the cross-track
+                parts.append(np.arcsinh(self.integral[:, None] / (self._integral_scale * s)))
         if self.spec.fine_heading_rad > 0:  # entry 27: the sine of the heading to the segment
             sin = newest[:, O.SEGMENT_DIR.stop - 1:O.SEGMENT_DIR.stop].astype(np.float64)
             parts.append(np.arcsinh(sin / self.spec.fine_heading_rad))

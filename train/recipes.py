@@ -57,7 +57,7 @@ NUMBER_KEYS = ("learning_rate", "learning_rate_final", "gamma", "gae_lambda", "c
                "rsi_prob", "rsi_yaw_jitter", "rsi_yaw_jitter_end", "rsi_lag",
                "memory_ct_integral_s",
                "fine_cross_track_m", "fine_heading_rad", "lookahead_direction_m",
-               "cross_track_observer_s")
+               "cross_track_observer_s", "memory_ct_integral_band_m", "fine_integral_s")
 
 
 #: allowed ranges (lo, hi, lo excluded?) of the keys SB3 would take without complaint, or
@@ -78,6 +78,7 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "action_repeat": (1, MAX_REPEAT, False),
     "fine_cross_track_m": (0.0, 0.1, False), "fine_heading_rad": (0.0, 0.5, False),
     "lookahead_direction_m": (0.0, 0.1, False), "cross_track_observer_s": (0.0, 10.0, False),
+    "memory_ct_integral_band_m": (0.0, 0.1, False), "fine_integral_s": (0.0, 60.0, False),
 }
 
 

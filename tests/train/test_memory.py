@@ -336,3 +336,46 @@ def test_integral_restarts_on_a_new_segment_by_hand(tmp_path):
     f.write_text("default:\n  memory_ct_integral_s: 3.0\n  memory_ct_integral_reset: 1\n")
     with pytest.raises(ValueError, match="memory_ct_integral_reset=1 must be true or false"):
         load_hyperparams("ppo", path=f)
+
+
+def test_integral_band_and_fine_scale_by_hand(tmp_path):
+    space = spaces.Box(-5.0, 5.0, (28,), np.float32)
+    s, tau, scale, band = 5e-4, 30.0, 3.0, 1e-3
+    spec = MemorySpec(ct_integral_s=tau, fine_cross_track_m=s, fine_integral_s=scale,
+                      ct_integral_band_m=band)
+    f = MemoryFeatures(spec, space, 2, DT)
+    o = np.zeros(28, dtype=np.float32)
+    o[O.CROSS_TRACK] = 2e-4  # inside the band: integrated
+    f.reset(o)
+    i0 = DT * 2e-4
+    assert f.integral[0] == pytest.approx(i0, rel=1e-6)
+    o2 = o.copy()
+    o2[O.CROSS_TRACK] = 5e-3  # a corner's transient, outside the band: the integral is held
+    f.step(np.zeros((1, 2)), o2)
+    assert f.integral[0] == pytest.approx(i0, rel=1e-6)
+    x = f.observation()[0]
+    # entries after the 28 + integral: fine ct, then the fine integral I / (T s), not I / (tau s)
+    assert x[29] == pytest.approx(np.arcsinh(5e-3 / s), rel=1e-6)
+    assert x[30] == pytest.approx(np.arcsinh(i0 / (scale * s)), rel=1e-6)
+    assert f.space.high[30] == pytest.approx(np.arcsinh(5.0 * tau / scale / s), rel=1e-6)
+    # without the two keys: the mean I / tau, integrated at any offset
+    g = MemoryFeatures(MemorySpec(ct_integral_s=tau, fine_cross_track_m=s), space, 2, DT)
+    g.reset(o)
+    g.step(np.zeros((1, 2)), o2)
+    i1 = i0 + DT * (5e-3 - i0 / tau)
+    assert g.integral[0] == pytest.approx(i1, rel=1e-6)
+    assert g.observation()[0][30] == pytest.approx(np.arcsinh(i1 / (tau * s)), rel=1e-6)
+    rec = spec.record()
+    assert rec["fine_integral_s"] == scale and rec["memory_ct_integral_band_m"] == band
+    assert MemorySpec.from_mapping(rec) == spec
+    assert "fine_integral_s" not in MemorySpec(ct_integral_s=tau).record()
+    with pytest.raises(ValueError, match="memory_ct_integral_band_m=0.001 needs memory_ct_int"):
+        MemorySpec(ct_integral_band_m=1e-3)
+    with pytest.raises(ValueError, match="fine_integral_s=3.0 needs memory_ct_integral_s > 0 "
+                                         "and fine_cross_track_m"):
+        MemorySpec(ct_integral_s=tau, fine_integral_s=3.0)
+    f = tmp_path / "hp.yaml"
+    f.write_text("default:\n  memory_ct_integral_s: 30.0\n  memory_ct_integral_band_m: 0.5\n")
+    with pytest.raises(ValueError, match=r"memory_ct_integral_band_m=0.5 is out of range; "
+                                         r"allowed \[0, 0.1\]"):
+        load_hyperparams("ppo", path=f)
