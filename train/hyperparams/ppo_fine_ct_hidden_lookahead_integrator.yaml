@@ -3,7 +3,8 @@
 # wheels: no turn for small differences of the wheel commands on some episodes) holds a policy
 # without integral action off the line. The integral leaks over 30 s, restarts on each new
 # segment, stops outside 1 mm of the line (a corner's transient), and is shown as I / 3 s on
-# the fine cross-track's scale. A lever, off in the shipped files.
+# the fine cross-track's scale. A lever, off in the shipped files. Seed 0, 2.5 M decisions:
+# 3, 0, 3, 0, the ceiling at 0.23 mm, the floor pulse lost to tether_twist (docs/LEVERS.md).
 base: ppo_fine_ct_hidden_lookahead.yaml
 default:
   cross_track_observer_s: 0.5     # the fine cross-track entry: an observer's estimate
