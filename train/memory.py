@@ -19,11 +19,11 @@ Hyperparameter keys (all off by default):
   the PID's ``NEW_SEGMENT_JUMP`` between two decisions: 0.3 rad, ~4 rad/s over the longest
   decision, 80 ms, where the robot turns at < 1 rad/s), as the PID's cross-track integral does: an
   offset integrated on the last line says nothing of the next, which may run the other way;
-- ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
-  before the reset), as SB3's ``VecFrameStack`` stacks them;
 - ``memory_ct_integral_band_m``: 0 (off) or a band ``b`` in (0, 0.1] m (with the integral on):
   the integral is held where ``|ct| >= b``, as the PID's is outside its 1 mm band, so that the
   centimetres of a corner's transient do not fill it;
+- ``frame_stack``: an int in [1, 8] (1: off): the last K raw observations, oldest first (zeros
+  before the reset), as SB3's ``VecFrameStack`` stacks them;
 - ``fine_cross_track_m``: 0 (off) or a scale ``s`` in (0, 0.1] m: ``asinh(ct / s)`` of the
   newest cross-track entry (entry 10) [-], and, with the integral on, ``asinh(I / (T s))``
   [-], by default with ``T = tau``: the integral's mean ``I / tau``, the cross-track averaged
@@ -250,7 +250,8 @@ class MemoryFeatures:
         # the fine integral entry shows I / T, T = fine_integral_s (else tau): |I / T| <=
         # max |ct| * tau / T
         self._integral_scale = spec.fine_integral_s or spec.ct_integral_s  # T [s]
-        integral_bound = ct_max * spec.ct_integral_s / max(self._integral_scale, 1e-12)
+        integral_bound = (ct_max * spec.ct_integral_s / self._integral_scale
+                          if spec.ct_integral_s > 0 else 0.0)
         for scale, entry_bound in ((spec.fine_cross_track_m, ct_max),
                                    (fine_integral, integral_bound),
                                    (spec.fine_heading_rad, 1.0)):  # |sin| <= 1
